@@ -1,0 +1,1 @@
+"""teamstudy: crowdsourced studies of robot teammates."""

@@ -1,0 +1,1 @@
+"""Robot teammates that pick actions in a task."""

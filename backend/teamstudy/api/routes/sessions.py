@@ -1,0 +1,38 @@
+"""The participant API: the browser sends intentions, the server validates, applies and stores."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from fastapi import APIRouter, status
+
+from teamstudy.api.deps import CatalogDep, DbDep
+from teamstudy.api.schemas import ActionRequest, NewSession
+from teamstudy.services import sessions
+
+router = APIRouter(prefix="/api", tags=["participant"])
+
+
+@router.post("/studies/{study_id}/sessions", status_code=status.HTTP_201_CREATED)
+def create_session(study_id: str, body: NewSession, db: DbDep, catalog: CatalogDep) -> dict[str, Any]:
+    return sessions.create_session(
+        db, catalog, study_id, condition=body.condition, participant_id=body.participant_id,
+        simulated=body.simulated, seed=body.seed,
+    )
+
+
+@router.get("/sessions/{session_id}")
+def get_session(session_id: str, db: DbDep, catalog: CatalogDep) -> dict[str, Any]:
+    return sessions.get_session_view(db, catalog, session_id)
+
+
+@router.post("/sessions/{session_id}/trials/{trial_index}/start")
+def start_trial(session_id: str, trial_index: int, db: DbDep, catalog: CatalogDep) -> dict[str, Any]:
+    return sessions.start_trial(db, catalog, session_id, trial_index)
+
+
+@router.post("/sessions/{session_id}/actions")
+def act(session_id: str, body: ActionRequest, db: DbDep, catalog: CatalogDep) -> dict[str, Any]:
+    return sessions.apply_human_action(
+        db, catalog, session_id, step_index=body.step_index, action=body.action
+    )

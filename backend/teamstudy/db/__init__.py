@@ -1,0 +1,1 @@
+"""Persistence: SQLAlchemy models and the engine/session factory (used by services and api only)."""

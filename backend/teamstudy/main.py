@@ -1,0 +1,59 @@
+"""The FastAPI application factory."""
+
+from __future__ import annotations
+
+from fastapi import FastAPI, Request
+from fastapi.exceptions import RequestValidationError
+from fastapi.responses import HTMLResponse, JSONResponse, Response
+from fastapi.staticfiles import StaticFiles
+
+from teamstudy.api.routes import pages, sessions
+from teamstudy.api.templating import FRONTEND, templates
+from teamstudy.core.settings import Settings, get_settings
+from teamstudy.services.catalog import StudyCatalog
+from teamstudy.services.errors import ServiceError
+
+__all__ = ["create_app"]
+
+
+def _wants_html(request: Request) -> bool:
+    return not request.url.path.startswith("/api/")
+
+
+def create_app(settings: Settings | None = None, catalog: StudyCatalog | None = None) -> FastAPI:
+    """Build the app. Loading the studies raises StudyError for an invalid one: no start."""
+    settings = settings or get_settings()
+    catalog = catalog or StudyCatalog.from_directory(settings.studies_dir)
+    catalog.warm()
+    app = FastAPI(title="teamstudy", version="0.1.0")
+    app.state.catalog = catalog
+    app.dependency_overrides[get_settings] = lambda: settings
+    app.mount("/static", StaticFiles(directory=str(FRONTEND / "static")), name="static")
+    app.include_router(sessions.router)
+    app.include_router(pages.router)
+
+    @app.get("/healthz")
+    def healthz() -> dict[str, object]:
+        return {"ok": True, "studies": sorted(catalog.studies)}
+
+    @app.exception_handler(ServiceError)
+    def service_error(request: Request, exc: ServiceError) -> Response:
+        if _wants_html(request):
+            return templates.TemplateResponse(
+                request, "error.html", {"message": exc.message}, status_code=exc.status_code
+            )
+        body: dict[str, object] = {"detail": exc.message}
+        if exc.state is not None:
+            body["state"] = exc.state
+        return JSONResponse(body, status_code=exc.status_code)
+
+    @app.exception_handler(RequestValidationError)
+    def invalid_body(request: Request, exc: RequestValidationError) -> Response:
+        problems = "; ".join(
+            f"{'.'.join(str(p) for p in e['loc'][1:]) or 'body'}: {e['msg']}" for e in exc.errors()
+        )
+        if _wants_html(request):
+            return HTMLResponse(f"Bad request: {problems}", status_code=422)
+        return JSONResponse({"detail": problems}, status_code=422)
+
+    return app

@@ -1,0 +1,34 @@
+"""The Bellman operator over a tabular MDP, vectorized over states."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from teamstudy.mdp.model import DeterministicMDP, StochasticMDP, TabularMDP
+
+__all__ = ["q_values", "greedy", "span"]
+
+
+def q_values(mdp: TabularMDP, values: np.ndarray, gamma: float) -> np.ndarray:
+    """Q[s, a] = R[s, a] + gamma * E[V(s') | s, a], as an (S, A) array.
+
+    Notes
+    -----
+    O(S * A) for the deterministic form, O(nnz(P)) for the stochastic one; one numpy call per
+    action at most, never a loop over states.
+    """
+    if isinstance(mdp, DeterministicMDP):
+        return mdp.reward + gamma * values[mdp.next_state]
+    assert isinstance(mdp, StochasticMDP)
+    expected = np.column_stack([p @ values for p in mdp.transitions])
+    return mdp.reward + gamma * expected
+
+
+def greedy(q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The first maximizing action of every state and its value (MDPToolbox's argmax)."""
+    return q.argmax(axis=1), q.max(axis=1)
+
+
+def span(x: np.ndarray) -> float:
+    """max(x) - min(x), the span seminorm MDPToolbox stops on."""
+    return float(x.max() - x.min())

@@ -1,0 +1,123 @@
+"""Tabular MDP models: a fast deterministic form and a general sparse stochastic form.
+
+Conventions follow MDPToolbox: states and actions are integer indices, rewards are expected
+immediate rewards ``R[s, a]``; the stochastic form holds one ``S x S`` row-stochastic matrix per
+action (``P[a][s, s']``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Union
+
+import numpy as np
+import scipy.sparse as sp
+
+from teamstudy.mdp.errors import MDPError
+
+__all__ = ["DeterministicMDP", "StochasticMDP", "TabularMDP"]
+
+
+@dataclass(frozen=True, eq=False)
+class DeterministicMDP:
+    """An MDP whose action ``a`` in state ``s`` always leads to ``next_state[s, a]``.
+
+    Parameters
+    ----------
+    next_state : int array (S, A)
+        Successor of every state-action pair.
+    reward : float array (S, A)
+        Reward earned by taking ``a`` in ``s``.
+
+    Raises
+    ------
+    MDPError
+        If the arrays disagree in shape or a successor is out of range.
+    """
+
+    next_state: np.ndarray
+    reward: np.ndarray
+
+    def __post_init__(self) -> None:
+        next_state = np.ascontiguousarray(self.next_state, dtype=np.int64)
+        reward = np.ascontiguousarray(self.reward, dtype=np.float64)
+        if next_state.ndim != 2 or next_state.shape != reward.shape:
+            raise MDPError(
+                f"next_state {next_state.shape} and reward {reward.shape} must both be (S, A)"
+            )
+        if next_state.size and (next_state.min() < 0 or next_state.max() >= next_state.shape[0]):
+            raise MDPError("next_state holds a state index outside [0, S)")
+        if not np.isfinite(reward).all():
+            raise MDPError("reward must be finite")
+        object.__setattr__(self, "next_state", next_state)
+        object.__setattr__(self, "reward", reward)
+
+    @property
+    def n_states(self) -> int:
+        return int(self.next_state.shape[0])
+
+    @property
+    def n_actions(self) -> int:
+        return int(self.next_state.shape[1])
+
+    def to_stochastic(self) -> StochasticMDP:
+        """The same MDP with one sparse 0/1 transition matrix per action."""
+        s_count = self.n_states
+        rows = np.arange(s_count)
+        ones = np.ones(s_count)
+        matrices = tuple(
+            sp.csr_matrix((ones, (rows, self.next_state[:, a])), shape=(s_count, s_count))
+            for a in range(self.n_actions)
+        )
+        return StochasticMDP(transitions=matrices, reward=self.reward)
+
+
+@dataclass(frozen=True, eq=False)
+class StochasticMDP:
+    """An MDP with sparse stochastic transitions ``transitions[a][s, s']``.
+
+    Parameters
+    ----------
+    transitions : sequence of A sparse (S, S) matrices
+        Each row sums to 1.
+    reward : float array (S, A)
+        Expected reward of taking ``a`` in ``s``.
+
+    Raises
+    ------
+    MDPError
+        If shapes disagree, a probability is negative or a row does not sum to 1.
+    """
+
+    transitions: tuple[sp.csr_matrix, ...]
+    reward: np.ndarray
+
+    def __post_init__(self) -> None:
+        reward = np.ascontiguousarray(self.reward, dtype=np.float64)
+        matrices = tuple(sp.csr_matrix(p, dtype=np.float64) for p in self.transitions)
+        if reward.ndim != 2 or len(matrices) != reward.shape[1]:
+            raise MDPError("reward must be (S, A) with one transition matrix per action")
+        s_count = reward.shape[0]
+        for a, p in enumerate(matrices):
+            if p.shape != (s_count, s_count):
+                raise MDPError(f"transitions[{a}] is {p.shape}, expected {(s_count, s_count)}")
+            if p.nnz and p.data.min() < 0:
+                raise MDPError(f"transitions[{a}] has a negative probability")
+            sums = np.asarray(p.sum(axis=1)).ravel()
+            if not np.allclose(sums, 1.0, atol=1e-10):
+                raise MDPError(f"transitions[{a}] rows must sum to 1")
+        if not np.isfinite(reward).all():
+            raise MDPError("reward must be finite")
+        object.__setattr__(self, "transitions", matrices)
+        object.__setattr__(self, "reward", reward)
+
+    @property
+    def n_states(self) -> int:
+        return int(self.reward.shape[0])
+
+    @property
+    def n_actions(self) -> int:
+        return int(self.reward.shape[1])
+
+
+TabularMDP = Union[DeterministicMDP, StochasticMDP]

@@ -1,0 +1,74 @@
+"""Policy iteration with exact evaluation (``mdptoolbox.mdp.PolicyIteration``, matrix mode)."""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+from scipy.sparse.linalg import spsolve
+
+from teamstudy.mdp.bellman import greedy, q_values
+from teamstudy.mdp.errors import MDPError
+from teamstudy.mdp.model import DeterministicMDP, StochasticMDP, TabularMDP
+from teamstudy.mdp.solution import Solution
+
+__all__ = ["evaluate_policy", "policy_iteration"]
+
+
+def _policy_matrix(mdp: TabularMDP, policy: np.ndarray) -> sp.csr_matrix:
+    s_count = mdp.n_states
+    if isinstance(mdp, DeterministicMDP):
+        rows = np.arange(s_count)
+        cols = mdp.next_state[rows, policy]
+        return sp.csr_matrix((np.ones(s_count), (rows, cols)), shape=(s_count, s_count))
+    assert isinstance(mdp, StochasticMDP)
+    p_pi = sp.csr_matrix((s_count, s_count))
+    for a, p in enumerate(mdp.transitions):
+        chosen = sp.diags((policy == a).astype(np.float64))
+        p_pi = p_pi + chosen @ p
+    return sp.csr_matrix(p_pi)
+
+
+def evaluate_policy(mdp: TabularMDP, policy: np.ndarray, gamma: float) -> np.ndarray:
+    """Exact V of a deterministic policy: solves (I - gamma P_pi) V = R_pi (sparse LU)."""
+    s_count = mdp.n_states
+    r_pi = mdp.reward[np.arange(s_count), policy]
+    system = sp.identity(s_count, format="csc") - gamma * _policy_matrix(mdp, policy).tocsc()
+    return np.asarray(spsolve(system, r_pi), dtype=np.float64).reshape(s_count)
+
+
+def policy_iteration(
+    mdp: TabularMDP,
+    *,
+    gamma: float = 0.9,
+    max_iter: int = 1000,
+) -> Solution:
+    """Solve an MDP by policy iteration, as ``mdptoolbox.mdp.PolicyIteration(eval_type=0)``.
+
+    The first policy is greedy for V = 0 (it maximizes the immediate reward); each iteration
+    evaluates the policy exactly, then improves it greedily (first maximizer); the run stops when
+    the improved policy equals the current one, or after ``max_iter`` iterations.
+
+    Raises
+    ------
+    MDPError
+        If ``gamma`` is outside (0, 1) (exact evaluation needs a contraction) or ``max_iter <= 0``.
+
+    Notes
+    -----
+    Each iteration is one sparse solve plus an O(S A) improvement step.
+    """
+    if not 0.0 < gamma < 1.0:
+        raise MDPError(f"policy iteration needs gamma in (0, 1), got {gamma}")
+    if max_iter <= 0:
+        raise MDPError(f"max_iter must be > 0, got {max_iter}")
+    policy, _ = greedy(q_values(mdp, np.zeros(mdp.n_states), gamma))
+    iteration = 0
+    while True:
+        iteration += 1
+        values = evaluate_policy(mdp, policy, gamma)
+        improved, _ = greedy(q_values(mdp, values, gamma))
+        if np.array_equal(improved, policy):
+            return Solution(values, policy, iteration, "policy_stable")
+        if iteration == max_iter:
+            return Solution(values, policy, iteration, "max_iter")
+        policy = improved

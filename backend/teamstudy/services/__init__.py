@@ -1,0 +1,1 @@
+"""The only layer that joins studies, tasks, agents and the database."""

@@ -1,0 +1,1 @@
+"""Simulated participants that play studies through the real HTTP API."""

@@ -1,0 +1,1 @@
+"""Studies as data: the YAML schema, its loader and the design of a session."""

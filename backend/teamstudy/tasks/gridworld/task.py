@@ -1,0 +1,122 @@
+"""The gridworld adapter: builds a GridSpec from YAML parameters and serves planners and agents.
+
+It exposes what TASC needs of a task (goal MDPs, successor states, legal actions, a distance to
+each goal for legibility, the state as JSON) without knowing anything about TASC.
+"""
+
+from __future__ import annotations
+
+from functools import cached_property
+from typing import Any
+
+import numpy as np
+
+from teamstudy.mdp import DeterministicMDP
+from teamstudy.tasks.gridworld.goal_mdp import cell_index, goal_mdp
+from teamstudy.tasks.gridworld.rules import (
+    ACTIONS,
+    CARDINAL,
+    DIAGONAL,
+    Cell,
+    GridSpec,
+    apply_move,
+    euclidean,
+    legal_actions,
+)
+
+__all__ = ["GridworldTask", "action_kind", "expand_costs"]
+
+TASK_ID = "gridworld-v1"
+
+
+def action_kind(action: str) -> str:
+    """``idle``, ``cardinal`` or ``diagonal``: the classes the paper prices and weighs."""
+    if action == "idle":
+        return "idle"
+    if action in CARDINAL:
+        return "cardinal"
+    if action in DIAGONAL:
+        return "diagonal"
+    raise ValueError(f"unknown action {action!r}")
+
+
+def expand_costs(table: dict[str, float]) -> dict[str, float]:
+    """Per-action values from a table keyed by action name or by kind (idle/cardinal/diagonal).
+
+    A key naming an action overrides its kind's value. Raises ValueError for unknown keys or
+    actions left without a value.
+    """
+    kinds = {"idle", "cardinal", "diagonal"}
+    unknown = set(table) - kinds - set(ACTIONS)
+    if unknown:
+        raise ValueError(f"unknown keys {sorted(unknown)}; use action names or idle/cardinal/diagonal")
+    out: dict[str, float] = {}
+    for action in ACTIONS:
+        if action in table:
+            out[action] = float(table[action])
+        elif action_kind(action) in table:
+            out[action] = float(table[action_kind(action)])
+    missing = [a for a in ACTIONS if a not in out]
+    if missing:
+        raise ValueError(f"no value for {missing}")
+    return out
+
+
+class GridworldTask:
+    """The navigation task of one study configuration."""
+
+    task_id = TASK_ID
+    actions = ACTIONS
+
+    def __init__(self, spec: GridSpec) -> None:
+        self.spec = spec
+
+    @classmethod
+    def from_params(cls, params: dict[str, Any]) -> GridworldTask:
+        def cell(value: Any) -> Cell:
+            x, y = value
+            return (int(x), int(y))
+
+        goals = tuple((str(g["name"]), cell(g["cell"])) for g in params["goals"])
+        spec = GridSpec(
+            width=int(params["width"]),
+            height=int(params["height"]),
+            start=cell(params["start"]),
+            goals=goals,
+            obstacles=frozenset(cell(c) for c in params.get("obstacles", [])),
+            costs=expand_costs(params["costs"]),
+            goal_reward=float(params.get("goal_reward", 100.0)),
+            first_mover=params.get("first_mover", "robot"),
+            step_cap=int(params.get("step_cap", 60)),
+        )
+        return cls(spec)
+
+    @property
+    def goal_names(self) -> tuple[str, ...]:
+        return self.spec.goal_names
+
+    @cached_property
+    def goal_mdps(self) -> dict[str, DeterministicMDP]:
+        return {g: goal_mdp(self.spec, g) for g in self.goal_names}
+
+    def state_index(self, cell: Cell) -> int:
+        return cell_index(self.spec, cell)
+
+    def legal_actions(self, cell: Cell) -> tuple[str, ...]:
+        return legal_actions(self.spec, cell)
+
+    def successor(self, cell: Cell, action: str) -> Cell:
+        """The cell a legal move leads to (the task's own rules, not the goal MDP's terminal)."""
+        return apply_move(cell, action)
+
+    def goal_distances(self, cell: Cell) -> np.ndarray:
+        """Euclidean distance from ``cell`` to every goal, in goal order (eq. 7's d)."""
+        return np.array([euclidean(cell, c) for _, c in self.spec.goals])
+
+    @staticmethod
+    def state_json(cell: Cell) -> dict[str, int]:
+        return {"x": int(cell[0]), "y": int(cell[1])}
+
+    @staticmethod
+    def state_from_json(data: dict[str, int]) -> Cell:
+        return (int(data["x"]), int(data["y"]))

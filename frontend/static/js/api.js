@@ -1,0 +1,46 @@
+// The participant API client: every call returns {ok, status, body}; a lost connection is retried.
+
+export class ApiError extends Error {
+  constructor(status, body) {
+    super((body && body.detail) || `request failed (${status})`);
+    this.status = status;
+    this.body = body;
+  }
+}
+
+async function request(method, url, body, { retries = 4 } = {}) {
+  let delay = 500;
+  for (let attempt = 0; ; attempt++) {
+    let response;
+    try {
+      response = await fetch(url, {
+        method,
+        headers: body ? { "Content-Type": "application/json" } : {},
+        body: body ? JSON.stringify(body) : undefined,
+        credentials: "same-origin",
+      });
+    } catch (networkError) {
+      // The same request may be sent again safely: the server refuses a step applied twice (409).
+      if (attempt >= retries) throw new ApiError(0, { detail: "The connection to the server was lost. Please check your internet connection and reload the page." });
+      await new Promise((r) => setTimeout(r, delay));
+      delay *= 2;
+      continue;
+    }
+    let data = null;
+    try { data = await response.json(); } catch { data = null; }
+    if (response.ok) return data;
+    if (response.status >= 500 && attempt < retries) {
+      await new Promise((r) => setTimeout(r, delay));
+      delay *= 2;
+      continue;
+    }
+    throw new ApiError(response.status, data);
+  }
+}
+
+export const api = {
+  session: (sid) => request("GET", `/api/sessions/${sid}`),
+  startTrial: (sid, index) => request("POST", `/api/sessions/${sid}/trials/${index}/start`),
+  act: (sid, stepIndex, action) =>
+    request("POST", `/api/sessions/${sid}/actions`, { step_index: stepIndex, action }),
+};

@@ -1,0 +1,147 @@
+// The navigation task page: shows the server's state, sends the participant's chosen move.
+import { api } from "../api.js";
+import { GridRenderer } from "./render.js";
+
+const ROBOT_MOVE_MS = 450;
+const HUMAN_MOVE_MS = 150;
+
+const root = document.querySelector(".play");
+const sid = root.dataset.session;
+const canvas = document.getElementById("grid");
+const renderer = new GridRenderer(canvas);
+const els = {
+  turn: document.getElementById("turn"),
+  stay: document.getElementById("stay"),
+  progress: document.getElementById("progress"),
+  score: document.getElementById("score"),
+  overlay: document.getElementById("overlay"),
+  overlayText: document.getElementById("overlay-text"),
+  overlayButton: document.getElementById("overlay-button"),
+  error: document.getElementById("error"),
+  legendGoal: document.getElementById("legend-goal"),
+  legendOther: document.getElementById("legend-other"),
+};
+
+let view = null;
+let busy = false;
+
+function setPhase(phase) {
+  document.body.dataset.phase = phase; // your-turn | busy | ready | completed (tests wait on it)
+}
+
+function showError(message) {
+  els.error.textContent = message || "";
+  els.error.hidden = !message;
+}
+
+function frame(v) {
+  const t = v.trial || {};
+  return { goal: t.goal, car: t.position || v.task.start, moves: t.next_actor === "human" ? t.legal_moves : [] };
+}
+
+function outcomeText(prev) {
+  if (!prev) return "";
+  const result = prev.status === "succeeded" ? "The car reached the goal." : "The trial ran out of moves.";
+  return `${result} Moves: ${prev.moves}. Points: ${prev.reward}. `;
+}
+
+function render(v) {
+  view = v;
+  if (!renderer.task) {
+    renderer.setTask(v.task);
+    if (!v.task.participant_knows_goal) {
+      // Nav 2: no goal is the participant's; every goal is drawn light green with its letter.
+      els.legendGoal.previousElementSibling.hidden = true;
+      els.legendGoal.hidden = true;
+      els.legendOther.textContent = "possible goals (only the robot knows which)";
+    }
+  }
+  const t = v.trial;
+  els.progress.textContent = t ? `Trial ${t.number} of ${v.trial_count}` : `${v.trial_count} trials done`;
+  renderer.draw(frame(v));
+  els.overlay.hidden = true;
+  els.stay.disabled = true;
+  if (v.status === "completed") {
+    showOverlay(`${outcomeText(v.previous_trial)}All trials are done, thank you! Your completion code is ${v.completion_code}.`, null);
+    els.turn.textContent = "Finished";
+    setPhase("completed");
+    return;
+  }
+  if (v.status === "ready") {
+    const label = `Start trial ${t.number} of ${v.trial_count}`;
+    showOverlay(outcomeText(v.previous_trial) + (t.goal ? "Your goal is the dark green cell." : "Watch the robot: it knows the goal."), label);
+    els.turn.textContent = "";
+    setPhase("ready");
+    return;
+  }
+  els.score.textContent = `Moves so far: ${t.moves} · Points so far: ${t.reward}`;
+  if (t.next_actor === "human") {
+    els.turn.textContent = "Your turn: click a blue cell, or Stay.";
+    els.stay.disabled = false;
+    setPhase("your-turn");
+  } else {
+    els.turn.textContent = "The robot is moving…";
+    setPhase("busy");
+  }
+}
+
+function showOverlay(text, buttonLabel) {
+  els.overlayText.textContent = text;
+  els.overlayButton.hidden = !buttonLabel;
+  els.overlayButton.textContent = buttonLabel || "";
+  els.overlay.hidden = false;
+}
+
+async function play(events, before) {
+  let car = before;
+  for (const e of events) {
+    const robot = e.actor === "robot";
+    els.turn.textContent = robot ? "The robot is moving…" : "Moving…";
+    await renderer.animate({ ...frame(view), moves: [] }, e.from, e.to, robot ? ROBOT_MOVE_MS : HUMAN_MOVE_MS);
+    car = e.to;
+  }
+  return car;
+}
+
+async function send(promise, carBefore) {
+  busy = true;
+  setPhase("busy");
+  showError("");
+  els.stay.disabled = true;
+  try {
+    const next = await promise;
+    view = { ...view, trial: view.trial && { ...view.trial, goal: next.trial ? next.trial.goal : view.trial.goal } };
+    await play(next.events || [], carBefore);
+    render(next);
+  } catch (err) {
+    if (err.body && err.body.state) {
+      render(err.body.state); // stale page or retried request: show the server's state
+    } else {
+      showError(err.message);
+      if (view) render(view);
+    }
+  } finally {
+    busy = false;
+  }
+}
+
+function act(action) {
+  if (busy || !view || !view.trial || view.trial.next_actor !== "human") return;
+  send(api.act(sid, view.trial.step_index, action), view.trial.position);
+}
+
+canvas.addEventListener("click", (event) => {
+  if (!view || !view.trial || view.trial.next_actor !== "human") return;
+  const cell = renderer.cellAt(event);
+  if (!cell) return;
+  const move = view.trial.legal_moves.find((m) => m.x === cell.x && m.y === cell.y && m.action !== "idle");
+  if (move) act(move.action);
+});
+els.stay.addEventListener("click", () => act("idle"));
+els.overlayButton.addEventListener("click", () => {
+  if (busy || !view || view.status !== "ready") return;
+  els.overlay.hidden = true;
+  send(api.startTrial(sid, view.trial.index), view.task.start);
+});
+
+api.session(sid).then(render).catch((err) => showError(err.message));
