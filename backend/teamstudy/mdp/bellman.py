@@ -6,7 +6,7 @@ import numpy as np
 
 from teamstudy.mdp.model import DeterministicMDP, StochasticMDP, TabularMDP
 
-__all__ = ["q_values", "greedy", "span"]
+__all__ = ["greedy", "q_values", "span", "sweep"]
 
 
 def q_values(mdp: TabularMDP, values: np.ndarray, gamma: float) -> np.ndarray:
@@ -32,3 +32,18 @@ def greedy(q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 def span(x: np.ndarray) -> float:
     """max(x) - min(x), the span seminorm MDPToolbox stops on."""
     return float(x.max() - x.min())
+
+
+def sweep(mdp: TabularMDP, values: np.ndarray, gamma: float) -> tuple[np.ndarray, np.ndarray]:
+    """One Bellman sweep: the greedy policy for ``values`` and the backed-up values.
+
+    Equals ``greedy(q_values(mdp, values, gamma))`` bit for bit; the deterministic form works in
+    place on one (S, A) buffer and reads each state's maximum at its argmax (one reduction, not two).
+    """
+    if isinstance(mdp, DeterministicMDP):
+        q = np.take(values, mdp.next_state)
+        q *= gamma
+        q += mdp.reward
+        policy = q.argmax(axis=1)
+        return policy, q[np.arange(q.shape[0]), policy]
+    return greedy(q_values(mdp, values, gamma))

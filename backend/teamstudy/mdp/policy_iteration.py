@@ -6,7 +6,7 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.linalg import spsolve
 
-from teamstudy.mdp.bellman import greedy, q_values
+from teamstudy.mdp.bellman import sweep
 from teamstudy.mdp.errors import MDPError
 from teamstudy.mdp.model import DeterministicMDP, StochasticMDP, TabularMDP
 from teamstudy.mdp.solution import Solution
@@ -61,12 +61,12 @@ def policy_iteration(
         raise MDPError(f"policy iteration needs gamma in (0, 1), got {gamma}")
     if max_iter <= 0:
         raise MDPError(f"max_iter must be > 0, got {max_iter}")
-    policy, _ = greedy(q_values(mdp, np.zeros(mdp.n_states), gamma))
+    policy, _ = sweep(mdp, np.zeros(mdp.n_states), gamma)
     iteration = 0
     while True:
         iteration += 1
         values = evaluate_policy(mdp, policy, gamma)
-        improved, _ = greedy(q_values(mdp, values, gamma))
+        improved, _ = sweep(mdp, values, gamma)
         if np.array_equal(improved, policy):
             return Solution(values, policy, iteration, "policy_stable")
         if iteration == max_iter:

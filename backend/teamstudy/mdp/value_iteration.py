@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from teamstudy.mdp.bellman import greedy, q_values, span
+from teamstudy.mdp.bellman import span, sweep
 from teamstudy.mdp.errors import MDPError
 from teamstudy.mdp.model import DeterministicMDP, StochasticMDP, TabularMDP
 from teamstudy.mdp.solution import Solution
@@ -48,7 +48,7 @@ def iteration_bound(mdp: TabularMDP, *, gamma: float, epsilon: float) -> int | N
     if not 0.0 < gamma < 1.0:
         raise MDPError("the iteration bound needs 0 < gamma < 1")
     k = 1.0 - float(_min_column_probability(mdp).sum())
-    _, first = greedy(q_values(mdp, np.zeros(mdp.n_states), gamma))
+    _, first = sweep(mdp, np.zeros(mdp.n_states), gamma)
     first_span = span(first)
     if first_span == 0.0 or gamma * k <= 0.0:
         return None
@@ -108,7 +108,7 @@ def value_iteration(
     iteration = 0
     while True:
         iteration += 1
-        policy, new_values = greedy(q_values(mdp, values, gamma))
+        policy, new_values = sweep(mdp, values, gamma)
         variation = span(new_values - values)
         values = new_values
         if variation < threshold:

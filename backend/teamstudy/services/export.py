@@ -17,7 +17,6 @@ from sqlalchemy import select
 from sqlalchemy.orm import Session
 
 from teamstudy.db.models import ConfigSnapshot, Step, StudySession, Trial
-from teamstudy.study.loader import canonical_json
 
 __all__ = ["ExportSummary", "STEP_COLUMNS", "TRIAL_COLUMNS", "export_all"]
 
@@ -46,7 +45,8 @@ class ExportSummary:
 
 
 def _json(value: Any) -> str:
-    return "" if value is None else canonical_json(value)
+    # Key order is kept: a decision lists its candidates in the fixed action order.
+    return "" if value is None else json.dumps(value, separators=(",", ":"), ensure_ascii=False)
 
 
 def _iso(value: Any) -> str:

@@ -44,8 +44,11 @@ def _free_port() -> int:
 
 
 @contextmanager
-def in_process_server(study_files: list[Path]) -> Iterator[str]:
-    """Serve the given studies on the DATABASE_URL database from a thread; yields the base URL."""
+def in_process_server(study_files: list[Path], database_url: str | None = None) -> Iterator[str]:
+    """Serve the given studies from a thread; yields the base URL.
+
+    The database is ``database_url``, by default the one DATABASE_URL names.
+    """
     import uvicorn
 
     from teamstudy.core.settings import get_settings
@@ -54,6 +57,8 @@ def in_process_server(study_files: list[Path]) -> Iterator[str]:
     from teamstudy.services.catalog import StudyCatalog
 
     settings = get_settings()
+    if database_url:
+        settings = settings.model_copy(update={"database_url": database_url})
     upgrade(settings.database_url)
     studies = {s.id: s for s in (load_study(p) for p in study_files)}
     app = create_app(settings, StudyCatalog(studies))
@@ -118,11 +123,13 @@ def play_session(
 
 def simulate(
     study_file: Path, *, participants: int, seed: int = 0, url: str | None = None, noise: float = 0.1,
+    database_url: str | None = None,
 ) -> SimulationSummary:
-    """Play ``participants`` simulated participants; with no ``url`` a server is started here."""
+    """Play ``participants`` simulated participants; with no ``url`` a server is started here
+    (on ``database_url``, by default DATABASE_URL's database)."""
     study = load_study(study_file)
     if url is None:
-        with in_process_server([study_file]) as local:
+        with in_process_server([study_file], database_url) as local:
             return simulate(study_file, participants=participants, seed=seed, url=local, noise=noise)
     summary = SimulationSummary(study.id, url)
     with httpx.Client(base_url=url, timeout=30) as client:

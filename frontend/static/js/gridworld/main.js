@@ -74,6 +74,7 @@ function render(v) {
     setPhase("ready");
     return;
   }
+  document.body.dataset.step = String(t.step_index);
   els.score.textContent = `Moves so far: ${t.moves} · Points so far: ${t.reward}`;
   if (t.next_actor === "human") {
     els.turn.textContent = "Your turn: click a blue cell, or Stay.";

@@ -1,0 +1,224 @@
+"""``teamstudy bench``: our solver and agent timed beside pymdptoolbox, in one run, as ratios.
+
+Figures, not tests: nothing here asserts a time. pymdptoolbox is a test dependency
+(``pip install -e '.[test]'``).
+"""
+
+from __future__ import annotations
+
+import statistics
+import tempfile
+import time
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from pathlib import Path
+
+import numpy as np
+
+from teamstudy.core.settings import REPO_ROOT
+from teamstudy.mdp import DeterministicMDP, iteration_bound, value_iteration
+from teamstudy.mdp.bellman import sweep
+from teamstudy.study.loader import load_study
+from teamstudy.study.runtime import StudyRuntime
+
+__all__ = ["run_bench"]
+
+NAV_STUDIES = ("tasc-nav1", "tasc-nav2")
+
+
+def _best_of(fn: Callable[[], object], repeat: int) -> float:
+    """Best wall time of ``repeat`` calls, in seconds (the least disturbed run)."""
+    best = float("inf")
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        best = min(best, time.perf_counter() - t0)
+    return best
+
+
+def _reference():
+    try:
+        import mdptoolbox.mdp
+        import mdptoolbox.util
+    except ImportError as exc:  # pragma: no cover - depends on the install
+        raise SystemExit("teamstudy bench needs pymdptoolbox: pip install -e '.[test]'") from exc
+    return mdptoolbox.mdp, mdptoolbox.util
+
+
+def _sparse_inputs(mdp: DeterministicMDP):
+    return list(mdp.to_stochastic().transitions), mdp.reward
+
+
+def _dense_inputs(mdp: DeterministicMDP):
+    p = np.zeros((mdp.n_actions, mdp.n_states, mdp.n_states))
+    rows = np.arange(mdp.n_states)
+    for a in range(mdp.n_actions):
+        p[a, rows, mdp.next_state[:, a]] = 1.0
+    return p, mdp.reward
+
+
+def _row(label: str, ours: float, theirs: float, unit: str = "ms") -> str:
+    scale = 1e3 if unit == "ms" else 1e6
+    return f"  {label:<46} {ours * scale:>10.3f} {theirs * scale:>12.3f} {theirs / ours:>9.1f}x"
+
+
+def _header(unit: str = "ms") -> str:
+    return f"  {'':<46} {'teamstudy':>10} {'pymdptoolbox':>12} {'ratio':>10}\n  {'':<46} {unit:>10} {unit:>12}"
+
+
+def bench_navigation(mdptoolbox_mdp) -> list[str]:
+    mdps = []
+    for name in NAV_STUDIES:
+        runtime = StudyRuntime(load_study(REPO_ROOT / "studies" / f"{name}.yaml"))
+        mdps.extend(runtime.task.goal_mdps.values())
+    worst = 0.0
+    for mdp in mdps:
+        ours = value_iteration(mdp).values
+        p, r = _sparse_inputs(mdp)
+        vi = mdptoolbox_mdp.ValueIteration(p, r, 0.9, 0.01, 1000)
+        vi.run()
+        worst = max(worst, float(np.abs(ours - np.array(vi.V)).max()))
+
+    def ours_all() -> None:
+        for mdp in mdps:
+            value_iteration(mdp, gamma=0.9, epsilon=0.01, max_iter=1000)
+
+    def theirs(build) -> Callable[[], None]:
+        def run() -> None:
+            for mdp in mdps:
+                p, r = build(mdp)
+                mdptoolbox_mdp.ValueIteration(p, r, 0.9, 0.01, 1000).run()
+        return run
+
+    t_ours = _best_of(ours_all, 20)
+    t_sparse = _best_of(theirs(_sparse_inputs), 5)
+    t_dense = _best_of(theirs(_dense_inputs), 5)
+    mdp = mdps[0]
+    values = np.random.default_rng(0).normal(size=mdp.n_states)
+    vi_sparse = mdptoolbox_mdp.ValueIteration(*_sparse_inputs(mdp), 0.9)
+    vi_dense = mdptoolbox_mdp.ValueIteration(*_dense_inputs(mdp), 0.9)
+    vi_sparse.V = vi_dense.V = values
+    n = 2000
+    s_ours = _best_of(lambda: [sweep(mdp, values, 0.9) for _ in range(n)], 3) / n
+    s_sparse = _best_of(lambda: [vi_sparse._bellmanOperator() for _ in range(n)], 3) / n
+    s_dense = _best_of(lambda: [vi_dense._bellmanOperator() for _ in range(n)], 3) / n
+    return [
+        f"Navigation: every goal's MDP of nav 1 and nav 2 ({len(mdps)} MDPs, {mdps[0].n_states} "
+        f"states, {mdps[0].n_actions} actions), value iteration, gamma 0.9, epsilon 0.01",
+        _header("ms"),
+        _row("solve all, end to end (sparse P)", t_ours, t_sparse),
+        _row("solve all, end to end (dense P)", t_ours, t_dense),
+        _header("us"),
+        _row("one Bellman sweep (sparse P)", s_ours, s_sparse, "us"),
+        _row("one Bellman sweep (dense P)", s_ours, s_dense, "us"),
+        f"  largest |V_teamstudy - V_pymdptoolbox| over all states and goals: {worst:.2e}",
+    ]
+
+
+@contextmanager
+def _without_quadratic_setup(mdptoolbox_mdp, mdptoolbox_util, bound: int) -> Iterator[None]:
+    """pymdptoolbox's input check and _boundIter are quadratic in S (tens of GB, many minutes at
+    60,000 states): skip both, with max_iter set from the closed-form bound instead."""
+    original_check = mdptoolbox_util.check
+    original_bound = mdptoolbox_mdp.ValueIteration._boundIter
+    mdptoolbox_util.check = lambda *_a, **_k: None
+    mdptoolbox_mdp.ValueIteration._boundIter = lambda self, _eps: setattr(self, "max_iter", bound)
+    try:
+        yield
+    finally:
+        mdptoolbox_util.check = original_check
+        mdptoolbox_mdp.ValueIteration._boundIter = original_bound
+
+
+def bench_large(mdptoolbox_mdp, mdptoolbox_util, states: int = 60_000, actions: int = 20) -> list[str]:
+    rng = np.random.default_rng(2026)
+    mdp = DeterministicMDP(rng.integers(0, states, size=(states, actions)), rng.normal(size=(states, actions)))
+    t0 = time.perf_counter()
+    ours = value_iteration(mdp)
+    t_ours = time.perf_counter() - t0
+    bound = iteration_bound(mdp, gamma=0.9, epsilon=0.01)
+    assert bound is not None
+    p, r = _sparse_inputs(mdp)
+    with _without_quadratic_setup(mdptoolbox_mdp, mdptoolbox_util, bound):
+        vi = mdptoolbox_mdp.ValueIteration(p, r, 0.9, 0.01, 1000)
+    t0 = time.perf_counter()
+    vi.run()
+    t_run = time.perf_counter() - t0
+    diff = float(np.abs(ours.values - np.array(vi.V)).max())
+    values = np.random.default_rng(1).normal(size=states)
+    vi.V = values
+    s_ours = _best_of(lambda: sweep(mdp, values, 0.9), 10)
+    s_theirs = _best_of(vi._bellmanOperator, 10)
+    return [
+        f"Synthetic deterministic MDP: {states:,} states, {actions} actions, random successors and "
+        f"rewards ({ours.iterations} sweeps, pymdptoolbox {vi.iter}; closed-form bound {bound})",
+        "  pymdptoolbox: input check and _boundIter bypassed (monkeypatched; quadratic in states),",
+        "  max_iter set from the closed-form bound; only its run() is timed. teamstudy: end to end.",
+        _header("ms"),
+        _row("solve (teamstudy end to end vs pymdptoolbox run())", t_ours, t_run),
+        _row("one Bellman sweep (sparse P)", s_ours, s_theirs),
+        f"  largest |V_teamstudy - V_pymdptoolbox|: {diff:.2e}",
+    ]
+
+
+def bench_decisions(count: int) -> list[str]:
+    """Decision latency of the agent alone, in robot states reached by simulated participants."""
+    from sqlalchemy import select
+
+    from teamstudy.db.engine import session_factory
+    from teamstudy.db.models import Step, StudySession, Trial
+    from teamstudy.sim.runner import simulate
+
+    lines = []
+    with tempfile.TemporaryDirectory() as tmp:
+        url = f"sqlite:///{Path(tmp) / 'bench.db'}"
+        for name, participants in (("tasc-nav1", 12), ("tasc-nav2", 6)):
+            simulate(REPO_ROOT / "studies" / f"{name}.yaml", participants=participants, seed=5,
+                     noise=0.2, database_url=url)
+        with session_factory(url)() as db:
+            rows = db.execute(
+                select(StudySession.study_id, Trial.condition, Trial.goal, Step.state_before, Step.decision)
+                .join(Trial, (Trial.session_id == Step.session_id) & (Trial.trial_index == Step.trial_index))
+                .join(StudySession, StudySession.id == Step.session_id)
+                .where(Step.actor == "robot")
+            ).all()
+    runtimes = {n: StudyRuntime(load_study(REPO_ROOT / "studies" / f"{n}.yaml")) for n in NAV_STUDIES}
+    samples = []
+    for study_id, condition, goal, state, decision in rows:
+        runtime = runtimes[study_id]
+        agent = runtime.agents[condition]
+        told = runtime.task.goal_names.index(goal) if runtime.config.agent.robot_knows_goal else None
+        samples.append((agent, (state["x"], state["y"]), np.array(list(decision["belief"].values())), told))
+    rng = np.random.default_rng(0)
+    picks = rng.integers(0, len(samples), size=count)
+    times = []
+    for i in picks:
+        agent, cell, belief, told = samples[i]
+        t0 = time.perf_counter_ns()
+        agent.decide(cell, belief, robot_goal=told)
+        times.append((time.perf_counter_ns() - t0) / 1e3)
+    times.sort()
+    p99 = times[min(len(times) - 1, int(np.ceil(0.99 * len(times))) - 1)]
+    lines.append(
+        f"TASC decision latency, agent alone, {count} decisions in {len(samples)} robot states of "
+        "simulated nav 1 and nav 2 trials:"
+    )
+    lines.append(f"  median {statistics.median(times):.1f} us   p99 {p99:.1f} us   max {times[-1]:.1f} us"
+                 "   (target: p99 under 1 ms)")
+    return lines
+
+
+def run_bench(*, quick: bool = False, decisions: int = 1000) -> None:
+    import warnings
+
+    from scipy.sparse import SparseEfficiencyWarning
+
+    # pymdptoolbox's own input check warns on every call; it says nothing about the figures.
+    warnings.simplefilter("ignore", SparseEfficiencyWarning)
+    mdptoolbox_mdp, mdptoolbox_util = _reference()
+    sections = [bench_navigation(mdptoolbox_mdp)]
+    if not quick:
+        sections.append(bench_large(mdptoolbox_mdp, mdptoolbox_util))
+    sections.append(bench_decisions(decisions))
+    print("ratio = pymdptoolbox time / teamstudy time (higher is better for teamstudy)\n")
+    print("\n\n".join("\n".join(s) for s in sections), flush=True)

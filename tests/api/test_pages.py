@@ -1,0 +1,42 @@
+"""Participant pages: landing, start, resume after a refresh, clear error pages."""
+
+from __future__ import annotations
+
+
+def test_landing_explains_the_task_and_starts_a_session(client) -> None:
+    page = client.get("/s/tasc-nav1?condition=equal&workerId=W1")
+    assert page.status_code == 200
+    assert "Drive the car together" in page.text and "dark green" in page.text
+    assert 'name="condition" value="equal"' in page.text
+    started = client.post("/s/tasc-nav1/start", data={"condition": "equal", "workerId": "W1"},
+                          follow_redirects=False)
+    assert started.status_code == 303
+    sid = started.headers["location"].removeprefix("/play/")
+    assert client.cookies.get("ts_session_tasc-nav1") == sid
+    play = client.get(f"/play/{sid}")
+    assert play.status_code == 200 and 'data-session="' + sid in play.text
+    assert "/static/js/gridworld/main.js" in play.text
+    # Opening the study link again resumes the same session instead of starting another.
+    again = client.get("/s/tasc-nav1", follow_redirects=False)
+    assert again.status_code == 303 and again.headers["location"] == f"/play/{sid}"
+    assert client.get(f"/api/sessions/{sid}").json()["status"] == "ready"
+
+
+def test_unknown_study_and_session_pages_say_what_is_wrong(client) -> None:
+    r = client.get("/s/nope")
+    assert r.status_code == 404 and "There is no study called" in r.text
+    r = client.get("/play/nope")
+    assert r.status_code == 404 and "open the study link again" in r.text
+
+
+def test_index_lists_the_shipped_studies(client) -> None:
+    r = client.get("/")
+    assert "/s/tasc-nav1" in r.text and "/s/tasc-nav2" in r.text
+    assert client.get("/healthz").json() == {"ok": True, "studies": ["tasc-nav1", "tasc-nav2"]}
+
+
+def test_static_modules_are_served(client) -> None:
+    for path in ("/static/js/api.js", "/static/js/gridworld/main.js", "/static/js/gridworld/render.js",
+                 "/static/css/site.css"):
+        r = client.get(path)
+        assert r.status_code == 200 and len(r.content) < 20_000
