@@ -76,7 +76,8 @@ def test_illegal_and_unknown_actions_get_422_and_change_nothing(client, db_url) 
         assert str(apply_move(pos, illegal[0])) not in r.json()["detail"]
         assert "leaves the grid or enters an obstacle" in r.json()["detail"]
     r = client.post(f"/api/sessions/{sid}/actions", json={"step_index": 1, "action": "jump"})
-    assert r.status_code == 422 and "unknown action 'jump'" in r.json()["detail"]
+    assert r.status_code == 422
+    assert r.json()["detail"] == "unknown action 'jump'; this task's actions are idle, N, NE, E, SE, S, SW, W, NW"
     r = client.post(f"/api/sessions/{sid}/actions", json={"step_index": -1, "action": "idle"})
     assert r.status_code == 422
     r = client.post(f"/api/sessions/{sid}/actions", json={"step_index": 1})

@@ -24,7 +24,7 @@ from teamstudy.services.catalog import StudyCatalog, snapshot_of
 from teamstudy.services.errors import Conflict, InvalidRequest, NotFound
 from teamstudy.services.session_view import session_view
 from teamstudy.study.runtime import StudyRuntime
-from teamstudy.tasks.gridworld.rules import ACTIONS, GridTrial, StepOutcome, count_counter_moves
+from teamstudy.tasks.gridworld.rules import GridTrial, StepOutcome, count_counter_moves
 
 __all__ = ["apply_human_action", "create_session", "get_session_view", "start_trial"]
 
@@ -304,8 +304,9 @@ def apply_human_action(
     state = _grid_state(trial)
     if state.next_actor != "human":
         raise conflict("it is the robot's turn")
-    if action not in ACTIONS:
-        raise InvalidRequest(f"unknown action {action!r}; expected one of {', '.join(ACTIONS)}")
+    if action not in runtime.task.spec.actions:
+        known = ", ".join(runtime.task.spec.actions)
+        raise InvalidRequest(f"unknown action {action!r}; this task's actions are {known}")
     if action not in runtime.task.legal_actions(state.position):
         raise InvalidRequest(
             f"{action} from ({state.position[0]}, {state.position[1]}) leaves the grid or enters "

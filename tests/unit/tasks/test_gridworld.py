@@ -101,3 +101,20 @@ def test_goal_mdp_structure_and_values() -> None:
     assert v[cell_index(s, (1, 1))] == pytest.approx(max(-2 + 0.9 * 100, -1 + 0.9 * (-1 + 90)))
     assert v[goal] == 100 and v[terminal] == 0
     assert np.isfinite(v).all()
+
+
+def test_a_four_connected_action_set() -> None:
+    from teamstudy.tasks.gridworld.task import GridworldTask
+
+    task = GridworldTask.from_params({
+        "width": 3, "height": 3, "start": [1, 1], "goals": [{"name": "A", "cell": [0, 0]}],
+        "costs": {"idle": -1, "cardinal": -1}, "actions": ["N", "E", "S", "W"],
+    })
+    assert task.spec.actions == ("idle", "N", "E", "S", "W")
+    assert task.legal_actions((1, 1)) == ("idle", "N", "E", "S", "W")
+    v = value_iteration(task.goal_mdps["A"]).values
+    # (1,1) needs two cardinal moves to reach (0,0): -1 + 0.9 * (-1 + 0.9 * 100).
+    assert v[cell_index(task.spec, (1, 1))] == pytest.approx(-1 + 0.9 * 89)
+    with pytest.raises(ValueError, match="unknown actions"):
+        GridworldTask.from_params({**{"width": 3, "height": 3, "start": [1, 1], "costs": {"idle": -1},
+                                      "goals": [{"name": "A", "cell": [0, 0]}]}, "actions": ["UP"]})

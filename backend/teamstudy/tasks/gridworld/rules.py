@@ -66,6 +66,7 @@ class GridSpec:
     goal_reward : reward earned in a goal cell (MDP) and added to a trial that reaches its goal.
     first_mover : who moves first in every trial.
     step_cap : a trial that has not reached its goal after this many moves (both agents) fails.
+    actions : the action set, a subset of ACTIONS in that order; idle is always in it.
     """
 
     width: int
@@ -77,9 +78,16 @@ class GridSpec:
     goal_reward: float = 100.0
     first_mover: Actor = "robot"
     step_cap: int = 60
+    actions: tuple[str, ...] = ACTIONS
 
     def __post_init__(self) -> None:
         problems = []
+        unknown = [a for a in self.actions if a not in ACTIONS]
+        if unknown:
+            problems.append(f"unknown actions {unknown}; the action set is a subset of {list(ACTIONS)}")
+        object.__setattr__(
+            self, "actions", tuple(a for a in ACTIONS if a in self.actions or a == "idle")
+        )
         if self.width < 1 or self.height < 1:
             problems.append("grid size must be at least 1 x 1")
         for name, cell in (("start", self.start), *self.goals):
@@ -94,7 +102,7 @@ class GridSpec:
             problems.append("goal cells must be distinct")
         if not self.goals:
             problems.append("at least one goal is needed")
-        missing = [a for a in ACTIONS if a not in self.costs]
+        missing = [a for a in self.actions if a not in self.costs]
         if missing:
             problems.append(f"costs missing for {missing}")
         if self.step_cap < 1:
@@ -121,10 +129,11 @@ def apply_move(cell: Cell, action: str) -> Cell:
 
 
 def is_legal(spec: GridSpec, cell: Cell, action: str) -> bool:
-    """Idle is always legal; a move is legal if it stays on the grid and off obstacles."""
+    """Idle is always legal; a move of the action set is legal if it stays on the grid and off
+    obstacles."""
     if action == "idle":
         return True
-    if action not in DELTAS:
+    if action not in spec.actions:
         return False
     target = apply_move(cell, action)
     return spec.in_bounds(target) and target not in spec.obstacles
@@ -132,7 +141,7 @@ def is_legal(spec: GridSpec, cell: Cell, action: str) -> bool:
 
 def legal_actions(spec: GridSpec, cell: Cell) -> tuple[str, ...]:
     """Legal actions from ``cell`` in the fixed action order."""
-    return tuple(a for a in ACTIONS if is_legal(spec, cell, a))
+    return tuple(a for a in spec.actions if is_legal(spec, cell, a))
 
 
 def euclidean(a: Cell, b: Cell) -> float:
@@ -182,8 +191,8 @@ class GridTrial:
             raise ValueError("the trial is over")
         if actor != self.next_actor:
             raise ValueError(f"it is the {self.next_actor}'s turn, not the {actor}'s")
-        if action not in DELTAS:
-            raise ValueError(f"unknown action {action!r}; expected one of {', '.join(ACTIONS)}")
+        if action not in spec.actions:
+            raise ValueError(f"unknown action {action!r}; expected one of {', '.join(spec.actions)}")
         if not is_legal(spec, self.position, action):
             raise ValueError(f"{action} from {self.position} leaves the grid or hits an obstacle")
         after = apply_move(self.position, action)

@@ -40,7 +40,7 @@ def action_kind(action: str) -> str:
     raise ValueError(f"unknown action {action!r}")
 
 
-def expand_costs(table: dict[str, float]) -> dict[str, float]:
+def expand_costs(table: dict[str, float], actions: tuple[str, ...] = ACTIONS) -> dict[str, float]:
     """Per-action values from a table keyed by action name or by kind (idle/cardinal/diagonal).
 
     A key naming an action overrides its kind's value. Raises ValueError for unknown keys or
@@ -51,12 +51,12 @@ def expand_costs(table: dict[str, float]) -> dict[str, float]:
     if unknown:
         raise ValueError(f"unknown keys {sorted(unknown)}; use action names or idle/cardinal/diagonal")
     out: dict[str, float] = {}
-    for action in ACTIONS:
+    for action in actions:
         if action in table:
             out[action] = float(table[action])
         elif action_kind(action) in table:
             out[action] = float(table[action_kind(action)])
-    missing = [a for a in ACTIONS if a not in out]
+    missing = [a for a in actions if a not in out]
     if missing:
         raise ValueError(f"no value for {missing}")
     return out
@@ -78,16 +78,22 @@ class GridworldTask:
             return (int(x), int(y))
 
         goals = tuple((str(g["name"]), cell(g["cell"])) for g in params["goals"])
+        actions = tuple(params.get("actions", ACTIONS))
+        unknown = [a for a in actions if a not in ACTIONS]
+        if unknown:
+            raise ValueError(f"unknown actions {unknown}; choose from {', '.join(ACTIONS)}")
+        actions = tuple(a for a in ACTIONS if a in actions or a == "idle")
         spec = GridSpec(
             width=int(params["width"]),
             height=int(params["height"]),
             start=cell(params["start"]),
             goals=goals,
             obstacles=frozenset(cell(c) for c in params.get("obstacles", [])),
-            costs=expand_costs(params["costs"]),
+            costs=expand_costs(params["costs"], actions),
             goal_reward=float(params.get("goal_reward", 100.0)),
             first_mover=params.get("first_mover", "robot"),
             step_cap=int(params.get("step_cap", 60)),
+            actions=actions,
         )
         return cls(spec)
 
