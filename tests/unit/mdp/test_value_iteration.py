@@ -78,19 +78,10 @@ def test_navigation_mdps_match_pymdptoolbox(name: str) -> None:
     assert_policy_tie_aware(mdp, ours.policy, vi.policy, vi.V)
 
 
+@pytest.mark.parametrize("make", [random_deterministic, random_stochastic], ids=["deterministic", "stochastic"])
 @pytest.mark.parametrize("seed", range(8))
-def test_random_deterministic_mdps_match_pymdptoolbox(seed: int) -> None:
-    mdp = random_deterministic(seed)
-    ours = value_iteration(mdp)
-    vi = run_reference(mdp)
-    assert np.abs(ours.values - np.array(vi.V)).max() < 1e-6
-    assert ours.iterations == vi.iter
-    assert_policy_tie_aware(mdp, ours.policy, vi.policy, vi.V)
-
-
-@pytest.mark.parametrize("seed", range(8))
-def test_random_stochastic_mdps_match_pymdptoolbox(seed: int) -> None:
-    mdp = random_stochastic(seed)
+def test_random_mdps_match_pymdptoolbox(make, seed: int) -> None:
+    mdp = make(seed)
     ours = value_iteration(mdp)
     vi = run_reference(mdp)
     assert np.abs(ours.values - np.array(vi.V)).max() < 1e-6
