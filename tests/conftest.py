@@ -32,18 +32,32 @@ def db_url(tmp_path: Path) -> str:
     return url
 
 
-@pytest.fixture
-def settings(db_url: str) -> Settings:
-    return Settings(database_url=db_url, studies_dir=STUDIES)
+@pytest.fixture(scope="session")
+def cache_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """One solution cache for the whole run: each configuration is solved once."""
+    return tmp_path_factory.mktemp("cache")
+
+
+@pytest.fixture(scope="session")
+def catalog(cache_dir: Path):  # type: ignore[no-untyped-def]
+    """The shipped studies, loaded and solved once per run (a catalog holds no database state)."""
+    from teamstudy.services.catalog import StudyCatalog
+
+    return StudyCatalog.from_directory(STUDIES, cache_dir)
 
 
 @pytest.fixture
-def client(settings: Settings) -> Iterator[httpx.Client]:
+def settings(db_url: str, cache_dir: Path) -> Settings:
+    return Settings(database_url=db_url, studies_dir=STUDIES, cache_dir=cache_dir)
+
+
+@pytest.fixture
+def client(settings: Settings, catalog) -> Iterator[httpx.Client]:  # type: ignore[no-untyped-def]
     from fastapi.testclient import TestClient
 
     from teamstudy.main import create_app
 
-    with TestClient(create_app(settings)) as c:
+    with TestClient(create_app(settings, catalog)) as c:
         yield c
 
 

@@ -23,7 +23,7 @@ def _wants_html(request: Request) -> bool:
 def create_app(settings: Settings | None = None, catalog: StudyCatalog | None = None) -> FastAPI:
     """Build the app. Loading the studies raises StudyError for an invalid one: no start."""
     settings = settings or get_settings()
-    catalog = catalog or StudyCatalog.from_directory(settings.studies_dir)
+    catalog = catalog or StudyCatalog.from_directory(settings.studies_dir, settings.cache_dir)
     catalog.warm()
     app = FastAPI(title="teamstudy", version="0.1.0")
     app.state.catalog = catalog

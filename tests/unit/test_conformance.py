@@ -18,14 +18,14 @@ def test_registry_ids_are_versioned() -> None:
 
 
 @pytest.mark.parametrize("study_id", sorted(STUDIES))
-def test_task_and_agent_conform(study_id: str) -> None:
-    runtime = StudyRuntime(STUDIES[study_id])
+def test_task_and_agent_conform(study_id: str, cache_dir) -> None:
+    runtime = StudyRuntime(STUDIES[study_id], cache_dir)
     task = runtime.task
     assert set(task.goal_mdps) == set(task.goal_names)
-    start = task.spec.start
+    start = task.initial_state()
     for goal, mdp in task.goal_mdps.items():
         assert mdp.n_actions == len(task.actions)
-        assert mdp.n_states == task.spec.width * task.spec.height + 1
+        assert 0 <= task.state_index(start) < mdp.n_states - 1  # the last state is the terminal
         # Idle is always legal and every legal move's successor is a state of the MDP.
         assert "idle" in task.legal_actions(start)
         for action in task.legal_actions(start):
@@ -34,7 +34,7 @@ def test_task_and_agent_conform(study_id: str) -> None:
             assert task.state_from_json(task.state_json(nxt)) == nxt
     for name, agent in runtime.agents.items():
         belief = np.full(len(task.goal_names), 1 / len(task.goal_names))
-        decision = agent.decide(start, belief)
+        decision = agent.decide_simultaneous(start, belief, None) if runtime.is_tower else agent.decide(start, belief)
         assert decision.chosen in task.legal_actions(start)
         assert list(decision.candidates) == list(task.legal_actions(start))
         for c in decision.candidates.values():

@@ -16,13 +16,15 @@ class Settings(BaseSettings):
     """Where the data live and where the server listens.
 
     ``DATABASE_URL`` names the database (default: the embedded SQLite file ``data/teamstudy.db``);
-    ``STUDIES_DIR`` the folder of study YAML files; ``HOST``/``PORT`` the listening address.
+    ``STUDIES_DIR`` the folder of study YAML files; ``CACHE_DIR`` where solved MDPs are kept;
+    ``HOST``/``PORT`` the listening address.
     """
 
     model_config = SettingsConfigDict(env_file=".env", extra="ignore")
 
     database_url: str = f"sqlite:///{REPO_ROOT / 'data' / 'teamstudy.db'}"
     studies_dir: Path = REPO_ROOT / "studies"
+    cache_dir: Path = REPO_ROOT / "data" / "cache"
     host: str = "127.0.0.1"
     port: int = 8000
 

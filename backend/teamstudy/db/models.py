@@ -71,6 +71,7 @@ class Trial(Base):
     trial_index: Mapped[int] = mapped_column(Integer)
     condition: Mapped[str] = mapped_column(String(100))
     goal: Mapped[str] = mapped_column(String(100))
+    practice: Mapped[bool] = mapped_column(Boolean, default=False)
     status: Mapped[str] = mapped_column(String(20), default="pending")
     task_state: Mapped[dict[str, Any] | None] = mapped_column(JSON, nullable=True)
     belief: Mapped[list[Any] | None] = mapped_column(JSON, nullable=True)
@@ -84,13 +85,19 @@ class Trial(Base):
     robot_moves: Mapped[int | None] = mapped_column(Integer, nullable=True)
     counter_moves: Mapped[int | None] = mapped_column(Integer, nullable=True)
     task_time_ms: Mapped[int | None] = mapped_column(BigInteger, nullable=True)
+    exhaustion: Mapped[float | None] = mapped_column(Float, nullable=True)
+    restarts: Mapped[int | None] = mapped_column(Integer, nullable=True)
 
 
 class Step(Base):
-    """One move by one actor; robot rows carry the decision's explanation."""
+    """One move by one actor; robot rows carry the decision's explanation.
+
+    In turn-based tasks each step has one actor; in simultaneous ones (the tower) a time step is two
+    rows with the same step_index, human first, then robot.
+    """
 
     __tablename__ = "steps"
-    __table_args__ = (UniqueConstraint("session_id", "trial_index", "step_index"),)
+    __table_args__ = (UniqueConstraint("session_id", "trial_index", "step_index", "actor"),)
 
     id: Mapped[int] = mapped_column(Integer, primary_key=True, autoincrement=True)
     session_id: Mapped[str] = mapped_column(ForeignKey("sessions.id"), index=True)
@@ -103,4 +110,5 @@ class Step(Base):
     reward: Mapped[float] = mapped_column(Float)
     t_ms: Mapped[int] = mapped_column(BigInteger)
     decision: Mapped[dict[str, Any] | None] = mapped_column(JSON, nullable=True)
+    details: Mapped[dict[str, Any] | None] = mapped_column(JSON, nullable=True)
     created_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow)

@@ -6,12 +6,17 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.linalg import spsolve
 
-from teamstudy.mdp.bellman import sweep
+from teamstudy.mdp.bellman import q_values, sweep
 from teamstudy.mdp.errors import MDPError
 from teamstudy.mdp.model import DeterministicMDP, StochasticMDP, TabularMDP
 from teamstudy.mdp.solution import Solution
 
-__all__ = ["evaluate_policy", "policy_iteration"]
+__all__ = ["IMPROVEMENT_TOLERANCE", "evaluate_policy", "improve_policy", "policy_iteration"]
+
+#: Relative margin by which another action must beat the current one to replace it. Exact
+#: evaluation leaves rounding noise (~1e-15) on tied actions; without a margin, policy iteration can
+#: swap tied actions forever (as MDPToolbox's does on the tower MDPs, where many moves tie).
+IMPROVEMENT_TOLERANCE = 1e-11
 
 
 def _policy_matrix(mdp: TabularMDP, policy: np.ndarray) -> sp.csr_matrix:
@@ -36,6 +41,17 @@ def evaluate_policy(mdp: TabularMDP, policy: np.ndarray, gamma: float) -> np.nda
     return np.asarray(spsolve(system, r_pi), dtype=np.float64).reshape(s_count)
 
 
+def improve_policy(mdp: TabularMDP, policy: np.ndarray, values: np.ndarray, gamma: float) -> np.ndarray:
+    """The greedy policy for ``values`` (first maximizer), keeping the current action wherever it
+    is within IMPROVEMENT_TOLERANCE of the best."""
+    q = q_values(mdp, values, gamma)
+    improved = q.argmax(axis=1)
+    rows = np.arange(q.shape[0])
+    best = q[rows, improved]
+    keep = q[rows, policy] >= best - IMPROVEMENT_TOLERANCE * np.maximum(1.0, np.abs(best))
+    return np.where(keep, policy, improved)
+
+
 def policy_iteration(
     mdp: TabularMDP,
     *,
@@ -46,7 +62,9 @@ def policy_iteration(
 
     The first policy is greedy for V = 0 (it maximizes the immediate reward); each iteration
     evaluates the policy exactly, then improves it greedily (first maximizer); the run stops when
-    the improved policy equals the current one, or after ``max_iter`` iterations.
+    the improved policy equals the current one, or after ``max_iter`` iterations. One departure
+    from MDPToolbox: an action is replaced only by one better by more than rounding
+    (:data:`IMPROVEMENT_TOLERANCE`), so that exact ties cannot make the policy cycle.
 
     Raises
     ------
@@ -66,7 +84,7 @@ def policy_iteration(
     while True:
         iteration += 1
         values = evaluate_policy(mdp, policy, gamma)
-        improved, _ = sweep(mdp, values, gamma)
+        improved = improve_policy(mdp, policy, values, gamma)
         if np.array_equal(improved, policy):
             return Solution(values, policy, iteration, "policy_stable")
         if iteration == max_iter:

@@ -24,15 +24,16 @@ def snapshot_of(study: StudyConfig) -> dict[str, Any]:
 class StudyCatalog:
     """Studies by id, as read from YAML at start-up; runtimes are built lazily and shared."""
 
-    def __init__(self, studies: dict[str, StudyConfig]) -> None:
+    def __init__(self, studies: dict[str, StudyConfig], cache_dir: Path | None = None) -> None:
         self.studies = studies
+        self.cache_dir = cache_dir
         self._runtimes: dict[str, StudyRuntime] = {}
         self._lock = threading.Lock()
         self.hashes = {sid: config_hash(snapshot_of(s)) for sid, s in studies.items()}
 
     @classmethod
-    def from_directory(cls, directory: Path) -> StudyCatalog:
-        return cls(load_studies(directory))
+    def from_directory(cls, directory: Path, cache_dir: Path | None = None) -> StudyCatalog:
+        return cls(load_studies(directory), cache_dir)
 
     def warm(self) -> None:
         """Solve every loaded study's MDPs now rather than on the first participant's request."""
@@ -43,7 +44,7 @@ class StudyCatalog:
         with self._lock:
             runtime = self._runtimes.get(digest)
             if runtime is None:
-                runtime = self._runtimes[digest] = StudyRuntime(study)
+                runtime = self._runtimes[digest] = StudyRuntime(study, self.cache_dir)
             return runtime
 
     def runtime_for_loaded(self, study_id: str) -> StudyRuntime:

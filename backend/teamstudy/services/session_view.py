@@ -13,6 +13,7 @@ from sqlalchemy.orm import Session
 from teamstudy.db.models import StudySession, Trial
 from teamstudy.study.runtime import StudyRuntime
 from teamstudy.tasks.gridworld.rules import apply_move
+from teamstudy.tasks.tower.rules import MOVE_AREAS, TowerState, parse_action
 
 __all__ = ["session_view"]
 
@@ -27,6 +28,50 @@ def _outcome(trial: Trial) -> dict[str, Any]:
         "status": trial.status,
         "reward": trial.reward,
         "moves": trial.path_length,
+        "practice": trial.practice,
+        "exhaustion": trial.exhaustion,
+        "restarts": trial.restarts,
+    }
+
+
+def _tower_task(runtime: StudyRuntime) -> dict[str, Any]:
+    spec, pacing = runtime.task.spec, runtime.task.pacing  # type: ignore[union-attr]
+    return {
+        "type": runtime.config.task.type,
+        "blocks": [
+            {"id": b, "color": spec.colors[b], "size": spec.sizes[b], "units": spec.size_units(b)}
+            for b in range(spec.n_blocks)
+        ],
+        "distances": {"storage_prep": spec.distance_storage_prep, "prep_table": spec.distance_prep_table},
+        "speed_cap": pacing.speed_cap,
+        "idle_timeout_ms": int(pacing.idle_timeout_s * 1000),
+        "exhaustion_limit": pacing.exhaustion_limit,
+        "participant_knows_goal": runtime.config.task.participant_knows_goal,
+    }
+
+
+def _tower_trial(runtime: StudyRuntime, trial: Trial, knows_goal: bool) -> dict[str, Any]:
+    data = trial.task_state or {}
+    spec = runtime.task.spec  # type: ignore[union-attr]
+    state = TowerState.from_json(data)
+    drops: dict[str, list[str]] = {}
+    for b in range(spec.n_blocks):
+        targets = []
+        for action in runtime.task.block_moves(state, b):  # type: ignore[union-attr]
+            parsed = parse_action(action)
+            assert parsed is not None
+            targets.append(MOVE_AREAS[parsed[0]][1])
+        drops[str(b)] = targets
+    pending = data.get("pending")
+    return {
+        "state": state.to_json(spec.n_blocks),
+        "target": list(spec.tower(trial.goal)) if knows_goal else None,
+        "exhaustion": data.get("exhaustion", 0.0),
+        "restarts": data.get("restarts", 0),
+        "reward": data.get("reward", 0.0),
+        "legal_drops": drops,
+        "pending": None if pending is None else {"block": pending["block"],
+                                                  "started_by": pending["started_by"]},
     }
 
 
@@ -34,22 +79,12 @@ def session_view(db: Session, session: StudySession, runtime: StudyRuntime) -> d
     trials = db.scalars(
         select(Trial).where(Trial.session_id == session.id).order_by(Trial.trial_index)
     ).all()
-    spec = runtime.task.spec
     knows_goal = runtime.config.task.participant_knows_goal
     view: dict[str, Any] = {
         "session_id": session.id,
         "study_id": session.study_id,
         "trial_count": len(trials),
-        "task": {
-            "type": runtime.config.task.type,
-            "width": spec.width,
-            "height": spec.height,
-            "start": _cell(spec.start),
-            "goals": [{"name": n, **_cell(c)} for n, c in spec.goals],
-            "obstacles": [_cell(c) for c in sorted(spec.obstacles)],
-            "participant_knows_goal": knows_goal,
-            "step_cap": spec.step_cap,
-        },
+        "task": _tower_task(runtime) if runtime.is_tower else _grid_task(runtime),
         "previous_trial": None,
         "trial": None,
     }
@@ -64,11 +99,17 @@ def session_view(db: Session, session: StudySession, runtime: StudyRuntime) -> d
     info: dict[str, Any] = {
         "index": trial.trial_index,
         "number": trial.trial_index + 1,
+        "practice": trial.practice,
         "status": trial.status,
         "goal": trial.goal if knows_goal else None,
         "step_index": trial.next_step,
     }
-    if trial.status == "active" and trial.task_state:
+    if runtime.is_tower:
+        if trial.status == "active":
+            info.update(_tower_trial(runtime, trial, knows_goal))
+        elif knows_goal:
+            info["target"] = list(runtime.task.spec.tower(trial.goal))  # type: ignore[union-attr]
+    elif trial.status == "active" and trial.task_state:
         state = trial.task_state
         position = (int(state["x"]), int(state["y"]))
         your_turn = state["next_actor"] == "human"
@@ -79,7 +120,7 @@ def session_view(db: Session, session: StudySession, runtime: StudyRuntime) -> d
             reward=state["reward"],
             legal_moves=[
                 {"action": a, **_cell(apply_move(position, a))}
-                for a in runtime.task.legal_actions(position)
+                for a in runtime.task.legal_actions(position)  # type: ignore[arg-type]
             ]
             if your_turn
             else [],
@@ -87,3 +128,17 @@ def session_view(db: Session, session: StudySession, runtime: StudyRuntime) -> d
     view["status"] = "playing" if trial.status == "active" else "ready"
     view["trial"] = info
     return view
+
+
+def _grid_task(runtime: StudyRuntime) -> dict[str, Any]:
+    spec = runtime.task.spec  # type: ignore[union-attr]
+    return {
+        "type": runtime.config.task.type,
+        "width": spec.width,
+        "height": spec.height,
+        "start": _cell(spec.start),
+        "goals": [{"name": n, **_cell(c)} for n, c in spec.goals],
+        "obstacles": [_cell(c) for c in sorted(spec.obstacles)],
+        "participant_knows_goal": runtime.config.task.participant_knows_goal,
+        "step_cap": spec.step_cap,
+    }

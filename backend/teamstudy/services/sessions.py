@@ -9,7 +9,6 @@ applied twice.
 from __future__ import annotations
 
 import secrets
-import time
 import uuid
 from typing import Any
 
@@ -19,31 +18,33 @@ from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session
 
 from teamstudy.agents.tasc.goal_inference import uniform_belief
-from teamstudy.db.models import ConfigSnapshot, Step, StudySession, Trial, utcnow
+from teamstudy.db.models import ConfigSnapshot, StudySession, Trial, utcnow
+from teamstudy.services import gridworld_play, tower_play
 from teamstudy.services.catalog import StudyCatalog, snapshot_of
+from teamstudy.services.clock import now_ms
 from teamstudy.services.errors import Conflict, InvalidRequest, NotFound
 from teamstudy.services.session_view import session_view
 from teamstudy.study.runtime import StudyRuntime
-from teamstudy.tasks.gridworld.rules import GridTrial, StepOutcome, count_counter_moves
 
-__all__ = ["apply_human_action", "create_session", "get_session_view", "start_trial"]
-
-
-def _now_ms() -> int:
-    return time.time_ns() // 1_000_000
+__all__ = [
+    "apply_human_action", "create_session", "drop_block", "get_session_view", "press_block",
+    "start_trial",
+]
 
 
-def _trial_plan(runtime: StudyRuntime, order: list[str], seed: int) -> list[tuple[str, str]]:
-    """(condition, goal) per trial: every goal once per condition, shuffled per condition."""
+def _trial_plan(runtime: StudyRuntime, order: list[str], seed: int) -> list[tuple[str, str, bool]]:
+    """(condition, goal, practice) per trial: practice trials first (first condition, random
+    goals), then every goal once per condition, shuffled per condition."""
     rng = np.random.default_rng(seed)
     goals = list(runtime.task.goal_names)
-    plan = []
+    trials = runtime.config.trials
+    plan = [(order[0], goals[int(rng.integers(len(goals)))], True) for _ in range(trials.practice_trials)]
     for condition in order:
-        if runtime.config.trials.goal_order == "random":
+        if trials.goal_order == "random":
             sequence = [goals[i] for i in rng.permutation(len(goals))]
         else:
             sequence = list(goals)
-        plan.extend((condition, g) for g in sequence)
+        plan.extend((condition, g, False) for g in sequence)
     return plan
 
 
@@ -101,8 +102,9 @@ def create_session(
         )
     )
     db.flush()
-    for index, (cond, goal) in enumerate(_trial_plan(runtime, order, seed)):
-        db.add(Trial(session_id=session_id, trial_index=index, condition=cond, goal=goal))
+    for index, (cond, goal, practice) in enumerate(_trial_plan(runtime, order, seed)):
+        db.add(Trial(session_id=session_id, trial_index=index, condition=cond, goal=goal,
+                     practice=practice))
     try:
         db.commit()
     except IntegrityError:
@@ -138,78 +140,15 @@ def get_session_view(db: Session, catalog: StudyCatalog, session_id: str) -> dic
     return session_view(db, session, runtime)
 
 
-def _grid_state(trial: Trial) -> GridTrial:
-    data = trial.task_state or {}
-    return GridTrial(
-        goal=trial.goal,
-        position=(int(data["x"]), int(data["y"])),
-        next_actor=data["next_actor"],
-        moves=int(data["moves"]),
-        reward=float(data["reward"]),
-        terminated=bool(data["terminated"]),
-        truncated=bool(data["truncated"]),
-    )
-
-
-def _store_grid_state(trial: Trial, state: GridTrial) -> None:
-    trial.task_state = {
-        "x": state.position[0],
-        "y": state.position[1],
-        "next_actor": state.next_actor,
-        "moves": state.moves,
-        "reward": state.reward,
-        "terminated": state.terminated,
-        "truncated": state.truncated,
-    }
-
-
-def _record(db: Session, trial: Trial, outcome: StepOutcome, decision: dict[str, Any] | None) -> None:
-    db.add(
-        Step(
-            session_id=trial.session_id,
-            trial_index=trial.trial_index,
-            step_index=trial.next_step,
-            actor=outcome.actor,
-            state_before={"x": outcome.before[0], "y": outcome.before[1]},
-            action=outcome.action,
-            state_after={"x": outcome.after[0], "y": outcome.after[1]},
-            reward=outcome.reward,
-            t_ms=_now_ms() - (trial.started_ms or 0),
-            decision=decision,
-        )
-    )
-    trial.next_step += 1
-
-
-def _robot_move(
-    db: Session, runtime: StudyRuntime, trial: Trial, state: GridTrial
-) -> tuple[GridTrial, StepOutcome]:
-    agent = runtime.agents[trial.condition]
-    goal_r = runtime.task.goal_names.index(trial.goal) if runtime.config.agent.robot_knows_goal else None
-    decision = agent.decide(state.position, np.array(trial.belief), robot_goal=goal_r)
-    state, outcome = state.step(runtime.task.spec, "robot", decision.chosen)
-    _record(db, trial, outcome, decision.to_json())
-    return state, outcome
-
-
-def _finish_trial(db: Session, session: StudySession, trial: Trial, state: GridTrial, count: int) -> None:
-    db.flush()
-    steps = db.execute(
-        select(Step.actor, Step.action)
-        .where(Step.session_id == session.id, Step.trial_index == trial.trial_index)
-        .order_by(Step.step_index)
-    ).all()
-    moves = [(a, b) for a, b in steps]
-    trial.status = "succeeded" if state.terminated else "failed"
+def _finish_trial(db: Session, session: StudySession, runtime: StudyRuntime, trial: Trial) -> None:
+    if runtime.is_tower:
+        tower_play.measures(trial)
+    else:
+        gridworld_play.measures(db, trial)
     trial.ended_at = utcnow()
-    trial.reward = state.reward
-    trial.path_length = state.moves
-    trial.human_moves = sum(1 for a, _ in moves if a == "human")
-    trial.robot_moves = sum(1 for a, _ in moves if a == "robot")
-    trial.counter_moves = count_counter_moves(moves)  # type: ignore[arg-type]
-    trial.task_time_ms = _now_ms() - (trial.started_ms or 0)
+    trial.task_time_ms = now_ms() - (trial.started_ms or 0)
     session.current_trial = trial.trial_index + 1
-    if session.current_trial >= count:
+    if session.current_trial >= _trial_count(db, session):
         session.status = "completed"
         session.finished_at = utcnow()
 
@@ -241,9 +180,8 @@ def start_trial(db: Session, catalog: StudyCatalog, session_id: str, trial_index
     if trial.status != "pending":
         db.rollback()
         return get_session_view(db, catalog, session_id)
-    state = GridTrial.begin(runtime.task.spec, trial.goal)
     trial.status = "active"
-    trial.started_ms = _now_ms()
+    trial.started_ms = now_ms()
     trial.started_at = utcnow()
     n_goals = len(runtime.task.goal_names)
     if runtime.config.agent.robot_knows_goal:
@@ -252,24 +190,16 @@ def start_trial(db: Session, catalog: StudyCatalog, session_id: str, trial_index
     else:
         belief = uniform_belief(n_goals)
     trial.belief = belief.tolist()
-    events = []
-    if state.next_actor == "robot":
-        state, outcome = _robot_move(db, runtime, trial, state)
-        events.append(outcome)
-    _store_grid_state(trial, state)
-    if state.done:
-        _finish_trial(db, session, trial, state, _trial_count(db, session))
+    events: list[dict[str, Any]] = []
+    done = False
+    if runtime.is_tower:
+        tower_play.begin(trial)
+    else:
+        done, events = gridworld_play.begin(db, runtime, trial)
+    if done:
+        _finish_trial(db, session, runtime, trial)
     _commit_or_conflict(db, catalog, session_id, "this trial was started by another request")
-    return {**get_session_view(db, catalog, session_id), "events": [_event(e) for e in events]}
-
-
-def _event(outcome: StepOutcome) -> dict[str, Any]:
-    return {
-        "actor": outcome.actor,
-        "action": outcome.action,
-        "from": {"x": outcome.before[0], "y": outcome.before[1]},
-        "to": {"x": outcome.after[0], "y": outcome.after[1]},
-    }
+    return {**get_session_view(db, catalog, session_id), "events": events}
 
 
 def apply_human_action(
@@ -287,6 +217,18 @@ def apply_human_action(
     InvalidRequest
         An unknown or illegal action. Nothing changes.
     """
+    session, runtime, trial, conflict = _active_trial(db, catalog, session_id)
+    if runtime.is_tower:
+        raise conflict("this task moves blocks: press and drop them")
+    done, events = gridworld_play.human_move(db, runtime, trial, step_index, action, conflict)
+    if done:
+        _finish_trial(db, session, runtime, trial)
+    _commit_or_conflict(db, catalog, session_id, f"step {step_index} was already applied")
+    return {**get_session_view(db, catalog, session_id), "events": events}
+
+
+def _active_trial(db: Session, catalog: StudyCatalog, session_id: str):  # type: ignore[no-untyped-def]
+    """Lock the session and return it with its runtime, its running trial and a conflict factory."""
     session = _load(db, session_id, lock=True)
     runtime = catalog.runtime_for(db, session.config_hash)
 
@@ -299,31 +241,35 @@ def apply_human_action(
     assert trial is not None
     if trial.status != "active":
         raise conflict(f"trial {trial.trial_index} has not started")
-    if step_index != trial.next_step:
-        raise conflict(f"expected step {trial.next_step}, got {step_index}")
-    state = _grid_state(trial)
-    if state.next_actor != "human":
-        raise conflict("it is the robot's turn")
-    if action not in runtime.task.spec.actions:
-        known = ", ".join(runtime.task.spec.actions)
-        raise InvalidRequest(f"unknown action {action!r}; this task's actions are {known}")
-    if action not in runtime.task.legal_actions(state.position):
-        raise InvalidRequest(
-            f"{action} from ({state.position[0]}, {state.position[1]}) leaves the grid or enters "
-            "an obstacle"
-        )
-    before = state.position
-    state, outcome = state.step(runtime.task.spec, "human", action)
-    _record(db, trial, outcome, None)
-    events = [outcome]
-    if not runtime.config.agent.robot_knows_goal:
-        agent = runtime.agents[trial.condition]
-        trial.belief = agent.update_belief(before, state.position, np.array(trial.belief)).tolist()
-    if not state.done:
-        state, robot_outcome = _robot_move(db, runtime, trial, state)
-        events.append(robot_outcome)
-    _store_grid_state(trial, state)
-    if state.done:
-        _finish_trial(db, session, trial, state, _trial_count(db, session))
+    return session, runtime, trial, conflict
+
+
+def press_block(
+    db: Session, catalog: StudyCatalog, session_id: str, *, step_index: int, block: int | None
+) -> dict[str, Any]:
+    """Tower: a press (or, with no block, the idle timeout) begins a time step; the reply holds the
+    robot's planned move, to animate while the participant drags."""
+    session, runtime, trial, conflict = _active_trial(db, catalog, session_id)
+    if not runtime.is_tower:
+        raise conflict("this task has no blocks to press")
+    robot = tower_play.press(runtime, trial, step_index, block, conflict)
+    _commit_or_conflict(db, catalog, session_id, "this press was already applied")
+    return {**get_session_view(db, catalog, session_id), "robot": robot}
+
+
+def drop_block(
+    db: Session, catalog: StudyCatalog, session_id: str, *, step_index: int, block: int | None,
+    to: str | None, drag_ms: int | None = None,
+) -> dict[str, Any]:
+    """Tower: the drop ends the time step; both moves are applied and stored before the reply."""
+    session, runtime, trial, conflict = _active_trial(db, catalog, session_id)
+    if not runtime.is_tower:
+        raise conflict("this task has no blocks to drop")
+    done, events = tower_play.drop(
+        db, session, runtime, trial, step_index=step_index, block=block, to=to, drag_ms=drag_ms,
+        conflict=conflict,
+    )
+    if done:
+        _finish_trial(db, session, runtime, trial)
     _commit_or_conflict(db, catalog, session_id, f"step {step_index} was already applied")
-    return {**get_session_view(db, catalog, session_id), "events": [_event(e) for e in events]}
+    return {**get_session_view(db, catalog, session_id), "events": events}

@@ -61,7 +61,7 @@ def in_process_server(study_files: list[Path], database_url: str | None = None) 
         settings = settings.model_copy(update={"database_url": database_url})
     upgrade(settings.database_url)
     studies = {s.id: s for s in (load_study(p) for p in study_files)}
-    app = create_app(settings, StudyCatalog(studies))
+    app = create_app(settings, StudyCatalog(studies, settings.cache_dir))
     port = _free_port()
     server = uvicorn.Server(uvicorn.Config(app, host="127.0.0.1", port=port, log_level="warning"))
     thread = threading.Thread(target=server.run, daemon=True)

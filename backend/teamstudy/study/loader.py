@@ -106,7 +106,8 @@ def load_study(path: Path | str) -> StudyConfig:
         loc = ("task", "params")
         problems.append(StudyProblem(name, _line_of(node, loc), _format_path(loc), _task_message(exc)))
     try:
-        expand_costs(study.agent.effort)
+        if study.agent.effort is not None:
+            expand_costs(study.agent.effort)
     except ValueError as exc:
         loc = ("agent", "effort")
         problems.append(StudyProblem(name, _line_of(node, loc), _format_path(loc), str(exc)))

@@ -48,19 +48,23 @@ class SolverConfig(StrictModel):
 
 class AgentConfig(StrictModel):
     type: Literal["tasc"] = "tasc"
-    effort: dict[str, float]
+    # Pr[E|a] per action or per kind (gridworld); the tower computes it from sizes and distances.
+    effort: dict[str, float] | None = None
     solver: SolverConfig = SolverConfig()
     robot_knows_goal: bool = False
 
 
 class TaskConfig(StrictModel):
-    type: Literal["gridworld-v1"]
+    type: Literal["gridworld-v1", "tower-v1"]
     params: dict[str, Any]
     participant_knows_goal: bool = True
 
 
 class TrialsConfig(StrictModel):
     goal_order: Literal["random", "yaml"] = "random"
+    # Practice trials at the start of a session, with the first condition and random goals; their
+    # data are kept and marked ``practice``.
+    practice_trials: int = Field(0, ge=0, le=10)
 
 
 class StudyConfig(StrictModel):
@@ -83,6 +87,14 @@ class StudyConfig(StrictModel):
         if dupes:
             raise ValueError(f"condition names must be unique (repeated: {', '.join(dupes)})")
         return conditions
+
+    @model_validator(mode="after")
+    def _effort_where_needed(self) -> StudyConfig:
+        if self.task.type == "gridworld-v1" and self.agent.effort is None:
+            raise ValueError("agent.effort is required for gridworld-v1 (Pr[E|a] per action kind)")
+        if self.task.type == "tower-v1" and self.agent.effort is not None:
+            raise ValueError("agent.effort is not used by tower-v1: effort comes from block sizes and distances")
+        return self
 
     def condition(self, name: str) -> Condition:
         for c in self.conditions:

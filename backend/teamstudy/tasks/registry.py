@@ -2,16 +2,21 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, Union
 
 from teamstudy.tasks.gridworld.task import GridworldTask
+from teamstudy.tasks.tower.task import TowerTask
 
-__all__ = ["TASKS", "build_task"]
+__all__ = ["TASKS", "Task", "build_task"]
 
-TASKS: dict[str, type[GridworldTask]] = {GridworldTask.task_id: GridworldTask}
+Task = Union[GridworldTask, TowerTask]
+TASKS: dict[str, type[GridworldTask] | type[TowerTask]] = {
+    GridworldTask.task_id: GridworldTask,
+    TowerTask.task_id: TowerTask,
+}
 
 
-def build_task(task_id: str, params: dict[str, Any]) -> GridworldTask:
+def build_task(task_id: str, params: dict[str, Any]) -> Task:
     """Build a task from its YAML parameters; raises ValueError for an unknown id or bad params."""
     try:
         cls = TASKS[task_id]

@@ -8,7 +8,7 @@ from typing import Protocol
 
 import numpy as np
 
-from teamstudy.agents.tasc.action_prediction import predict_turn_based
+from teamstudy.agents.tasc.action_prediction import predict_from_intent, predict_turn_based
 from teamstudy.agents.tasc.decision import Candidate, Decision
 from teamstudy.agents.tasc.effort import effort
 from teamstudy.agents.tasc.goal_inference import goal_posterior, most_likely_goal
@@ -16,7 +16,7 @@ from teamstudy.agents.tasc.legibility import legibility
 from teamstudy.agents.tasc.selection import choose, weighted_score
 from teamstudy.agents.tasc.value import value_scores
 
-__all__ = ["TascAgent", "TascDomain", "Weights"]
+__all__ = ["IntentDomain", "TascAgent", "TascDomain", "Weights"]
 
 
 class TascDomain(Protocol):
@@ -32,6 +32,14 @@ class TascDomain(Protocol):
     def successor(self, state: Hashable, action: str) -> Hashable: ...
 
     def goal_distances(self, state: Hashable) -> np.ndarray: ...
+
+
+class IntentDomain(TascDomain, Protocol):
+    """A simultaneous-move task whose participant shows intent by pressing an object (a block)."""
+
+    def block_moves(self, state: Hashable, block: int) -> Sequence[str]: ...
+
+    def action_block(self, action: str) -> int | None: ...
 
 
 @dataclass(frozen=True)
@@ -76,16 +84,57 @@ class TascAgent:
         return goal_posterior(self.values_at(before), self.values_at(after), previous)
 
     def decide(self, state: Hashable, belief: np.ndarray, robot_goal: int | None = None) -> Decision:
-        """One pass of Algorithm 1's loop body from ``state``.
+        """One pass of Algorithm 1's loop body in a turn-based task: a_p = idle, and every legal
+        robot action is a candidate.
 
         ``robot_goal`` is given when the robot is told the goal (nav 2); otherwise G_R = G_H, the
         most likely goal under ``belief``.
         """
-        belief = np.asarray(belief, dtype=np.float64)
-        goal_r = most_likely_goal(belief) if robot_goal is None else robot_goal
         a_p = predict_turn_based()
+        actions = list(self.domain.legal_actions(self.domain.successor(state, a_p)))
+        return self._decide(state, np.asarray(belief, dtype=np.float64), robot_goal, a_p, actions)
+
+    def predict_human_action(self, state: Hashable, belief: np.ndarray, pressed_block: int | None) -> str:
+        """C_A from intent (simultaneous tasks): idle when the step began without a press."""
+        if pressed_block is None:
+            return "idle"
+        domain = self._intent_domain()
+        moves = list(domain.block_moves(state, pressed_block))
+        base = self.values_at(state)
+        delta_v = np.array([self.values_at(domain.successor(state, a)) - base for a in moves])
+        return predict_from_intent(moves, delta_v.reshape(len(moves), -1), belief)
+
+    def decide_simultaneous(
+        self, state: Hashable, belief: np.ndarray, pressed_block: int | None,
+        robot_goal: int | None = None,
+    ) -> Decision:
+        """Algorithm 1 when both agents move in one time step (the tower task).
+
+        a_p comes from the pressed block (C_A from intent); the candidates are idle and the legal
+        moves, in T(s, a_p), of every other block (the paper's a != a_p); each is evaluated at
+        s' = T(T(s, a_p), a).
+        """
+        domain = self._intent_domain()
+        belief = np.asarray(belief, dtype=np.float64)
+        a_p = self.predict_human_action(state, belief, pressed_block)
+        after = domain.successor(state, a_p)
+        actions = ["idle"] + [
+            a for a in domain.legal_actions(after)
+            if a != "idle" and domain.action_block(a) != pressed_block
+        ]
+        return self._decide(state, belief, robot_goal, a_p, actions)
+
+    def _intent_domain(self) -> IntentDomain:
+        if not hasattr(self.domain, "block_moves"):
+            raise TypeError("this task has no intent-based action prediction")
+        return self.domain  # type: ignore[return-value]
+
+    def _decide(
+        self, state: Hashable, belief: np.ndarray, robot_goal: int | None, a_p: str,
+        actions: list[str],
+    ) -> Decision:
+        goal_r = most_likely_goal(belief) if robot_goal is None else robot_goal
         after_prediction = self.domain.successor(state, a_p)
-        actions = list(self.domain.legal_actions(after_prediction))
         successors = [self.domain.successor(after_prediction, a) for a in actions]
 
         base_values = self.values_at(state)

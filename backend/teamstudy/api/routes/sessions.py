@@ -7,7 +7,7 @@ from typing import Any
 from fastapi import APIRouter, status
 
 from teamstudy.api.deps import CatalogDep, DbDep
-from teamstudy.api.schemas import ActionRequest, NewSession
+from teamstudy.api.schemas import ActionRequest, DropRequest, NewSession, PressRequest
 from teamstudy.services import sessions
 
 router = APIRouter(prefix="/api", tags=["participant"])
@@ -35,4 +35,17 @@ def start_trial(session_id: str, trial_index: int, db: DbDep, catalog: CatalogDe
 def act(session_id: str, body: ActionRequest, db: DbDep, catalog: CatalogDep) -> dict[str, Any]:
     return sessions.apply_human_action(
         db, catalog, session_id, step_index=body.step_index, action=body.action
+    )
+
+
+@router.post("/sessions/{session_id}/press")
+def press(session_id: str, body: PressRequest, db: DbDep, catalog: CatalogDep) -> dict[str, Any]:
+    return sessions.press_block(db, catalog, session_id, step_index=body.step_index, block=body.block)
+
+
+@router.post("/sessions/{session_id}/drop")
+def drop(session_id: str, body: DropRequest, db: DbDep, catalog: CatalogDep) -> dict[str, Any]:
+    return sessions.drop_block(
+        db, catalog, session_id, step_index=body.step_index, block=body.block, to=body.to,
+        drag_ms=body.drag_ms,
     )

@@ -101,6 +101,9 @@ class GridworldTask:
     def goal_names(self) -> tuple[str, ...]:
         return self.spec.goal_names
 
+    def initial_state(self) -> Cell:
+        return self.spec.start
+
     @cached_property
     def goal_mdps(self) -> dict[str, DeterministicMDP]:
         return {g: goal_mdp(self.spec, g) for g in self.goal_names}

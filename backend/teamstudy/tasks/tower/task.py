@@ -1,0 +1,114 @@
+"""The tower adapter: builds a TowerSpec from YAML and serves planners and agents.
+
+It exposes what TASC needs (goal MDPs, successors, legal actions, the relaxed heuristic per goal in
+the role navigation gives to distance, each block's moves for intent-based prediction, effort) and
+the state as JSON.
+"""
+
+from __future__ import annotations
+
+from functools import cached_property
+from typing import Any
+
+import numpy as np
+
+from teamstudy.mdp import DeterministicMDP
+from teamstudy.tasks.tower import rules
+from teamstudy.tasks.tower.goal_mdp import goal_mdp, heuristics
+from teamstudy.tasks.tower.pacing import TowerPacing
+from teamstudy.tasks.tower.rules import TowerSpec, TowerState
+from teamstudy.tasks.tower.state_space import StateSpace
+
+__all__ = ["TowerTask"]
+
+TASK_ID = "tower-v1"
+
+
+class TowerTask:
+    """The tower assembly task of one study configuration."""
+
+    task_id = TASK_ID
+
+    def __init__(self, spec: TowerSpec, pacing: TowerPacing | None = None) -> None:
+        self.spec = spec
+        self.pacing = pacing or TowerPacing()
+        self.space = StateSpace(spec.n_blocks)
+        self.actions = rules.all_actions(spec.n_blocks)
+
+    @classmethod
+    def from_params(cls, params: dict[str, Any]) -> TowerTask:
+        blocks = params["blocks"]
+        distances = params.get("distances", {})
+        spec = TowerSpec(
+            colors=tuple(str(b["color"]) for b in blocks),
+            sizes=tuple(str(b["size"]) for b in blocks),
+            towers=tuple((str(t["name"]), tuple(int(x) for x in t["order"])) for t in params["towers"]),
+            distance_storage_prep=float(distances.get("storage_prep", 2.0)),
+            distance_prep_table=float(distances.get("prep_table", 1.0)),
+            goal_reward=float(params.get("goal_reward", 100.0)),
+            reward_offset=float(params.get("reward_offset", 8.0)),
+        )
+        return cls(spec, TowerPacing.from_params(params))
+
+    @property
+    def goal_names(self) -> tuple[str, ...]:
+        return self.spec.goal_names
+
+    @staticmethod
+    def initial_state() -> TowerState:
+        return TowerState.initial()
+
+    @cached_property
+    def goal_mdps(self) -> dict[str, DeterministicMDP]:
+        return {g: goal_mdp(self.space, self.spec, g) for g in self.goal_names}
+
+    @cached_property
+    def _heuristics(self) -> np.ndarray:
+        return np.stack([heuristics(self.space, self.spec, g) for g in self.goal_names]).astype(np.float64)
+
+    def state_index(self, state: TowerState) -> int:
+        return self.space.index(state)
+
+    def legal_actions(self, state: TowerState) -> tuple[str, ...]:
+        return rules.legal_actions(state, self.spec.n_blocks)
+
+    def is_legal(self, state: TowerState, action: str) -> bool:
+        return rules.is_legal(state, action, self.spec.n_blocks)
+
+    def successor(self, state: TowerState, action: str) -> TowerState:
+        return rules.apply(state, action)
+
+    def goal_distances(self, state: TowerState) -> np.ndarray:
+        """h_i(state) for every goal: the relaxed heuristic stands in for distance (eq. 7)."""
+        return self._heuristics[:, self.space.index(state)]
+
+    def block_moves(self, state: TowerState, block: int) -> tuple[str, ...]:
+        return rules.block_moves(state, block, self.spec.n_blocks)
+
+    @staticmethod
+    def action_block(action: str) -> int | None:
+        return rules.action_block(action)
+
+    @cached_property
+    def effort_table(self) -> dict[str, float]:
+        """Pr[E|a] = (size_b / largest size) x (distance moved / largest distance); idle 0."""
+        largest_size = max(self.spec.size_units(b) for b in range(self.spec.n_blocks))
+        largest_distance = max(self.spec.distance_storage_prep, self.spec.distance_prep_table)
+        table = {"idle": 0.0}
+        for action in self.actions[1:]:
+            block = rules.action_block(action)
+            assert block is not None
+            table[action] = (self.spec.size_units(block) / largest_size) * (
+                rules.move_distance(self.spec, action) / largest_distance
+            )
+        return table
+
+    def reward(self, state: TowerState, goal: str) -> float:
+        return rules.state_reward(self.spec, state, goal)
+
+    def state_json(self, state: TowerState) -> dict[str, list[int]]:
+        return state.to_json(self.spec.n_blocks)
+
+    @staticmethod
+    def state_from_json(data: dict[str, Any]) -> TowerState:
+        return TowerState.from_json(data)
