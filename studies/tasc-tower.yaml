@@ -34,9 +34,11 @@ task:
     distances: {storage_prep: 2, prep_table: 1}
     goal_reward: 100
     reward_offset: 8                         # R_i(s) = correct run from the bottom - 8
-    # Percent per second of dragging. Measured with `teamstudy simulate` drag durations: a solo
-    # build drags for about 16 s, so 7.5 %/s takes it to about 120% (see tests/sim/test_tower_pacing.py).
-    exhaustion_rate: 7.5
+    # Percent per second of dragging, set from measured solo builds: with the simulated drag
+    # durations (0.35 s reaction + distance at 600/size px/s, 140 px per distance unit) a solo build
+    # drags for 14.7 s, so 8.2 %/s takes it to 120%; tests/sim/test_tower_pacing.py measures both that
+    # and the share a helpful robot saves.
+    exhaustion_rate: 8.2
     exhaustion_limit: 100
     idle_timeout_s: 3
     speed_cap: 600                           # px/s for a size-1 block; 600/size for bigger ones

@@ -22,13 +22,14 @@ __all__ = ["ExportSummary", "STEP_COLUMNS", "TRIAL_COLUMNS", "export_all"]
 
 STEP_COLUMNS = [
     "session_id", "participant_id", "study", "condition", "trial_index", "goal", "step_index",
-    "actor", "state_before", "action", "state_after", "reward", "t_ms", "decision",
+    "actor", "state_before", "action", "state_after", "reward", "t_ms", "decision", "details",
     "config_hash", "simulated",
 ]
 TRIAL_COLUMNS = [
-    "session_id", "participant_id", "study", "condition", "trial_index", "goal", "status",
-    "reward", "task_time_s", "path_length", "human_moves", "robot_moves", "human_counter_moves",
-    "started_at", "ended_at", "config_hash", "simulated",
+    "session_id", "participant_id", "study", "condition", "trial_index", "practice", "goal",
+    "status", "reward", "task_time_s", "path_length", "human_moves", "robot_moves",
+    "human_counter_moves", "exhaustion_pct", "restarts", "started_at", "ended_at", "config_hash",
+    "simulated",
 ]
 SESSION_COLUMNS = [
     "session_id", "participant_id", "study", "condition_order", "status", "simulated", "seed",
@@ -47,6 +48,10 @@ class ExportSummary:
 def _json(value: Any) -> str:
     # Key order is kept: a decision lists its candidates in the fixed action order.
     return "" if value is None else json.dumps(value, separators=(",", ":"), ensure_ascii=False)
+
+
+def _blank(value: Any) -> Any:
+    return "" if value is None else value
 
 
 def _iso(value: Any) -> str:
@@ -80,13 +85,11 @@ def export_all(db: Session, out: Path, *, study_id: str | None = None) -> Export
         for (sid, _), t in trials.items():
             s = sessions[sid]
             writer.writerow([
-                sid, s.participant_id, s.study_id, t.condition, t.trial_index, t.goal, t.status,
-                "" if t.reward is None else t.reward,
+                sid, s.participant_id, s.study_id, t.condition, t.trial_index, int(t.practice),
+                t.goal, t.status, _blank(t.reward),
                 "" if t.task_time_ms is None else t.task_time_ms / 1000.0,
-                t.path_length if t.path_length is not None else "",
-                t.human_moves if t.human_moves is not None else "",
-                t.robot_moves if t.robot_moves is not None else "",
-                t.counter_moves if t.counter_moves is not None else "",
+                _blank(t.path_length), _blank(t.human_moves), _blank(t.robot_moves),
+                _blank(t.counter_moves), _blank(t.exhaustion), _blank(t.restarts),
                 _iso(t.started_at), _iso(t.ended_at), s.config_hash, int(s.simulated),
             ])
     n_steps = 0
@@ -104,7 +107,8 @@ def export_all(db: Session, out: Path, *, study_id: str | None = None) -> Export
             writer.writerow([
                 st.session_id, s.participant_id, s.study_id, t.condition, st.trial_index, t.goal,
                 st.step_index, st.actor, _json(st.state_before), st.action, _json(st.state_after),
-                st.reward, st.t_ms, _json(st.decision), s.config_hash, int(s.simulated),
+                st.reward, st.t_ms, _json(st.decision), _json(st.details), s.config_hash,
+                int(s.simulated),
             ])
             n_steps += 1
     hashes = {s.config_hash for s in sessions.values()}

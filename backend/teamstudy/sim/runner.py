@@ -15,6 +15,7 @@ import httpx
 import numpy as np
 
 from teamstudy.sim.human_model import GridHuman
+from teamstudy.sim.tower_human import TowerHuman
 from teamstudy.study.loader import load_study
 
 __all__ = ["SimulationSummary", "in_process_server", "play_session", "simulate"]
@@ -94,12 +95,14 @@ def play_session(
 
     Each finished trial's outcome, as the participant's page shows it, is appended to ``outcomes``.
     """
-    human = GridHuman(rng, noise)
     body: dict[str, Any] = {"simulated": True, "seed": int(rng.integers(2**48))}
     if condition:
         body["condition"] = condition
     view = _post(client, f"/api/studies/{study_id}/sessions", body)
     sid = view["session_id"]
+    if view["task"]["type"] == "tower-v1":
+        return _play_tower(client, sid, view, TowerHuman(rng, noise), outcomes)
+    human = GridHuman(rng, noise)
     for _ in range(10_000):
         if view["status"] == "completed":
             return view
@@ -118,6 +121,38 @@ def play_session(
         if outcomes is not None and previous and view["status"] != "playing":
             if not outcomes or outcomes[-1].get("_key") != (sid, previous["index"]):
                 outcomes.append({**previous, "_key": (sid, previous["index"])})
+    raise RuntimeError(f"session {sid} did not finish")
+
+
+def _note_outcome(view: dict[str, Any], sid: str, outcomes: list[dict[str, Any]] | None) -> None:
+    previous = view.get("previous_trial")
+    if outcomes is not None and previous and view["status"] != "playing":
+        if not outcomes or outcomes[-1].get("_key") != (sid, previous["index"]):
+            outcomes.append({**previous, "_key": (sid, previous["index"])})
+
+
+def _play_tower(
+    client: httpx.Client, sid: str, view: dict[str, Any], human: TowerHuman,
+    outcomes: list[dict[str, Any]] | None,
+) -> dict[str, Any]:
+    for _ in range(20_000):
+        if view["status"] == "completed":
+            return view
+        if view["status"] == "ready":
+            view = _post(client, f"/api/sessions/{sid}/trials/{view['trial']['index']}/start")
+            continue
+        trial = view["trial"]
+        pending = trial["pending"]
+        if pending is not None:  # a step left under way (e.g. a retry): end it without a move
+            block, to = pending["block"], None
+        else:
+            block, to = human.choose(view)
+            _post(client, f"/api/sessions/{sid}/press", {"step_index": trial["step_index"], "block": block})
+        view = _post(client, f"/api/sessions/{sid}/drop", {
+            "step_index": trial["step_index"], "block": block, "to": to,
+            "drag_ms": human.drag_ms(view, block, to),
+        })
+        _note_outcome(view, sid, outcomes)
     raise RuntimeError(f"session {sid} did not finish")
 
 

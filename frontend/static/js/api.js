@@ -43,4 +43,8 @@ export const api = {
   startTrial: (sid, index) => request("POST", `/api/sessions/${sid}/trials/${index}/start`),
   act: (sid, stepIndex, action) =>
     request("POST", `/api/sessions/${sid}/actions`, { step_index: stepIndex, action }),
+  press: (sid, stepIndex, block) =>
+    request("POST", `/api/sessions/${sid}/press`, { step_index: stepIndex, block }),
+  drop: (sid, stepIndex, block, to) =>
+    request("POST", `/api/sessions/${sid}/drop`, { step_index: stepIndex, block, to }),
 };

@@ -68,10 +68,11 @@ def play(request: Request, session_id: str, db: DbDep, catalog: CatalogDep) -> R
     session = db.get(StudySession, session_id)
     if session is None:
         raise NotFound("This session does not exist. Please open the study link again.")
-    study = catalog.studies.get(session.study_id)
-    title = study.title if study else session.study_id
-    instructions = study.instructions if study else []
+    runtime = catalog.runtime_for(db, session.config_hash)
+    study = runtime.config
+    title, instructions = study.title, study.instructions
+    page = "play_tower.html" if runtime.is_tower else "play.html"
     return templates.TemplateResponse(
-        request, "play.html",
+        request, page,
         {"session_id": session_id, "title": title, "instructions": instructions},
     )
