@@ -156,3 +156,62 @@ def test_corridor_told_goal_and_belief_update() -> None:
     assert d.chosen == "E" and d.robot_goal == "R"
     # A human move W from (1,0) raises only V_L: the belief becomes one-hot on L.
     assert agent.update_belief((1, 0), (0, 0), uniform_belief(2)).tolist() == [1.0, 0.0]
+
+
+# --- the simultaneous (tower) variant ---------------------------------------------------------
+
+def test_predict_from_intent_picks_the_best_move_of_the_pressed_block() -> None:
+    from teamstudy.agents.tasc.action_prediction import predict_from_intent
+
+    moves = ["place_table:3", "removeblock_prep:3"]
+    delta_v = np.array([[4.0, -2.0], [-1.0, 1.0]])
+    assert predict_from_intent(moves, delta_v, np.array([0.5, 0.5])) == "place_table:3"  # 1 vs 0
+    assert predict_from_intent(moves, delta_v, np.array([0.0, 1.0])) == "removeblock_prep:3"
+    assert predict_from_intent(moves, np.array([[1.0, 1.0], [1.0, 1.0]]), np.array([0.5, 0.5])) == moves[0]
+    assert predict_from_intent([], np.zeros((0, 2)), np.array([0.5, 0.5])) == "idle"
+
+
+def two_block_task():
+    from teamstudy.tasks.tower.task import TowerTask
+
+    task = TowerTask.from_params({
+        "blocks": [{"color": "a", "size": "small"}, {"color": "b", "size": "large"}],
+        "towers": [{"name": "A", "order": [0, 1]}, {"name": "B", "order": [1, 0]}],
+    })
+    values = np.stack([policy_iteration_values(m) for m in task.goal_mdps.values()])
+    return task, values
+
+
+def policy_iteration_values(mdp):
+    from teamstudy.mdp import policy_iteration
+
+    return policy_iteration(mdp).values
+
+
+def test_simultaneous_decision_excludes_the_pressed_block() -> None:
+    from teamstudy.tasks.tower.rules import TowerState
+
+    task, values = two_block_task()
+    agent = TascAgent(task, values, Weights(0.6, 0.4, 0.0), task.effort_table)
+    d = agent.decide_simultaneous(TowerState.initial(), uniform_belief(2), pressed_block=0)
+    assert d.predicted_human_action == "place_prep:0"  # block 0's only legal move
+    assert list(d.candidates) == ["idle", "place_prep:1"]  # a != a_p: block 0 is the human's
+    # Evaluated at s' = T(T(s, a_p), a) against V(s): both blocks in prep.
+    s = TowerState.initial()
+    both = TowerState((), frozenset({0, 1}))
+    dv = values[:, task.state_index(both)] - values[:, task.state_index(s)]
+    dv_idle = values[:, task.state_index(TowerState((), frozenset({0})))] - values[:, task.state_index(s)]
+    scale = max(abs(dv).max(), abs(dv_idle).max())
+    assert d.candidates["place_prep:1"].value == pytest.approx(0.5 * (dv.mean() / scale + 1))
+    assert d.candidates["place_prep:1"].effort == pytest.approx(1.0)  # large, storage-prep
+    assert d.candidates["idle"].effort == 0.0
+
+
+def test_idle_timeout_predicts_idle_and_offers_every_block() -> None:
+    from teamstudy.tasks.tower.rules import TowerState
+
+    task, values = two_block_task()
+    agent = TascAgent(task, values, Weights(1.0, 0.0, 0.0), task.effort_table)
+    d = agent.decide_simultaneous(TowerState.initial(), uniform_belief(2), pressed_block=None)
+    assert d.predicted_human_action == "idle"
+    assert list(d.candidates) == ["idle", "place_prep:0", "place_prep:1"]

@@ -1,0 +1,169 @@
+"""The tower API: presses begin time steps, drops end them; the server owns the meter."""
+
+from __future__ import annotations
+
+import time
+
+import pytest
+from sqlalchemy import select
+from sqlalchemy.orm.attributes import flag_modified
+
+from teamstudy.db.engine import session_factory
+from teamstudy.db.models import Step, Trial
+
+RATE = 8.2  # studies/tasc-tower.yaml
+
+
+def start(client, simulated=True, condition="value"):
+    sid = client.post("/api/studies/tasc-tower/sessions",
+                      json={"condition": condition, "simulated": simulated, "seed": 1}).json()["session_id"]
+    view = client.post(f"/api/sessions/{sid}/trials/0/start").json()
+    assert view["trial"]["practice"] is True and view["trial"]["state"]["storage"] == list(range(7))
+    return sid, view
+
+
+def steps_of(db_url, sid):
+    with session_factory(db_url)() as db:
+        return db.scalars(select(Step).where(Step.session_id == sid)
+                          .order_by(Step.step_index, Step.id)).all()
+
+
+def edit_trial(db_url, sid, **changes):
+    with session_factory(db_url)() as db:
+        trial = db.scalar(select(Trial).where(Trial.session_id == sid, Trial.trial_index == 0))
+        data = dict(trial.task_state)
+        pending = changes.pop("pending_chosen", None)
+        data.update(changes)
+        if pending:
+            data["pending"] = {**data["pending"], "decision": {**data["pending"]["decision"], "chosen": pending}}
+        trial.task_state = data
+        flag_modified(trial, "task_state")
+        db.commit()
+
+
+def test_a_time_step_is_two_rows_and_the_meter_adds_rate_times_drag(client, db_url) -> None:
+    sid, view = start(client)
+    pressed = client.post(f"/api/sessions/{sid}/press", json={"step_index": 0, "block": 5}).json()
+    robot = pressed["robot"]
+    assert robot["block"] != 5 and robot["from"] == "storage" and robot["to"] == "prep"
+    again = client.post(f"/api/sessions/{sid}/press", json={"step_index": 0, "block": 5}).json()
+    assert again["robot"] == robot  # a retried press returns the same plan
+    other = client.post(f"/api/sessions/{sid}/press", json={"step_index": 0, "block": 4})
+    assert other.status_code == 409
+    dropped = client.post(f"/api/sessions/{sid}/drop",
+                          json={"step_index": 0, "block": 5, "to": "prep", "drag_ms": 1500}).json()
+    assert dropped["trial"]["exhaustion"] == pytest.approx(RATE * 1.5)
+    assert sorted(dropped["trial"]["state"]["prep"]) == sorted([5, robot["block"]])
+    rows = steps_of(db_url, sid)
+    assert [(r.step_index, r.actor) for r in rows] == [(0, "human"), (0, "robot")]
+    human, bot = rows
+    assert human.action == "place_prep:5" and human.reward == -8
+    assert human.details["pressed_block"] == 5 and human.details["drag_ms"] == 1500
+    assert human.details["exhaustion_after"] == pytest.approx(RATE * 1.5)
+    assert bot.action == robot["action"] and bot.details == {"void": False}
+    assert bot.state_before == human.state_after
+    assert bot.decision["predicted_human_action"] == "place_prep:5"
+    assert all(a.split(":")[-1] != "5" for a in bot.decision["candidates"])
+    retry = client.post(f"/api/sessions/{sid}/drop", json={"step_index": 0, "block": 5, "to": "prep"})
+    assert retry.status_code == 409 and len(steps_of(db_url, sid)) == 2
+
+
+def test_a_real_participant_is_timed_by_the_server(client, db_url) -> None:
+    sid, _ = start(client, simulated=False)
+    client.post(f"/api/sessions/{sid}/press", json={"step_index": 0, "block": 0})
+    refused = client.post(f"/api/sessions/{sid}/drop",
+                          json={"step_index": 0, "block": 0, "to": "prep", "drag_ms": 1})
+    assert refused.status_code == 422 and "simulated participants only" in refused.json()["detail"]
+    time.sleep(0.3)
+    view = client.post(f"/api/sessions/{sid}/drop", json={"step_index": 0, "block": 0, "to": "prep"}).json()
+    measured = steps_of(db_url, sid)[0].details["measured_ms"]
+    assert 300 <= measured < 3000
+    assert view["trial"]["exhaustion"] == pytest.approx(RATE * measured / 1000)
+
+
+def test_illegal_drops_and_releases_are_idle(client, db_url) -> None:
+    sid, _ = start(client)
+    client.post(f"/api/sessions/{sid}/press", json={"step_index": 0, "block": 3})
+    client.post(f"/api/sessions/{sid}/drop", json={"step_index": 0, "block": 3, "to": "table", "drag_ms": 400})
+    client.post(f"/api/sessions/{sid}/press", json={"step_index": 1, "block": 3})
+    client.post(f"/api/sessions/{sid}/drop", json={"step_index": 1, "block": 3, "to": None, "drag_ms": 200})
+    human = [r for r in steps_of(db_url, sid) if r.actor == "human"]
+    assert [h.action for h in human] == ["idle", "idle"]  # storage -> table is not a move
+    assert [h.details["drop"] for h in human] == ["table", None]
+
+
+def test_errors_are_clear_and_change_nothing(client, db_url) -> None:
+    sid, _ = start(client)
+    r = client.post(f"/api/sessions/{sid}/drop", json={"step_index": 0, "block": 1, "to": "prep"})
+    assert r.status_code == 409 and "press a block first" in r.json()["detail"]
+    r = client.post(f"/api/sessions/{sid}/press", json={"step_index": 0, "block": 9})
+    assert r.status_code == 422 and r.json()["detail"] == "unknown block 9; blocks are 0 to 6"
+    client.post(f"/api/sessions/{sid}/press", json={"step_index": 0, "block": 1})
+    r = client.post(f"/api/sessions/{sid}/drop", json={"step_index": 0, "block": 2, "to": "prep"})
+    assert r.status_code == 422 and "the press was block 1" in r.json()["detail"]
+    r = client.post(f"/api/sessions/{sid}/drop", json={"step_index": 0, "block": 1, "to": "roof"})
+    assert r.status_code == 422
+    r = client.post(f"/api/sessions/{sid}/actions", json={"step_index": 0, "action": "idle"})
+    assert r.status_code == 409 and "press and drop" in r.json()["detail"]
+    assert steps_of(db_url, sid) == []
+
+
+def test_a_robot_move_made_illegal_by_the_participant_is_void(client, db_url) -> None:
+    sid, _ = start(client)
+    edit_trial(db_url, sid, table=[5], prep=[2])
+    client.post(f"/api/sessions/{sid}/press", json={"step_index": 0, "block": 2})
+    # Make the robot's plan take block 5 off the table; the participant then stacks 2 on it.
+    edit_trial(db_url, sid, pending_chosen="removeblock_table:5")
+    view = client.post(f"/api/sessions/{sid}/drop",
+                       json={"step_index": 0, "block": 2, "to": "table", "drag_ms": 500}).json()
+    human, bot = steps_of(db_url, sid)
+    assert human.action == "place_table:2" and bot.action == "removeblock_table:5"
+    assert bot.details == {"void": True} and bot.state_after == bot.state_before
+    assert view["trial"]["state"]["table"] == [5, 2]
+    assert view["events"][1]["void"] is True
+
+
+def test_at_the_limit_the_tower_starts_over(client, db_url) -> None:
+    sid, _ = start(client)
+    edit_trial(db_url, sid, table=[5, 2], exhaustion=99.0)
+    client.post(f"/api/sessions/{sid}/press", json={"step_index": 0, "block": 1})
+    view = client.post(f"/api/sessions/{sid}/drop",
+                       json={"step_index": 0, "block": 1, "to": "prep", "drag_ms": 1000}).json()
+    assert view["trial"]["state"] == {"storage": list(range(7)), "prep": [], "table": []}
+    assert view["trial"]["exhaustion"] == 0 and view["trial"]["restarts"] == 1
+    assert any(e["action"] == "restart" for e in view["events"])
+    human = steps_of(db_url, sid)[0]
+    assert human.details["restart"] is True and human.details["exhaustion_after"] == pytest.approx(99 + RATE)
+
+
+def test_a_built_tower_records_its_measures(client, db_url) -> None:
+    sid, view = start(client, condition="effort")
+    target = view["trial"]["target"]
+    drags = 0
+    while view["status"] == "playing":
+        t = view["trial"]
+        state = t["state"]
+        run = 0
+        while run < len(state["table"]) and state["table"][run] == target[run]:
+            run += 1
+        if run < len(state["table"]):
+            block, to = state["table"][-1], "prep"
+        else:
+            block = target[run]
+            to = "table" if block in state["prep"] else "prep"
+        client.post(f"/api/sessions/{sid}/press", json={"step_index": t["step_index"], "block": block})
+        view = client.post(f"/api/sessions/{sid}/drop", json={
+            "step_index": t["step_index"], "block": block, "to": to, "drag_ms": 700}).json()
+        drags += 1
+    assert view["previous_trial"]["status"] == "succeeded"
+    rows = steps_of(db_url, sid)
+    with session_factory(db_url)() as db:
+        trial = db.scalar(select(Trial).where(Trial.session_id == sid, Trial.trial_index == 0))
+    assert trial.practice and trial.status == "succeeded"
+    assert trial.human_moves == sum(r.action != "idle" for r in rows if r.actor == "human")
+    assert trial.robot_moves == sum(r.action != "idle" and not r.details["void"] for r in rows if r.actor == "robot")
+    assert trial.human_moves + trial.robot_moves >= 14 and trial.human_moves < 14  # the robot helped
+    assert trial.reward == pytest.approx(sum(r.reward for r in rows))
+    assert rows[-1].reward == 100 and rows[-1].state_after["table"] == target
+    assert trial.exhaustion == pytest.approx(RATE * 0.7 * drags)
+    assert trial.restarts == 0 and trial.path_length == drags
