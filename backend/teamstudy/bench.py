@@ -16,10 +16,11 @@ from pathlib import Path
 import numpy as np
 
 from teamstudy.core.settings import REPO_ROOT
-from teamstudy.mdp import DeterministicMDP, iteration_bound, value_iteration
+from teamstudy.mdp import DeterministicMDP, iteration_bound, policy_iteration, value_iteration
 from teamstudy.mdp.bellman import sweep
 from teamstudy.study.loader import load_study
 from teamstudy.study.runtime import StudyRuntime
+from teamstudy.tasks.tower.task import TowerTask
 
 __all__ = ["run_bench"]
 
@@ -208,6 +209,126 @@ def bench_decisions(count: int) -> list[str]:
     return lines
 
 
+def _tower(blocks: int) -> TowerTask:
+    """The shipped tower study's task, cut to its first ``blocks`` blocks (order kept) or grown by
+    large blocks added at the top of every tower."""
+    params = dict(load_study(REPO_ROOT / "studies" / "tasc-tower.yaml").task.params)
+    shipped = params["blocks"]
+    extra = [{"color": "#777777", "size": "large"}] * max(0, blocks - len(shipped))
+    params["blocks"] = (shipped + extra)[:blocks]
+    params["towers"] = [
+        {"name": t["name"], "order": [b for b in t["order"] if b < blocks] + list(range(len(shipped), blocks))}
+        for t in params["towers"]
+    ]
+    return TowerTask.from_params(params)
+
+
+def bench_tower(mdptoolbox_mdp, mdptoolbox_util, *, quick: bool) -> list[str]:
+    lines = ["Tower: every goal's MDP (3 towers), policy iteration, gamma 0.9 (teamstudy end to end:"
+             " state space, transitions, rewards, solve)"]
+    solved = {}
+    for blocks in (7,) if quick else (7, 8):
+        t0 = time.perf_counter()
+        task = _tower(blocks)
+        mdps = task.goal_mdps
+        t_build = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        solutions = {g: policy_iteration(m, gamma=0.9) for g, m in mdps.items()}
+        t_solve = time.perf_counter() - t0
+        solved[blocks] = (task, solutions)
+        lines.append(
+            f"  {blocks} blocks: {task.space.n_states:,} states + terminal, {len(task.actions)} actions:"
+            f" build {t_build * 1e3:.0f} ms, solve all three {t_solve * 1e3:.0f} ms"
+            f" ({', '.join(str(s.iterations) for s in solutions.values())} iterations)"
+            "   (target at 7 blocks: under 1 s)"
+        )
+    # pymdptoolbox end to end where it can run: its input check and _boundIter are quadratic.
+    lines.append(_header("ms"))
+    for blocks, goals in ((5, 3),) if quick else ((5, 3), (6, 1)):
+        task = _tower(blocks)
+        chosen = list(task.goal_mdps.items())[:goals]
+
+        def ours() -> None:
+            fresh = _tower(blocks)
+            for g, _ in chosen:
+                policy_iteration(fresh.goal_mdps[g], gamma=0.9)
+
+        def theirs() -> None:
+            for _, m in chosen:
+                mdptoolbox_mdp.ValueIteration(*_sparse_inputs(m), 0.9, 0.01, 1000).run()
+
+        label = f"{blocks} blocks, {goals} goal{'s' if goals > 1 else ''}, end to end (PI vs their VI)"
+        lines.append(_row(label, _best_of(ours, 3), _best_of(theirs, 1)))
+    task, solutions = solved[7]
+    t_vi_ours = 0.0
+    t_run = 0.0
+    worst = 0.0
+    for g, m in task.goal_mdps.items():
+        t0 = time.perf_counter()
+        value_iteration(m, gamma=0.9, epsilon=0.01)
+        t_vi_ours += time.perf_counter() - t0
+        bound = iteration_bound(m, gamma=0.9, epsilon=0.01)
+        assert bound is not None
+        with _without_quadratic_setup(mdptoolbox_mdp, mdptoolbox_util, bound):
+            vi = mdptoolbox_mdp.ValueIteration(*_sparse_inputs(m), 0.9, 0.01, 1000)
+        t0 = time.perf_counter()
+        vi.run()
+        t_run += time.perf_counter() - t0
+        worst = max(worst, float(np.abs(np.array(vi.V) - solutions[g].values).max()))
+    lines.append(_row("7 blocks, 3 goals, VI: teamstudy vs pymdptoolbox run()*", t_vi_ours, t_run))
+    lines.append("  * pymdptoolbox's check and _boundIter bypassed (quadratic: ~30 min per goal at 7 blocks);")
+    lines.append("    its PolicyIteration evaluates with a dense 37,201 x 37,201 solve (11 GB): not run.")
+    lines.append(f"  largest |V_PI teamstudy - V_VI pymdptoolbox| at 7 blocks: {worst:.2e}")
+    return lines
+
+
+def bench_tower_decisions(count: int) -> list[str]:
+    from sqlalchemy import select
+
+    from teamstudy.db.engine import session_factory
+    from teamstudy.db.models import Step, StudySession, Trial
+    from teamstudy.sim.runner import simulate
+
+    with tempfile.TemporaryDirectory() as tmp:
+        url = f"sqlite:///{Path(tmp) / 'bench.db'}"
+        simulate(REPO_ROOT / "studies" / "tasc-tower.yaml", participants=3, seed=9, noise=0.2,
+                 database_url=url)
+        with session_factory(url)() as db:
+            rows = db.execute(
+                select(Trial.condition, Step.state_before, Step.details, Step.step_index, Step.trial_index,
+                       Step.session_id)
+                .join(Trial, (Trial.session_id == Step.session_id) & (Trial.trial_index == Step.trial_index))
+                .where(Step.actor == "human")
+            ).all()
+            beliefs = {
+                (r.session_id, r.trial_index, r.step_index): list(r.decision["belief"].values())
+                for r in db.scalars(select(Step).where(Step.actor == "robot"))
+            }
+    runtime = StudyRuntime(load_study(REPO_ROOT / "studies" / "tasc-tower.yaml"))
+    from teamstudy.tasks.tower.rules import TowerState
+
+    samples = [
+        (runtime.agents[cond], TowerState.from_json(state), np.array(beliefs[(sid, ti, si)]),
+         details["pressed_block"])
+        for cond, state, details, si, ti, sid in rows
+    ]
+    rng = np.random.default_rng(0)
+    times = []
+    for i in rng.integers(0, len(samples), size=count):
+        agent, state, belief, pressed = samples[i]
+        t0 = time.perf_counter_ns()
+        agent.decide_simultaneous(state, belief, pressed)
+        times.append((time.perf_counter_ns() - t0) / 1e3)
+    times.sort()
+    p99 = times[min(len(times) - 1, int(np.ceil(0.99 * len(times))) - 1)]
+    return [
+        f"TASC tower decision latency (C_A from intent + candidates), agent alone, {count} decisions"
+        f" in {len(samples)} states of simulated tower trials:",
+        f"  median {statistics.median(times):.1f} us   p99 {p99:.1f} us   max {times[-1]:.1f} us"
+        "   (target: p99 under 10 ms)",
+    ]
+
+
 def run_bench(*, quick: bool = False, decisions: int = 1000) -> None:
     import warnings
 
@@ -220,5 +341,7 @@ def run_bench(*, quick: bool = False, decisions: int = 1000) -> None:
     if not quick:
         sections.append(bench_large(mdptoolbox_mdp, mdptoolbox_util))
     sections.append(bench_decisions(decisions))
+    sections.append(bench_tower(mdptoolbox_mdp, mdptoolbox_util, quick=quick))
+    sections.append(bench_tower_decisions(decisions))
     print("ratio = pymdptoolbox time / teamstudy time (higher is better for teamstudy)\n")
     print("\n\n".join("\n".join(s) for s in sections), flush=True)
