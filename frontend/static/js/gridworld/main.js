@@ -1,5 +1,6 @@
 // The navigation task page: shows the server's state, sends the participant's chosen move.
 import { api } from "../api.js";
+import { hideOverlay, setPhase as markPhase, showError, showOverlay } from "../page.js";
 import { GridRenderer } from "./render.js";
 
 const ROBOT_MOVE_MS = 450;
@@ -14,10 +15,7 @@ const els = {
   stay: document.getElementById("stay"),
   progress: document.getElementById("progress"),
   score: document.getElementById("score"),
-  overlay: document.getElementById("overlay"),
-  overlayText: document.getElementById("overlay-text"),
   overlayButton: document.getElementById("overlay-button"),
-  error: document.getElementById("error"),
   legendGoal: document.getElementById("legend-goal"),
   legendOther: document.getElementById("legend-other"),
 };
@@ -25,14 +23,8 @@ const els = {
 let view = null;
 let busy = false;
 
-function setPhase(phase) {
-  document.body.dataset.phase = phase; // your-turn | busy | ready | completed (tests wait on it)
-}
+const setPhase = markPhase;
 
-function showError(message) {
-  els.error.textContent = message || "";
-  els.error.hidden = !message;
-}
 
 function frame(v) {
   const t = v.trial || {};
@@ -59,7 +51,7 @@ function render(v) {
   const t = v.trial;
   els.progress.textContent = t ? `Trial ${t.number} of ${v.trial_count}` : `${v.trial_count} trials done`;
   renderer.draw(frame(v));
-  els.overlay.hidden = true;
+  hideOverlay();
   els.stay.disabled = true;
   if (v.status === "completed") {
     showOverlay(`${outcomeText(v.previous_trial)}All trials are done, thank you! Your completion code is ${v.completion_code}.`, null);
@@ -86,12 +78,6 @@ function render(v) {
   }
 }
 
-function showOverlay(text, buttonLabel) {
-  els.overlayText.textContent = text;
-  els.overlayButton.hidden = !buttonLabel;
-  els.overlayButton.textContent = buttonLabel || "";
-  els.overlay.hidden = false;
-}
 
 async function play(events, before) {
   let car = before;
@@ -141,7 +127,7 @@ canvas.addEventListener("click", (event) => {
 els.stay.addEventListener("click", () => act("idle"));
 els.overlayButton.addEventListener("click", () => {
   if (busy || !view || view.status !== "ready") return;
-  els.overlay.hidden = true;
+  hideOverlay();
   send(api.startTrial(sid, view.trial.index), view.task.start);
 });
 

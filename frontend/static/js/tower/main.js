@@ -2,6 +2,7 @@
 // The server decides the robot's move at the press, applies both moves at the drop, and owns the
 // exhaustion meter; this page only shows what the server says.
 import { api } from "../api.js";
+import { hideOverlay, setPhase as markPhase, showError, showOverlay } from "../page.js";
 import { AREAS, areaAt, areaOf, blockWidth, landing, slot } from "./layout.js";
 
 const root = document.querySelector(".play");
@@ -11,10 +12,7 @@ const els = {
   turn: document.getElementById("turn"),
   progress: document.getElementById("progress"),
   score: document.getElementById("score"),
-  overlay: document.getElementById("overlay"),
-  overlayText: document.getElementById("overlay-text"),
   overlayButton: document.getElementById("overlay-button"),
-  error: document.getElementById("error"),
   meterFill: document.getElementById("meter-fill"),
   meterValue: document.getElementById("meter-value"),
   target: document.getElementById("target"),
@@ -30,13 +28,9 @@ let scale = 1;
 
 function setPhase(p) {
   phase = p;
-  document.body.dataset.phase = p === "input" ? "your-turn" : p; // tests wait on it
+  markPhase(p === "input" ? "your-turn" : p);
 }
 
-function showError(message) {
-  els.error.textContent = message || "";
-  els.error.hidden = !message;
-}
 
 function fit() {
   const wrap = stage.parentElement;
@@ -92,12 +86,6 @@ function layout(state) {
   }
 }
 
-function showOverlay(text, label) {
-  els.overlayText.textContent = text;
-  els.overlayButton.hidden = !label;
-  els.overlayButton.textContent = label || "";
-  els.overlay.hidden = false;
-}
 
 function outcomeText(prev) {
   if (!prev) return "";
@@ -111,7 +99,7 @@ function render(v) {
   fit();
   clearTimeout(idleTimer);
   const t = v.trial;
-  els.overlay.hidden = true;
+  hideOverlay();
   if (v.status === "completed") {
     showOverlay(`${outcomeText(v.previous_trial)}All towers are done, thank you! Your completion code is ${v.completion_code}.`, null);
     els.turn.textContent = "Finished";
@@ -282,7 +270,7 @@ async function release(d) {
 
 els.overlayButton.addEventListener("click", () => {
   if (phase !== "ready" || !view) return;
-  els.overlay.hidden = true;
+  hideOverlay();
   setPhase("busy");
   send(api.startTrial(sid, view.trial.index));
 });
