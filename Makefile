@@ -4,8 +4,9 @@ VENV := .venv
 BIN := $(VENV)/bin
 PORT ?= 8000
 CHROMIUM := /usr/bin/chromium
+PG_INITDB := /usr/lib/postgresql/15/bin/initdb
 
-.PHONY: run test install install-test chromium bench lint clean
+.PHONY: run test install install-test chromium postgres bench clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -33,10 +34,20 @@ chromium:
 	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null; \
 	fi
 
+# The database tests run on SQLite and on a throwaway PostgreSQL 15 cluster the suite starts itself.
+postgres:
+	@if [ ! -x $(PG_INITDB) ]; then \
+	  if [ "$$(id -u)" != 0 ]; then \
+	    echo "make test: PostgreSQL 15 is missing and installing it needs root: run 'sudo apt-get install -y postgresql'" >&2; exit 1; \
+	  fi; \
+	  echo "make test: installing Debian's postgresql for the database tests"; \
+	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq postgresql >/dev/null; \
+	fi
+
 run: install
 	PORT=$(PORT) $(BIN)/teamstudy serve
 
-test: install-test chromium
+test: install-test chromium postgres
 	$(BIN)/python -m pytest $(PYTEST_ARGS)
 
 bench: install-test
