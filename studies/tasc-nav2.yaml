@@ -37,6 +37,48 @@ conditions:
   - {name: legibility, label: Legibility, weights: {value: 0.7, effort: 0.0, legibility: 0.3}}
 trials:
   goal_order: random             # all three goals per condition, in random order
+  practice_trials: 1             # one practice trial first, with a random goal
+predict_robot_goal: true      # after every robot move: which goal, how confident (1-5)
+
+consent:
+  paragraphs:
+    - This is a research study about how people work with robot teammates. You will play a short game with a simulated robot, then answer questions about it. It takes about 12 minutes.
+    - Taking part is voluntary; you may stop at any time by closing the page. We record your moves in the game and your answers. We do not ask for your name; your worker id is stored only in a coded (pseudonymized) form in the data we analyse.
+    - If you have questions about this study, contact the researcher named in the task listing.
+questionnaire:
+  title: About the robot teammate you just played with
+  intro: Please rate how much you agree with each statement about the robot in the games you just played.
+  scale: {points: 5, labels: [Strongly disagree, Disagree, Neither agree nor disagree, Agree, Strongly agree]}
+  items:                       # the paper's Table I, worded for this task (ours); "reverse" items score 6 - answer
+    - {id: mr1, subscale: MR, text: "The robot's moves showed me clearly which goal it was going to."}
+    - {id: mr2, subscale: MR, reverse: true, text: "The robot did not understand what I was trying to accomplish."}
+    - {id: mr3, subscale: MR, text: "I knew which goal the robot was going towards."}
+    - {id: cja1, subscale: CJA, reverse: true, text: "The robot was lazy."}
+    - {id: cja2, subscale: CJA, text: "The robot put forth its best effort."}
+    - {id: check, attention_answer: 2, text: "To show that you are reading carefully, select Disagree for this statement."}
+    - {id: cms1, subscale: CMS, text: "The robot tried to help me."}
+    - {id: cms2, subscale: CMS, reverse: true, text: "The robot did not cooperate with me."}
+    - {id: cms3, subscale: CMS, text: "The robot wanted to make the task easier for me."}
+    - {id: cms4, subscale: CMS, reverse: true, text: "The robot did not care about supporting me."}
+post_study:
+  question: Out of the two robot teammate programs, which one do you prefer? Why?
+  choices: [The first robot, The second robot, No preference]
+demographics:
+  ask_age: true
+debrief: Thank you for taking part! The robot's behaviour differed between participants and between the two parts of this study; this helps us learn which robot behaviour people find the most team-like.
+recruitment:
+  platform: mturk              # an MTurk link; the same study also works from a plain or Prolific link
+  payment: "$1.80 for about 12 minutes"
+assignment:
+  per_cell: 17
+  lease_minutes: 30
+  counterbalance: permutations
+exclusions:
+  first_session_only: true
+  incomplete_questionnaire: true
+  straight_lining: true
+  attention_check: true
+  final_prediction_wrong: true  # the paper's extra rule for this study
 notes:
   - Idle costs -1 (the paper prices only cardinal -1 and diagonal -2 moves; we price staying like a step).
   - Start cell is our choice; the paper does not give it.

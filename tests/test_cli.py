@@ -33,17 +33,17 @@ def test_validate_reports_ok_and_errors(tmp_path: Path) -> None:
 
 def test_simulate_then_export(tmp_path: Path) -> None:
     env = {"DATABASE_URL": f"sqlite:///{tmp_path / 'cli.db'}"}
-    sim = run("simulate", "studies/tasc-nav1.yaml", "--participants", "3", "--seed", "4", env=env)
+    sim = run("simulate", "studies/tasc-nav1.yaml", "--participants", "3", "--seed", "4", "--quiet", env=env)
     assert sim.returncode == 0, sim.stderr
-    assert "simulated 3 participants of tasc-nav1" in sim.stdout and "12 trials" in sim.stdout
+    assert "simulated 3 participants of tasc-nav1" in sim.stdout and "15 trials" in sim.stdout
     out = run("export", "--out", str(tmp_path / "out"), env=env)
     assert out.returncode == 0, out.stderr
-    with open(tmp_path / "out" / "sessions.csv") as fh:
+    with open(tmp_path / "out" / "participants.csv") as fh:
         sessions = list(csv.DictReader(fh))
     assert len(sessions) == 3 and all(s["simulated"] == "1" for s in sessions)
     assert sorted(s["condition_order"] for s in sessions) == ['["equal"]', '["legibility"]', '["value"]']
     with open(tmp_path / "out" / "trials.csv") as fh:
-        assert len(list(csv.DictReader(fh))) == 12
+        assert len(list(csv.DictReader(fh))) == 15  # a practice trial and four goals each
     assert len(list((tmp_path / "out" / "configs").glob("*.json"))) == 1
 
 

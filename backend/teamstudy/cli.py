@@ -76,7 +76,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
 
     summary = simulate(
         Path(args.study), participants=args.participants, seed=args.seed, url=args.url,
-        noise=args.noise,
+        noise=args.noise, misbehave=args.misbehave, progress=not args.quiet,
     )
     print(summary)
     return 0
@@ -88,10 +88,11 @@ def cmd_export(args: argparse.Namespace) -> int:
 
     settings = get_settings()
     with session_factory(settings.database_url)() as db:
-        summary = export_all(db, Path(args.out), study_id=args.study)
+        summary = export_all(db, Path(args.out), study_id=args.study, key=settings.pseudonym_key_bytes(),
+                             raw_ids=args.raw_ids, include_simulated=not args.no_simulated)
     print(
-        f"teamstudy: wrote {summary.sessions} sessions, {summary.trials} trials, {summary.steps} "
-        f"steps and {summary.configs} configurations to {args.out}"
+        f"teamstudy: wrote {summary.sessions} participants ({summary.excluded} excluded), "
+        f"{summary.trials} trials, {summary.steps} steps and {summary.configs} configurations to {args.out}"
     )
     return 0
 
@@ -126,11 +127,18 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--url", default=None, help="a running server; default: start one in-process")
     p.add_argument("--noise", type=float, default=0.1, help="chance of a random move (default 0.1)")
+    p.add_argument("--misbehave", type=float, default=0.0,
+                   help="share of participants who misbehave (straight-lining, failed attention "
+                        "checks, incomplete questionnaires, refreshes, repeat entries)")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=cmd_simulate)
 
     p = sub.add_parser("export", help="write the data as CSV with the configurations")
     p.add_argument("--out", required=True)
     p.add_argument("--study", default=None, help="only this study id")
+    p.add_argument("--raw-ids", action="store_true",
+                   help="write recruitment ids as they are (default: pseudonymized by a keyed hash)")
+    p.add_argument("--no-simulated", action="store_true", help="leave simulated participants out")
     p.set_defaults(func=cmd_export)
 
     p = sub.add_parser("bench", help="time the solvers and the agent beside pymdptoolbox")

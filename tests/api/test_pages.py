@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 
-def test_landing_explains_the_task_and_starts_a_session(client) -> None:
+def test_landing_consent_instructions_then_the_task(client) -> None:
     page = client.get("/s/tasc-nav1?condition=equal&workerId=W1")
     assert page.status_code == 200
     assert "Drive the car together" in page.text and "dark green" in page.text
@@ -12,7 +12,14 @@ def test_landing_explains_the_task_and_starts_a_session(client) -> None:
                           follow_redirects=False)
     assert started.status_code == 303
     sid = started.headers["location"].removeprefix("/play/")
-    assert client.cookies.get("ts_session_tasc-nav1") == sid
+    consent = client.get(f"/play/{sid}")
+    assert "Consent to take part" in consent.text and f"/play/{sid}/pages/0" in consent.text
+    r = client.post(f"/play/{sid}/pages/0", data={"agree": "yes"}, follow_redirects=False)
+    assert r.status_code == 303 and r.headers["location"] == f"/play/{sid}"
+    assert "I have read the instructions" in client.get(f"/play/{sid}").text
+    # A repeated consent form (a double click, the back button) changes nothing.
+    client.post(f"/play/{sid}/pages/0", data={"agree": "yes"})
+    client.post(f"/play/{sid}/pages/1", data={})
     play = client.get(f"/play/{sid}")
     assert play.status_code == 200 and 'data-session="' + sid in play.text
     assert "/static/js/gridworld/main.js" in play.text

@@ -7,12 +7,13 @@ from sqlalchemy import func, select
 from teamstudy.db.engine import session_factory
 from teamstudy.db.models import ConfigSnapshot, Step, StudySession, Trial
 from teamstudy.tasks.gridworld.rules import apply_move
+from tests.utils import to_trials
 
 
 def new_session(client, study="tasc-nav1", **body):
     r = client.post(f"/api/studies/{study}/sessions", json=body)
     assert r.status_code == 201, r.text
-    return r.json()
+    return to_trials(client, r.json())
 
 
 def count_steps(db_url: str) -> int:
@@ -22,7 +23,7 @@ def count_steps(db_url: str) -> int:
 
 def test_a_trial_starts_with_the_robot_and_every_move_is_stored(client, db_url) -> None:
     view = new_session(client, condition="value", seed=7)
-    assert view["status"] == "ready" and view["trial_count"] == 4
+    assert view["status"] == "ready" and view["trial_count"] == 5  # a practice trial, four goals
     assert "condition" not in view and "weights" not in str(view)  # participants are blind
     sid = view["session_id"]
     started = client.post(f"/api/sessions/{sid}/trials/0/start").json()
@@ -136,6 +137,9 @@ def test_moves_before_a_trial_starts_or_after_the_end_are_refused(client) -> Non
     assert r.status_code == 409 and "has not started" in r.json()["detail"]
     r = client.post(f"/api/sessions/{sid}/trials/2/start")
     assert r.status_code == 409 and "current trial is 0" in r.json()["detail"]
+    fresh = client.post("/api/studies/tasc-nav1/sessions", json={}).json()
+    r = client.post(f"/api/sessions/{fresh['session_id']}/trials/0/start")
+    assert r.status_code == 409 and "finish the current page first" in r.json()["detail"]
     first = client.post(f"/api/sessions/{sid}/trials/0/start").json()
     again = client.post(f"/api/sessions/{sid}/trials/0/start").json()  # idempotent
     assert again["trial"]["step_index"] == first["trial"]["step_index"] == 1
@@ -150,24 +154,28 @@ def test_unknown_things_get_clear_errors(client) -> None:
     assert r.status_code == 422 and "value, equal, legibility" in r.json()["detail"]
 
 
-def test_conditions_in_turn_and_within_subjects_order(client, db_url) -> None:
-    ids = [new_session(client)["session_id"] for _ in range(4)]
+def test_least_filled_cells_and_within_subjects_order(client, db_url) -> None:
+    ids = [new_session(client)["session_id"] for _ in range(6)]
     with session_factory(db_url)() as db:
         orders = [db.get(StudySession, i).condition_order for i in ids]
-    assert orders == [["value"], ["equal"], ["legibility"], ["value"]]
+    # Each cell fills before any gets a second participant (ties broken at random).
+    assert sorted(o[0] for o in orders[:3]) == ["equal", "legibility", "value"]
+    assert sorted(o[0] for o in orders[3:]) == ["equal", "legibility", "value"]
     nav2 = new_session(client, "tasc-nav2", condition="legibility")
-    assert nav2["trial_count"] == 6
+    assert nav2["trial_count"] == 7
     assert nav2["trial"]["goal"] is None  # nav 2: the participant is not told the goal
     with session_factory(db_url)() as db:
         trials = db.scalars(select(Trial).where(Trial.session_id == nav2["session_id"])
                             .order_by(Trial.trial_index)).all()
-    assert [t.condition for t in trials] == ["legibility"] * 3 + ["value"] * 3
-    assert sorted(t.goal for t in trials[:3]) == ["A", "B", "C"]
+    assert [t.condition for t in trials] == ["legibility"] * 4 + ["value"] * 3
+    assert [t.practice for t in trials] == [True] + [False] * 6
+    assert sorted(t.goal for t in trials[1:4]) == ["A", "B", "C"]
 
 
 def test_a_finished_trial_records_its_measures(client, db_url) -> None:
     sid = new_session(client, condition="value", seed=3)["session_id"]
     view = client.post(f"/api/sessions/{sid}/trials/0/start").json()
+    assert view["trial"]["practice"] is True
     goal = next(g for g in view["task"]["goals"] if g["name"] == view["trial"]["goal"])
     while view["status"] == "playing":
         t = view["trial"]

@@ -10,13 +10,15 @@ from sqlalchemy.orm.attributes import flag_modified
 
 from teamstudy.db.engine import session_factory
 from teamstudy.db.models import Step, Trial
+from tests.utils import to_trials
 
 RATE = 8.2  # studies/tasc-tower.yaml
 
 
 def start(client, simulated=True, condition="value"):
-    sid = client.post("/api/studies/tasc-tower/sessions",
-                      json={"condition": condition, "simulated": simulated, "seed": 1}).json()["session_id"]
+    created = client.post("/api/studies/tasc-tower/sessions",
+                          json={"condition": condition, "simulated": simulated, "seed": 1}).json()
+    sid = to_trials(client, created)["session_id"]
     view = client.post(f"/api/sessions/{sid}/trials/0/start").json()
     assert view["trial"]["practice"] is True and view["trial"]["state"]["storage"] == list(range(7))
     return sid, view

@@ -11,7 +11,16 @@ from sqlalchemy import select
 from teamstudy.db.engine import session_factory
 from teamstudy.db.models import Step, Trial
 
-SETTLED = "['your-turn', 'ready', 'completed'].includes(document.body.dataset.phase)"
+SETTLED = "['your-turn', 'ready', 'completed', 'page', 'predict'].includes(document.body.dataset.phase)"
+
+
+def through_consent(page: Page) -> None:
+    """Start, agree, read the instructions: the task page follows."""
+    page.click("#start")
+    page.wait_for_url("**/play/*")
+    expect(page.get_by_role("heading", name="Consent to take part")).to_be_visible()
+    page.click("#agree")
+    page.click("#continue")
 
 
 def shortest_path_step(view: dict) -> dict:
@@ -37,10 +46,9 @@ def test_participant_plays_a_nav1_trial_by_clicking(page: Page, live_server, tmp
     page.set_viewport_size({"width": 1280, "height": 800})
     page.goto(f"{base}/s/tasc-nav1?condition=equal")
     expect(page.get_by_role("heading", name="Drive the car together")).to_be_visible()
-    page.click("#start")
-    page.wait_for_url("**/play/*")
+    through_consent(page)
     sid = page.url.rsplit("/", 1)[1]
-    expect(page.locator("#overlay-button")).to_have_text("Start trial 1 of 4")
+    expect(page.locator("#overlay-button")).to_have_text("Start trial 1 of 5")
     page.click("#overlay-button")
     clicked = []
     for _ in range(40):
@@ -60,14 +68,14 @@ def test_participant_plays_a_nav1_trial_by_clicking(page: Page, live_server, tmp
         )
     page.wait_for_function(SETTLED)
     expect(page.locator("#overlay-text")).to_contain_text("The car reached the goal.")
-    expect(page.locator("#overlay-button")).to_have_text("Start trial 2 of 4")
+    expect(page.locator("#overlay-button")).to_have_text("Start trial 2 of 5")
     page.screenshot(path=str(tmp_path / "nav1-after-trial.png"))
 
     with session_factory(db_url)() as db:
         trial = db.scalar(select(Trial).where(Trial.session_id == sid, Trial.trial_index == 0))
         steps = db.scalars(select(Step).where(Step.session_id == sid, Step.trial_index == 0)
                            .order_by(Step.step_index)).all()
-    assert trial.status == "succeeded" and trial.condition == "equal"
+    assert trial.status == "succeeded" and trial.condition == "equal" and trial.practice
     assert [s.actor for s in steps] == ["robot", "human"] * (len(steps) // 2) + ["robot"] * (len(steps) % 2)
     assert [s.action for s in steps if s.actor == "human"] == clicked
     goal = next(g for g in view["task"]["goals"] if g["name"] == trial.goal)
@@ -82,16 +90,20 @@ def test_participant_plays_a_nav1_trial_by_clicking(page: Page, live_server, tmp
 def test_a_refresh_resumes_where_the_participant_was(page: Page, live_server) -> None:
     base, _ = live_server
     page.goto(f"{base}/s/tasc-nav2?condition=legibility")
-    page.click("#start")
-    page.wait_for_url("**/play/*")
+    through_consent(page)
     page.click("#overlay-button")
-    page.wait_for_function(SETTLED)
+    # Nav 2: after each robot move, say which goal it is heading to and how sure, then move.
+    page.wait_for_function("document.body.dataset.phase === 'predict'")
+    page.check('#prediction input[name="goal"][value="B"]')
+    page.check('#prediction input[name="confidence"][value="4"]')
+    page.click("#predict")
+    page.wait_for_function("document.body.dataset.phase === 'your-turn'")
     page.click("#stay")
-    page.wait_for_function(f"({SETTLED}) && document.body.dataset.step === '3'")
+    page.wait_for_function("document.body.dataset.phase === 'predict' && document.body.dataset.step === '3'")
     page.reload()
-    page.wait_for_function(f"({SETTLED}) && document.body.dataset.step === '3'")
-    expect(page.locator("#progress")).to_have_text("Trial 1 of 6")
+    page.wait_for_function("document.body.dataset.phase === 'predict' && document.body.dataset.step === '3'")
+    expect(page.locator("#progress")).to_have_text("Trial 1 of 7")
     # Nav 2: the goal is not shown as the participant's; the goals carry letters instead.
     expect(page.locator("#legend-other")).to_contain_text("only the robot knows")
     page.goto(f"{base}/s/tasc-nav2")  # the study link again: same session, same place
-    page.wait_for_function(f"({SETTLED}) && document.body.dataset.step === '3'")
+    page.wait_for_function("document.body.dataset.phase === 'predict' && document.body.dataset.step === '3'")

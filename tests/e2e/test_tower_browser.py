@@ -11,6 +11,7 @@ from sqlalchemy import select
 from teamstudy.db.engine import session_factory
 from teamstudy.db.models import Step, Trial
 from teamstudy.sim.tower_human import planned_move
+from tests.e2e.test_nav1_browser import through_consent
 
 SETTLED = "['your-turn', 'ready', 'completed'].includes(document.body.dataset.phase)"
 
@@ -34,8 +35,7 @@ def test_participant_builds_a_tower_by_dragging(page: Page, live_server) -> None
     base, db_url = live_server
     page.set_viewport_size({"width": 1366, "height": 768})
     page.goto(f"{base}/s/tasc-tower?condition=effort")
-    page.click("#start")
-    page.wait_for_url("**/play/*")
+    through_consent(page)
     sid = page.url.rsplit("/", 1)[1]
     expect(page.locator("#overlay-button")).to_have_text("Start practice tower 1 of 7")
     page.click("#overlay-button")

@@ -6,7 +6,7 @@ from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
-__all__ = ["ActionRequest", "DropRequest", "NewSession", "PressRequest"]
+__all__ = ["ActionRequest", "DropRequest", "NewSession", "PageAnswers", "PredictionRequest", "PressRequest"]
 
 
 class NewSession(BaseModel):
@@ -14,6 +14,8 @@ class NewSession(BaseModel):
 
     condition: str | None = None
     participant_id: str | None = Field(None, max_length=200)
+    worker_id: str | None = Field(None, max_length=200)
+    platform: Literal["mturk", "prolific", "link"] = "link"
     simulated: bool = False
     seed: int | None = Field(None, ge=0, lt=2**48)
 
@@ -46,3 +48,19 @@ class DropRequest(BaseModel):
         None, ge=0, le=600_000,
         description="simulated participants only: the drag's duration (real ones are timed by the server)",
     )
+
+
+class PageAnswers(BaseModel):
+    """A form page's answers by item id (Likert items 1..points; ``choice``/``why``; ``age``/``gender``)."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    answers: dict[str, str] = {}
+
+
+class PredictionRequest(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+    step_index: int = Field(ge=0, description="the robot move this prediction follows")
+    goal: str = Field(max_length=100)
+    confidence: int = Field(ge=1, le=5)

@@ -27,6 +27,24 @@ class Settings(BaseSettings):
     cache_dir: Path = REPO_ROOT / "data" / "cache"
     host: str = "127.0.0.1"
     port: int = 8000
+    # The researcher pages and API answer only with this token (a login form or a Bearer header);
+    # unset, the researcher side is closed.
+    researcher_token: str | None = None
+    # Key of the keyed hash that pseudonymizes recruitment ids in exports; unset, one is generated
+    # once and kept in data/pseudonym.key.
+    pseudonym_key: str | None = None
+
+    def pseudonym_key_bytes(self) -> bytes:
+        if self.pseudonym_key:
+            return self.pseudonym_key.encode()
+        path = self.cache_dir.parent / "pseudonym.key"
+        if not path.exists():
+            import secrets
+
+            path.parent.mkdir(parents=True, exist_ok=True)
+            path.write_text(secrets.token_hex(32))
+            path.chmod(0o600)
+        return path.read_text().strip().encode()
 
 
 @lru_cache

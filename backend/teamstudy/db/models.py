@@ -18,7 +18,10 @@ from sqlalchemy import (
 )
 from sqlalchemy.orm import DeclarativeBase, Mapped, mapped_column
 
-__all__ = ["Base", "ConfigSnapshot", "StudySession", "Trial", "Step", "utcnow"]
+__all__ = [
+    "Base", "ConfigSnapshot", "EntryLog", "Prediction", "Response", "Step", "StudySession", "Trial",
+    "utcnow",
+]
 
 
 def utcnow() -> datetime:
@@ -47,7 +50,16 @@ class StudySession(Base):
 
     id: Mapped[str] = mapped_column(String(36), primary_key=True)
     study_id: Mapped[str] = mapped_column(String(100), index=True)
+    study_group: Mapped[str] = mapped_column(String(100), index=True)
     participant_id: Mapped[str] = mapped_column(String(200))
+    # The recruitment platform's worker id (MTurk workerId, Prolific PROLIFIC_PID), if any.
+    worker_id: Mapped[str | None] = mapped_column(String(200), nullable=True, index=True)
+    platform: Mapped[str] = mapped_column(String(20), default="link")
+    resume_token: Mapped[str] = mapped_column(String(64), unique=True)
+    cell: Mapped[str] = mapped_column(String(300), index=True)
+    pages: Mapped[list[Any]]
+    page_index: Mapped[int] = mapped_column(Integer, default=0)
+    last_seen_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow)
     config_hash: Mapped[str] = mapped_column(ForeignKey("config_snapshots.hash"))
     simulated: Mapped[bool] = mapped_column(Boolean, default=False)
     condition_order: Mapped[list[Any]]
@@ -111,4 +123,53 @@ class Step(Base):
     t_ms: Mapped[int] = mapped_column(BigInteger)
     decision: Mapped[dict[str, Any] | None] = mapped_column(JSON, nullable=True)
     details: Mapped[dict[str, Any] | None] = mapped_column(JSON, nullable=True)
+    created_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow)
+
+
+class Response(Base):
+    """One answer on a questionnaire, post-study or demographics page."""
+
+    __tablename__ = "responses"
+    __table_args__ = (UniqueConstraint("session_id", "page_index", "item_id"),)
+
+    id: Mapped[int] = mapped_column(Integer, primary_key=True, autoincrement=True)
+    session_id: Mapped[str] = mapped_column(ForeignKey("sessions.id"), index=True)
+    page_index: Mapped[int] = mapped_column(Integer)
+    page: Mapped[str] = mapped_column(String(50))
+    condition: Mapped[str | None] = mapped_column(String(100), nullable=True)
+    item_id: Mapped[str] = mapped_column(String(100))
+    value: Mapped[int | None] = mapped_column(Integer, nullable=True)
+    text: Mapped[str | None] = mapped_column(String(5000), nullable=True)
+    created_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow)
+
+
+class Prediction(Base):
+    """Nav 2: after a robot move, the participant's guess of the robot's goal and confidence."""
+
+    __tablename__ = "predictions"
+    __table_args__ = (UniqueConstraint("session_id", "trial_index", "step_index"),)
+
+    id: Mapped[int] = mapped_column(Integer, primary_key=True, autoincrement=True)
+    session_id: Mapped[str] = mapped_column(ForeignKey("sessions.id"), index=True)
+    trial_index: Mapped[int] = mapped_column(Integer)
+    step_index: Mapped[int] = mapped_column(Integer)
+    robot_move: Mapped[int] = mapped_column(Integer)
+    goal: Mapped[str] = mapped_column(String(100))
+    confidence: Mapped[int] = mapped_column(Integer)
+    correct: Mapped[bool] = mapped_column(Boolean)
+    t_ms: Mapped[int] = mapped_column(BigInteger)
+    created_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow)
+
+
+class EntryLog(Base):
+    """An entry turned away (a worker id that already finished), or another notable entry."""
+
+    __tablename__ = "entry_log"
+
+    id: Mapped[int] = mapped_column(Integer, primary_key=True, autoincrement=True)
+    study_id: Mapped[str] = mapped_column(String(100), index=True)
+    worker_id: Mapped[str | None] = mapped_column(String(200), nullable=True)
+    outcome: Mapped[str] = mapped_column(String(50))
+    session_id: Mapped[str | None] = mapped_column(String(36), nullable=True)
+    params: Mapped[dict[str, Any]]
     created_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import Any
 
-__all__ = ["Conflict", "InvalidRequest", "NotFound", "ServiceError"]
+__all__ = ["Conflict", "InvalidRequest", "NotFound", "ServiceError", "TurnedAway"]
 
 
 class ServiceError(Exception):
@@ -30,3 +30,9 @@ class InvalidRequest(ServiceError):
     """The request is well-formed but not allowed (an illegal move, an unknown condition)."""
 
     status_code = 422
+
+
+class TurnedAway(ServiceError):
+    """A worker id that already took part in this study (or its group) and may not again."""
+
+    status_code = 403

@@ -1,14 +1,22 @@
 """Write a study's data to CSV, with the configuration each session ran with beside it.
 
-``steps.csv``: one row per move (robot rows carry the decision's explanation as JSON).
-``trials.csv``: one row per trial with its measures. ``sessions.csv``: one row per session.
-``configs/<hash>.json``: each configuration snapshot, named by the hash the rows cite.
+Files: ``participants.csv`` (one row per session: condition order, pseudonymized recruitment ids,
+timestamps, exclusion flags), ``trials.csv`` (the paper's measures per trial), ``steps.csv`` (every
+move; robot rows carry the decision's explanation), ``predictions.csv`` (nav 2's goal predictions),
+``survey.csv`` (long format: raw and scored answers, then subscale scores per participant and
+condition), ``configs/<hash>.json`` (each configuration snapshot, named by the hash every row cites).
+Text that a spreadsheet would run as a formula is neutralized with a leading apostrophe.
 """
 
 from __future__ import annotations
 
 import csv
+import hashlib
+import hmac
+import io
 import json
+import zipfile
+from collections import defaultdict
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -16,25 +24,40 @@ from typing import Any
 from sqlalchemy import select
 from sqlalchemy.orm import Session
 
-from teamstudy.db.models import ConfigSnapshot, Step, StudySession, Trial
+from teamstudy.db.models import ConfigSnapshot, Prediction, Response, Step, StudySession, Trial
+from teamstudy.services.exclusions import exclusion_reasons
+from teamstudy.study.schema import StudyConfig
 
-__all__ = ["ExportSummary", "STEP_COLUMNS", "TRIAL_COLUMNS", "export_all"]
+__all__ = [
+    "ExportSummary", "PARTICIPANT_COLUMNS", "STEP_COLUMNS", "TRIAL_COLUMNS", "export_all",
+    "export_zip", "neutralize", "pseudonym",
+]
 
+PARTICIPANT_COLUMNS = [
+    "participant", "session_id", "study", "study_group", "platform", "condition_order", "cell",
+    "status", "simulated", "excluded", "exclusion_reasons", "worker_id", "assignment_id", "hit_id",
+    "prolific_study_id", "prolific_session_id", "seed", "created_at", "finished_at", "config_hash",
+]
+TRIAL_COLUMNS = [
+    "participant", "session_id", "study", "condition", "trial_index", "practice", "goal",
+    "status", "reward", "task_time_s", "path_length", "human_moves", "robot_moves",
+    "human_counter_moves", "first_correct_prediction", "confidence_changes", "exhaustion_pct",
+    "restarts", "started_at", "ended_at", "config_hash", "simulated", "excluded",
+]
 STEP_COLUMNS = [
-    "session_id", "participant_id", "study", "condition", "trial_index", "goal", "step_index",
+    "participant", "session_id", "study", "condition", "trial_index", "goal", "step_index",
     "actor", "state_before", "action", "state_after", "reward", "t_ms", "decision", "details",
     "config_hash", "simulated",
 ]
-TRIAL_COLUMNS = [
-    "session_id", "participant_id", "study", "condition", "trial_index", "practice", "goal",
-    "status", "reward", "task_time_s", "path_length", "human_moves", "robot_moves",
-    "human_counter_moves", "exhaustion_pct", "restarts", "started_at", "ended_at", "config_hash",
-    "simulated",
+PREDICTION_COLUMNS = [
+    "participant", "session_id", "study", "condition", "trial_index", "practice", "goal",
+    "step_index", "robot_move", "predicted_goal", "confidence", "correct", "t_ms", "simulated",
 ]
-SESSION_COLUMNS = [
-    "session_id", "participant_id", "study", "condition_order", "status", "simulated", "seed",
-    "created_at", "finished_at", "config_hash",
+SURVEY_COLUMNS = [
+    "participant", "session_id", "study", "condition", "page", "row_type", "item_id", "subscale",
+    "reverse", "raw", "scored", "text", "simulated", "excluded",
 ]
+FORMULA_START = ("=", "+", "-", "@", "\t", "\r")
 
 
 @dataclass(frozen=True)
@@ -43,6 +66,21 @@ class ExportSummary:
     trials: int
     steps: int
     configs: int
+    excluded: int
+
+
+def neutralize(value: Any) -> Any:
+    """A text cell a spreadsheet would run as a formula gets a leading apostrophe."""
+    if isinstance(value, str) and value.startswith(FORMULA_START):
+        return "'" + value
+    return value
+
+
+def pseudonym(key: bytes, value: str | None) -> str:
+    """A keyed hash (HMAC-SHA256, first 16 hex digits) of a recruitment id; stable for one key."""
+    if not value:
+        return ""
+    return hmac.new(key, value.encode(), hashlib.sha256).hexdigest()[:16]
 
 
 def _json(value: Any) -> str:
@@ -58,65 +96,152 @@ def _iso(value: Any) -> str:
     return value.isoformat() if value is not None else ""
 
 
-def export_all(db: Session, out: Path, *, study_id: str | None = None) -> ExportSummary:
-    """Export every session (or one study's) to ``out``; creates the folder."""
+class _Writer:
+    def __init__(self, fh: Any, columns: list[str]) -> None:
+        self.writer = csv.writer(fh)
+        self.writer.writerow(columns)
+        self.rows = 0
+
+    def row(self, values: list[Any]) -> None:
+        self.writer.writerow([neutralize(v) for v in values])
+        self.rows += 1
+
+
+def _nav2_measures(predictions: list[Prediction]) -> tuple[Any, Any]:
+    """First correct prediction (robot moves seen) and confidence changes (rating went up or down)."""
+    if not predictions:
+        return "", ""
+    first = next((p.robot_move for p in predictions if p.correct), "")
+    changes = sum(1 for a, b in zip(predictions, predictions[1:]) if a.confidence != b.confidence)
+    return first, changes
+
+
+def export_all(
+    db: Session, out: Path, *, study_id: str | None = None, key: bytes = b"", raw_ids: bool = False,
+    include_simulated: bool = True,
+) -> ExportSummary:
+    """Export every session (or one study's) to ``out``; creates the folder.
+
+    Recruitment ids are pseudonymized with ``key`` unless ``raw_ids``.
+    """
     out.mkdir(parents=True, exist_ok=True)
     (out / "configs").mkdir(exist_ok=True)
     query = select(StudySession).order_by(StudySession.created_at, StudySession.id)
     if study_id:
         query = query.where(StudySession.study_id == study_id)
+    if not include_simulated:
+        query = query.where(StudySession.simulated.is_(False))
     sessions = {s.id: s for s in db.scalars(query)}
-    trials = {
-        (t.session_id, t.trial_index): t
-        for t in db.scalars(select(Trial).order_by(Trial.session_id, Trial.trial_index))
-        if t.session_id in sessions
-    }
-    with open(out / "sessions.csv", "w", newline="", encoding="utf-8") as fh:
-        writer = csv.writer(fh)
-        writer.writerow(SESSION_COLUMNS)
+    snapshots = {h: db.get(ConfigSnapshot, h) for h in {s.config_hash for s in sessions.values()}}
+    configs = {h: StudyConfig.model_validate(snap.config) for h, snap in snapshots.items() if snap}
+    trials = [t for t in db.scalars(select(Trial).order_by(Trial.session_id, Trial.trial_index))
+              if t.session_id in sessions]
+    responses = [r for r in db.scalars(select(Response).order_by(Response.session_id, Response.page_index, Response.id))
+                 if r.session_id in sessions]
+    predictions = [p for p in db.scalars(select(Prediction).order_by(Prediction.session_id, Prediction.trial_index, Prediction.step_index))
+                   if p.session_id in sessions]
+    reasons = exclusion_reasons(list(sessions.values()), configs, responses, trials, predictions)
+
+    def ident(value: str | None) -> str:
+        return (value or "") if raw_ids else pseudonym(key, value)
+
+    def who(s: StudySession) -> str:
+        return ident(s.worker_id) if s.worker_id else s.participant_id
+
+    trial_of = {(t.session_id, t.trial_index): t for t in trials}
+    preds_of: dict[tuple[str, int], list[Prediction]] = defaultdict(list)
+    for p in predictions:
+        preds_of[(p.session_id, p.trial_index)].append(p)
+
+    with open(out / "participants.csv", "w", newline="", encoding="utf-8") as fh:
+        w = _Writer(fh, PARTICIPANT_COLUMNS)
         for s in sessions.values():
-            writer.writerow([
-                s.id, s.participant_id, s.study_id, _json(s.condition_order), s.status,
-                int(s.simulated), s.seed, _iso(s.created_at), _iso(s.finished_at), s.config_hash,
+            params = s.entry_params or {}
+            w.row([
+                who(s), s.id, s.study_id, s.study_group, s.platform, _json(s.condition_order), s.cell,
+                s.status, int(s.simulated), int(bool(reasons[s.id])), ";".join(reasons[s.id]),
+                ident(s.worker_id), ident(params.get("assignmentId")), ident(params.get("hitId")),
+                ident(params.get("STUDY_ID")), ident(params.get("SESSION_ID")), s.seed,
+                _iso(s.created_at), _iso(s.finished_at), s.config_hash,
             ])
     with open(out / "trials.csv", "w", newline="", encoding="utf-8") as fh:
-        writer = csv.writer(fh)
-        writer.writerow(TRIAL_COLUMNS)
-        for (sid, _), t in trials.items():
-            s = sessions[sid]
-            writer.writerow([
-                sid, s.participant_id, s.study_id, t.condition, t.trial_index, int(t.practice),
-                t.goal, t.status, _blank(t.reward),
-                "" if t.task_time_ms is None else t.task_time_ms / 1000.0,
+        w = _Writer(fh, TRIAL_COLUMNS)
+        for t in trials:
+            s = sessions[t.session_id]
+            first, changes = _nav2_measures(preds_of.get((t.session_id, t.trial_index), []))
+            w.row([
+                who(s), s.id, s.study_id, t.condition, t.trial_index, int(t.practice), t.goal, t.status,
+                _blank(t.reward), "" if t.task_time_ms is None else t.task_time_ms / 1000.0,
                 _blank(t.path_length), _blank(t.human_moves), _blank(t.robot_moves),
-                _blank(t.counter_moves), _blank(t.exhaustion), _blank(t.restarts),
+                _blank(t.counter_moves), first, changes, _blank(t.exhaustion), _blank(t.restarts),
                 _iso(t.started_at), _iso(t.ended_at), s.config_hash, int(s.simulated),
+                int(bool(reasons[s.id])),
             ])
-    n_steps = 0
     with open(out / "steps.csv", "w", newline="", encoding="utf-8") as fh:
-        writer = csv.writer(fh)
-        writer.writerow(STEP_COLUMNS)
-        steps = db.scalars(
-            select(Step).order_by(Step.session_id, Step.trial_index, Step.step_index)
-        )
-        for st in steps:
+        w = _Writer(fh, STEP_COLUMNS)
+        for st in db.scalars(select(Step).order_by(Step.session_id, Step.trial_index, Step.step_index, Step.id)):
             s = sessions.get(st.session_id)
             if s is None:
                 continue
-            t = trials[(st.session_id, st.trial_index)]
-            writer.writerow([
-                st.session_id, s.participant_id, s.study_id, t.condition, st.trial_index, t.goal,
-                st.step_index, st.actor, _json(st.state_before), st.action, _json(st.state_after),
-                st.reward, st.t_ms, _json(st.decision), _json(st.details), s.config_hash,
-                int(s.simulated),
+            t = trial_of[(st.session_id, st.trial_index)]
+            w.row([
+                who(s), st.session_id, s.study_id, t.condition, st.trial_index, t.goal, st.step_index,
+                st.actor, _json(st.state_before), st.action, _json(st.state_after), st.reward, st.t_ms,
+                _json(st.decision), _json(st.details), s.config_hash, int(s.simulated),
             ])
-            n_steps += 1
-    hashes = {s.config_hash for s in sessions.values()}
-    for digest in sorted(hashes):
-        snapshot = db.get(ConfigSnapshot, digest)
+        n_steps = w.rows
+    with open(out / "predictions.csv", "w", newline="", encoding="utf-8") as fh:
+        w = _Writer(fh, PREDICTION_COLUMNS)
+        for p in predictions:
+            s, t = sessions[p.session_id], trial_of[(p.session_id, p.trial_index)]
+            w.row([who(s), s.id, s.study_id, t.condition, p.trial_index, int(t.practice), t.goal,
+                   p.step_index, p.robot_move, p.goal, p.confidence, int(p.correct), p.t_ms, int(s.simulated)])
+    with open(out / "survey.csv", "w", newline="", encoding="utf-8") as fh:
+        w = _Writer(fh, SURVEY_COLUMNS)
+        for session_id, rows in _group(responses).items():
+            s = sessions[session_id]
+            config = configs[s.config_hash]
+            q = config.questionnaire
+            items = {i.id: i for i in q.items} if q else {}
+            sums: dict[tuple[str, str], list[int]] = defaultdict(list)
+            for r in rows:
+                item = items.get(r.item_id) if r.page == "questionnaire" else None
+                scored = r.value
+                if item is not None and item.reverse and r.value is not None:
+                    scored = q.scale.points + 1 - r.value  # type: ignore[union-attr]
+                if item is not None and item.subscale and scored is not None:
+                    sums[(r.condition or "", item.subscale)].append(scored)
+                w.row([who(s), s.id, s.study_id, _blank(r.condition), r.page, "item", r.item_id,
+                       _blank(item.subscale if item else None), int(bool(item and item.reverse)),
+                       _blank(r.value), _blank(scored), _blank(r.text), int(s.simulated),
+                       int(bool(reasons[s.id]))])
+            for (condition, subscale), values in sorted(sums.items()):
+                w.row([who(s), s.id, s.study_id, condition, "questionnaire", "subscale", subscale,
+                       subscale, "", "", sum(values) / len(values), "", int(s.simulated),
+                       int(bool(reasons[s.id]))])
+    for digest, snapshot in sorted(snapshots.items()):
         assert snapshot is not None
         (out / "configs" / f"{digest}.json").write_text(
             json.dumps({"hash": digest, "config": snapshot.config}, indent=2, sort_keys=True),
             encoding="utf-8",
         )
-    return ExportSummary(len(sessions), len(trials), n_steps, len(hashes))
+    return ExportSummary(len(sessions), len(trials), n_steps, len(snapshots),
+                         sum(1 for r in reasons.values() if r))
+
+
+def _group(responses: list[Response]) -> dict[str, list[Response]]:
+    out: dict[str, list[Response]] = defaultdict(list)
+    for r in responses:
+        out[r.session_id].append(r)
+    return out
+
+
+def export_zip(db: Session, folder: Path, **kwargs: Any) -> bytes:
+    """The same files, zipped in memory (the researcher dashboard's download)."""
+    export_all(db, folder, **kwargs)
+    buffer = io.BytesIO()
+    with zipfile.ZipFile(buffer, "w", zipfile.ZIP_DEFLATED) as zf:
+        for path in sorted(folder.rglob("*")):
+            if path.is_file():
+                zf.write(path, path.relative_to(folder).as_posix())
+    return buffer.getvalue()

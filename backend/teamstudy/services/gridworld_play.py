@@ -5,16 +5,17 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
-from sqlalchemy import select
+from sqlalchemy import func, select
 from sqlalchemy.orm import Session
 
-from teamstudy.db.models import Step, Trial
+from teamstudy.db.models import Prediction, Step, Trial
+from teamstudy.services.clock import now_ms
 from teamstudy.services.errors import InvalidRequest
 from teamstudy.services.step_log import record_step
 from teamstudy.study.runtime import StudyRuntime
 from teamstudy.tasks.gridworld.rules import GridTrial, StepOutcome, count_counter_moves
 
-__all__ = ["begin", "human_move", "measures"]
+__all__ = ["awaiting_prediction", "begin", "human_move", "measures", "predict"]
 
 
 def _load(trial: Trial) -> GridTrial:
@@ -30,8 +31,9 @@ def _load(trial: Trial) -> GridTrial:
     )
 
 
-def _store(trial: Trial, state: GridTrial) -> None:
+def _store(trial: Trial, state: GridTrial, awaiting_prediction: int | None = None) -> None:
     trial.task_state = {
+        "awaiting_prediction": awaiting_prediction,
         "x": state.position[0],
         "y": state.position[1],
         "next_actor": state.next_actor,
@@ -66,6 +68,13 @@ def _robot_move(db: Session, runtime: StudyRuntime, trial: Trial, state: GridTri
     return state, outcome
 
 
+def _awaiting(runtime: StudyRuntime, trial: Trial, state: GridTrial, robot_moved: bool) -> int | None:
+    """Nav 2: after each robot move (while the trial goes on) the participant predicts its goal."""
+    if runtime.config.predict_robot_goal and robot_moved and not state.done:
+        return trial.next_step - 1
+    return None
+
+
 def begin(db: Session, runtime: StudyRuntime, trial: Trial) -> tuple[bool, list[dict[str, Any]]]:
     """Start a trial (the robot moves first if it is the first mover); returns (done, events)."""
     state = GridTrial.begin(runtime.task.spec, trial.goal)  # type: ignore[arg-type]
@@ -73,8 +82,12 @@ def begin(db: Session, runtime: StudyRuntime, trial: Trial) -> tuple[bool, list[
     if state.next_actor == "robot":
         state, outcome = _robot_move(db, runtime, trial, state)
         events.append(_event(outcome))
-    _store(trial, state)
+    _store(trial, state, _awaiting(runtime, trial, state, bool(events)))
     return state.done, events
+
+
+def awaiting_prediction(trial: Trial) -> int | None:
+    return (trial.task_state or {}).get("awaiting_prediction")
 
 
 def human_move(
@@ -87,6 +100,8 @@ def human_move(
     state = _load(trial)
     if state.next_actor != "human":
         raise conflict("it is the robot's turn")
+    if awaiting_prediction(trial) is not None:
+        raise conflict("first say which goal you think the robot is heading to")
     spec = runtime.task.spec
     if action not in spec.actions:  # type: ignore[union-attr]
         known = ", ".join(spec.actions)  # type: ignore[union-attr]
@@ -103,11 +118,37 @@ def human_move(
     if not runtime.config.agent.robot_knows_goal:
         agent = runtime.agents[trial.condition]
         trial.belief = agent.update_belief(before, state.position, np.array(trial.belief)).tolist()
+    robot_moved = False
     if not state.done:
         state, robot_outcome = _robot_move(db, runtime, trial, state)
         events.append(_event(robot_outcome))
-    _store(trial, state)
+        robot_moved = True
+    _store(trial, state, _awaiting(runtime, trial, state, robot_moved))
     return state.done, events
+
+
+def predict(
+    db: Session, runtime: StudyRuntime, trial: Trial, *, step_index: int, goal: str, confidence: int,
+    conflict: Any,
+) -> None:
+    """Record the participant's prediction of the robot's goal after the robot's move ``step_index``."""
+    waiting = awaiting_prediction(trial)
+    if waiting is None:
+        raise conflict("no prediction is asked for now")
+    if step_index != waiting:
+        raise conflict(f"the prediction asked for is about the robot's move at step {waiting}")
+    if goal not in runtime.task.goal_names:
+        raise InvalidRequest(f"unknown goal {goal!r}; the goals are {', '.join(runtime.task.goal_names)}")
+    if not 1 <= confidence <= 5:
+        raise InvalidRequest("confidence must be 1 (not at all) to 5 (very)")
+    robot_moves = db.scalar(
+        select(func.count()).where(Step.session_id == trial.session_id, Step.trial_index == trial.trial_index,
+                                   Step.actor == "robot", Step.step_index <= step_index)
+    ) or 0
+    db.add(Prediction(session_id=trial.session_id, trial_index=trial.trial_index, step_index=step_index,
+                      robot_move=int(robot_moves), goal=goal, confidence=confidence,
+                      correct=goal == trial.goal, t_ms=now_ms() - (trial.started_ms or 0)))
+    trial.task_state = {**(trial.task_state or {}), "awaiting_prediction": None}
 
 
 def measures(db: Session, trial: Trial) -> None:

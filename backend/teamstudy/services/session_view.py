@@ -34,6 +34,23 @@ def _outcome(trial: Trial) -> dict[str, Any]:
     }
 
 
+def _form(runtime: StudyRuntime, page: dict[str, Any]) -> dict[str, Any]:
+    """What a form page asks, as its HTML shows it (for API clients such as simulated participants)."""
+    config = runtime.config
+    kind = page["kind"]
+    if kind == "questionnaire" and config.questionnaire is not None:
+        q = config.questionnaire
+        return {"kind": kind, "points": q.scale.points, "labels": q.scale.labels,
+                "items": [{"id": i.id, "text": i.text} for i in q.items]}
+    if kind == "post_study" and config.post_study is not None:
+        return {"kind": kind, "question": config.post_study.question, "choices": config.post_study.choices}
+    if kind == "demographics" and config.demographics is not None:
+        return {"kind": kind, "ask_age": config.demographics.ask_age, "genders": config.demographics.genders}
+    if kind == "consent" and config.consent is not None:
+        return {"kind": kind, "paragraphs": config.consent.paragraphs}
+    return {"kind": kind}
+
+
 def _tower_task(runtime: StudyRuntime) -> dict[str, Any]:
     spec, pacing = runtime.task.spec, runtime.task.pacing  # type: ignore[union-attr]
     return {
@@ -91,9 +108,15 @@ def session_view(db: Session, session: StudySession, runtime: StudyRuntime) -> d
     current = session.current_trial
     if current > 0:
         view["previous_trial"] = _outcome(trials[current - 1])
-    if session.status == "completed" or current >= len(trials):
+    page = session.pages[session.page_index]
+    view["page"] = {"index": session.page_index, "kind": page["kind"], "count": len(session.pages)}
+    if session.status == "completed":
         view["status"] = "completed"
         view["completion_code"] = session.completion_code
+        return view
+    if page["kind"] != "trials":
+        view["status"] = "page"  # a form page: the browser reloads to show it
+        view["form"] = _form(runtime, page)
         return view
     trial = trials[current]
     info: dict[str, Any] = {
@@ -114,6 +137,7 @@ def session_view(db: Session, session: StudySession, runtime: StudyRuntime) -> d
         position = (int(state["x"]), int(state["y"]))
         your_turn = state["next_actor"] == "human"
         info.update(
+            awaiting_prediction=state.get("awaiting_prediction"),
             position=_cell(position),
             next_actor=state["next_actor"],
             moves=state["moves"],
@@ -122,7 +146,7 @@ def session_view(db: Session, session: StudySession, runtime: StudyRuntime) -> d
                 {"action": a, **_cell(apply_move(position, a))}
                 for a in runtime.task.legal_actions(position)  # type: ignore[arg-type]
             ]
-            if your_turn
+            if your_turn and state.get("awaiting_prediction") is None
             else [],
         )
     view["status"] = "playing" if trial.status == "active" else "ready"

@@ -18,34 +18,30 @@ from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session
 
 from teamstudy.agents.tasc.goal_inference import uniform_belief
-from teamstudy.db.models import ConfigSnapshot, StudySession, Trial, utcnow
-from teamstudy.services import gridworld_play, tower_play
+from teamstudy.db.models import ConfigSnapshot, EntryLog, StudySession, Trial, utcnow
+from teamstudy.services import flow, gridworld_play, tower_play
+from teamstudy.services.assignment import assign_cell, lock_study
 from teamstudy.services.catalog import StudyCatalog, snapshot_of
 from teamstudy.services.clock import now_ms
-from teamstudy.services.errors import Conflict, InvalidRequest, NotFound
+from teamstudy.services.errors import Conflict, InvalidRequest, NotFound, TurnedAway
 from teamstudy.services.session_view import session_view
+from teamstudy.study.assignment import cell_key
+from teamstudy.study.page_plan import plan_session
 from teamstudy.study.runtime import StudyRuntime
+from teamstudy.study.schema import StudyConfig
 
 __all__ = [
     "apply_human_action", "create_session", "drop_block", "get_session_view", "press_block",
-    "start_trial",
+    "predict_goal", "start_trial", "submit_page",
 ]
 
 
-def _trial_plan(runtime: StudyRuntime, order: list[str], seed: int) -> list[tuple[str, str, bool]]:
-    """(condition, goal, practice) per trial: practice trials first (first condition, random
-    goals), then every goal once per condition, shuffled per condition."""
-    rng = np.random.default_rng(seed)
-    goals = list(runtime.task.goal_names)
-    trials = runtime.config.trials
-    plan = [(order[0], goals[int(rng.integers(len(goals)))], True) for _ in range(trials.practice_trials)]
-    for condition in order:
-        if trials.goal_order == "random":
-            sequence = [goals[i] for i in rng.permutation(len(goals))]
-        else:
-            sequence = list(goals)
-        plan.extend((condition, g, False) for g in sequence)
-    return plan
+def _existing_sessions(db: Session, study: StudyConfig, worker_id: str) -> list[StudySession]:
+    return list(db.scalars(
+        select(StudySession)
+        .where(StudySession.study_group == study.group, StudySession.worker_id == worker_id)
+        .order_by(StudySession.created_at)
+    ))
 
 
 def create_session(
@@ -55,44 +51,70 @@ def create_session(
     *,
     condition: str | None = None,
     participant_id: str | None = None,
+    worker_id: str | None = None,
+    platform: str = "link",
     simulated: bool = False,
     entry_params: dict[str, str] | None = None,
     seed: int | None = None,
 ) -> dict[str, Any]:
-    """Start a participant's session; the configuration is snapshotted now, by hash.
+    """Start a participant's session (or resume theirs); the configuration is snapshotted now.
 
-    Until the study manager assigns conditions, ``condition`` picks one (404-free: an unknown name
-    is a 422); without it the conditions are used in turn. Within-subjects sessions play every
-    condition, starting from the picked one.
+    The participant goes to the least-filled cell (see services.assignment). ``condition`` is a
+    pilot override: that condition (between), or the order starting with it (within). A worker id
+    with an unfinished session in this study resumes it; one that finished, or took part in another
+    study of the same group, is turned away (and the entry logged).
     """
     study = catalog.studies.get(study_id)
     if study is None:
         raise NotFound(f"no study {study_id!r}")
     names = [c.name for c in study.conditions]
-    if condition is None:
-        started = db.scalar(select(func.count()).where(StudySession.study_id == study_id)) or 0
-        first = names[started % len(names)]
-    elif condition in names:
-        first = condition
-    else:
+    if condition is not None and condition not in names:
         raise InvalidRequest(f"unknown condition {condition!r}; this study has {', '.join(names)}")
-    if study.design == "between":
-        order = [first]
+    if worker_id:
+        lock_study(db, study.group)
+        earlier = _existing_sessions(db, study, worker_id)
+        if earlier:
+            first = earlier[0]
+            if first.study_id == study_id and first.status == "active":
+                db.add(EntryLog(study_id=study_id, worker_id=worker_id, outcome="resumed",
+                                session_id=first.id, params=entry_params or {}))
+                db.commit()
+                return {**get_session_view(db, catalog, first.id), "resumed": True,
+                        "resume_token": first.resume_token}
+            db.add(EntryLog(study_id=study_id, worker_id=worker_id, outcome="turned_away",
+                            session_id=first.id, params=entry_params or {}))
+            db.commit()
+            raise TurnedAway(
+                "Our records show that you have already taken part in this study, and it can be "
+                "taken only once. Thank you for your interest; please return the task."
+            )
+    seed = secrets.randbits(48) if seed is None else int(seed)
+    rng = np.random.default_rng(seed)
+    if condition is None:
+        order = list(assign_cell(db, study, rng, simulated=simulated))
+    elif study.design == "between":
+        order = [condition]
     else:
-        k = names.index(first)
+        k = names.index(condition)
         order = names[k:] + names[:k]
     digest = catalog.hashes[study_id]
     runtime = catalog.runtime_for_loaded(study_id)
-    seed = secrets.randbits(48) if seed is None else int(seed)
     if db.get(ConfigSnapshot, digest) is None:
         db.add(ConfigSnapshot(hash=digest, study_id=study_id, config=snapshot_of(study)))
         db.flush()
+    plan = plan_session(study, order, list(runtime.task.goal_names), seed)
     session_id = str(uuid.uuid4())
     db.add(
         StudySession(
             id=session_id,
             study_id=study_id,
-            participant_id=participant_id or f"anon-{uuid.uuid4().hex[:12]}",
+            study_group=study.group,
+            participant_id=participant_id or worker_id or f"anon-{uuid.uuid4().hex[:12]}",
+            worker_id=worker_id,
+            platform=platform,
+            resume_token=secrets.token_urlsafe(24),
+            cell=cell_key(order),
+            pages=plan.pages,
             config_hash=digest,
             simulated=simulated,
             condition_order=order,
@@ -102,7 +124,7 @@ def create_session(
         )
     )
     db.flush()
-    for index, (cond, goal, practice) in enumerate(_trial_plan(runtime, order, seed)):
+    for index, (cond, goal, practice) in enumerate(plan.trials):
         db.add(Trial(session_id=session_id, trial_index=index, condition=cond, goal=goal,
                      practice=practice))
     try:
@@ -111,10 +133,12 @@ def create_session(
         # Another request stored the same snapshot first; it is identical, so retry without it.
         db.rollback()
         return create_session(
-            db, catalog, study_id, condition=first, participant_id=participant_id,
-            simulated=simulated, entry_params=entry_params, seed=seed,
+            db, catalog, study_id, condition=condition, participant_id=participant_id,
+            worker_id=worker_id, platform=platform, simulated=simulated,
+            entry_params=entry_params, seed=seed,
         )
-    return get_session_view(db, catalog, session_id)
+    view = get_session_view(db, catalog, session_id)
+    return {**view, "resumed": False, "resume_token": db.get(StudySession, session_id).resume_token}
 
 
 def _load(db: Session, session_id: str, *, lock: bool) -> StudySession:
@@ -148,9 +172,9 @@ def _finish_trial(db: Session, session: StudySession, runtime: StudyRuntime, tri
     trial.ended_at = utcnow()
     trial.task_time_ms = now_ms() - (trial.started_ms or 0)
     session.current_trial = trial.trial_index + 1
-    if session.current_trial >= _trial_count(db, session):
-        session.status = "completed"
-        session.finished_at = utcnow()
+    page = session.pages[session.page_index]
+    if page["kind"] == "trials" and trial.trial_index == page["trials"][-1]:
+        flow.advance(session)
 
 
 def _commit_or_conflict(db: Session, catalog: StudyCatalog, session_id: str, message: str) -> None:
@@ -167,9 +191,12 @@ def start_trial(db: Session, catalog: StudyCatalog, session_id: str, trial_index
     Idempotent: starting the trial that is already running returns the current state.
     """
     session = _load(db, session_id, lock=True)
+    session.last_seen_at = utcnow()
     runtime = catalog.runtime_for(db, session.config_hash)
-    if session.status == "completed":
-        raise Conflict("this session is complete", session_view(db, session, runtime))
+    if session.status != "active":
+        raise Conflict("this session is over", session_view(db, session, runtime))
+    if session.pages[session.page_index]["kind"] != "trials":
+        raise Conflict("finish the current page first", session_view(db, session, runtime))
     if trial_index != session.current_trial:
         raise Conflict(
             f"trial {trial_index} cannot start now: the current trial is {session.current_trial}",
@@ -230,15 +257,17 @@ def apply_human_action(
 def _active_trial(db: Session, catalog: StudyCatalog, session_id: str):  # type: ignore[no-untyped-def]
     """Lock the session and return it with its runtime, its running trial and a conflict factory."""
     session = _load(db, session_id, lock=True)
+    session.last_seen_at = utcnow()
     runtime = catalog.runtime_for(db, session.config_hash)
 
     def conflict(message: str) -> Conflict:
         return Conflict(message, session_view(db, session, runtime))
 
-    if session.status == "completed":
-        raise conflict("this session is complete")
+    if session.status != "active":
+        raise conflict("this session is over")
     trial = _trial(db, session, session.current_trial)
-    assert trial is not None
+    if trial is None or session.pages[session.page_index]["kind"] != "trials":
+        raise conflict("no trial is running: finish the current page first")
     if trial.status != "active":
         raise conflict(f"trial {trial.trial_index} has not started")
     return session, runtime, trial, conflict
@@ -273,3 +302,32 @@ def drop_block(
         _finish_trial(db, session, runtime, trial)
     _commit_or_conflict(db, catalog, session_id, f"step {step_index} was already applied")
     return {**get_session_view(db, catalog, session_id), "events": events}
+
+
+def submit_page(
+    db: Session, catalog: StudyCatalog, session_id: str, page_index: int, answers: dict[str, str]
+) -> dict[str, Any]:
+    """A consent, instructions, questionnaire, post-study or demographics page, submitted."""
+    session = _load(db, session_id, lock=True)
+    session.last_seen_at = utcnow()
+    runtime = catalog.runtime_for(db, session.config_hash)
+
+    def conflict(message: str) -> Conflict:
+        return Conflict(message, session_view(db, session, runtime))
+
+    flow.record_answers(db, session, runtime.config, page_index, answers, conflict)
+    _commit_or_conflict(db, catalog, session_id, f"page {page_index} was already submitted")
+    return get_session_view(db, catalog, session_id)
+
+
+def predict_goal(
+    db: Session, catalog: StudyCatalog, session_id: str, *, step_index: int, goal: str, confidence: int
+) -> dict[str, Any]:
+    """Nav 2: the participant's prediction of the robot's goal after its move, with confidence."""
+    session, runtime, trial, conflict = _active_trial(db, catalog, session_id)
+    if runtime.is_tower:
+        raise conflict("this task asks for no predictions")
+    gridworld_play.predict(db, runtime, trial, step_index=step_index, goal=goal, confidence=confidence,
+                           conflict=conflict)
+    _commit_or_conflict(db, catalog, session_id, "this prediction was already recorded")
+    return get_session_view(db, catalog, session_id)

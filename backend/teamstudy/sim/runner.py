@@ -14,6 +14,9 @@ from typing import Any
 import httpx
 import numpy as np
 
+from tqdm import tqdm
+
+from teamstudy.sim.form_answers import BEHAVIOURS, answer_form
 from teamstudy.sim.human_model import GridHuman
 from teamstudy.sim.tower_human import TowerHuman
 from teamstudy.study.loader import load_study
@@ -22,11 +25,23 @@ __all__ = ["SimulationSummary", "in_process_server", "play_session", "simulate"]
 
 
 @dataclass
+class SimulatedParticipant:
+    """One simulated participant, as the runner played it (tests compare exclusions with it)."""
+
+    index: int
+    worker_id: str
+    behaviour: str | None
+    session_id: str = ""
+    turned_away_again: bool = False
+
+
+@dataclass
 class SimulationSummary:
     study: str
     url: str
     sessions: list[str] = field(default_factory=list)
     outcomes: list[dict[str, Any]] = field(default_factory=list)
+    participants: list[SimulatedParticipant] = field(default_factory=list)
 
     def __str__(self) -> str:
         rewards = [o["reward"] for o in self.outcomes]
@@ -90,38 +105,76 @@ def _post(client: httpx.Client, url: str, body: dict[str, Any] | None = None) ->
 def play_session(
     client: httpx.Client, study_id: str, rng: np.random.Generator, noise: float,
     *, condition: str | None = None, outcomes: list[dict[str, Any]] | None = None,
+    behaviour: str | None = None, worker_id: str | None = None,
 ) -> dict[str, Any]:
-    """Play one simulated participant to the end; returns the final view.
+    """Play one simulated participant from consent to the completion code; returns the final view.
 
     Each finished trial's outcome, as the participant's page shows it, is appended to ``outcomes``.
     """
     body: dict[str, Any] = {"simulated": True, "seed": int(rng.integers(2**48))}
     if condition:
         body["condition"] = condition
+    if worker_id:
+        body["worker_id"] = worker_id
     view = _post(client, f"/api/studies/{study_id}/sessions", body)
     sid = view["session_id"]
-    if view["task"]["type"] == "tower-v1":
-        return _play_tower(client, sid, view, TowerHuman(rng, noise), outcomes)
-    human = GridHuman(rng, noise)
-    for _ in range(10_000):
-        if view["status"] == "completed":
+    grid_human = GridHuman(rng, noise)
+    tower_human = TowerHuman(rng, noise)
+    refreshed = behaviour != "refresh"
+    for _ in range(50_000):
+        status = view["status"]
+        if status == "completed":
             return view
-        if view["status"] == "ready":
-            human.new_trial()
+        if status == "page":
+            answers = answer_form(view["form"], rng, behaviour)
+            view = _post(client, f"/api/sessions/{sid}/pages/{view['page']['index']}", {"answers": answers})
+        elif status == "ready":
+            grid_human.new_trial()
             view = _post(client, f"/api/sessions/{sid}/trials/{view['trial']['index']}/start")
+            for event in view.get("events", []):
+                grid_human.observe(view, event)
+        elif view["task"]["type"] == "tower-v1":
+            view, refreshed = _tower_step(client, sid, view, tower_human, refreshed)
         else:
-            action = human.choose(view)
-            view = _post(
-                client, f"/api/sessions/{sid}/actions",
-                {"step_index": view["trial"]["step_index"], "action": action},
-            )
-        for event in view.get("events", []):
-            human.observe(view, event)
-        previous = view.get("previous_trial")
-        if outcomes is not None and previous and view["status"] != "playing":
-            if not outcomes or outcomes[-1].get("_key") != (sid, previous["index"]):
-                outcomes.append({**previous, "_key": (sid, previous["index"])})
+            view, refreshed = _grid_step(client, sid, view, grid_human, rng, refreshed)
+        _note_outcome(view, sid, outcomes)
     raise RuntimeError(f"session {sid} did not finish")
+
+
+def _grid_step(client, sid, view, human, rng, refreshed):  # type: ignore[no-untyped-def]
+    trial = view["trial"]
+    if trial.get("awaiting_prediction") is not None:
+        guess = human.believed_goal(view) or view["task"]["goals"][int(rng.integers(len(view["task"]["goals"])))]["name"]
+        return _post(client, f"/api/sessions/{sid}/predictions", {
+            "step_index": trial["awaiting_prediction"], "goal": guess,
+            "confidence": int(rng.integers(2, 6))}), refreshed
+    action = human.choose(view)
+    body = {"step_index": trial["step_index"], "action": action}
+    view = _post(client, f"/api/sessions/{sid}/actions", body)
+    if not refreshed and view["status"] == "playing":
+        # A refresh mid-trial: the page reloads its state from the server and goes on; a retried
+        # request for the step already applied is refused with the current state (409).
+        _post(client, f"/api/sessions/{sid}/actions", body)
+        view = client.get(f"/api/sessions/{sid}").json()
+        refreshed = True
+    for event in view.get("events", []):
+        human.observe(view, event)
+    return view, refreshed
+
+
+def _tower_step(client, sid, view, human, refreshed):  # type: ignore[no-untyped-def]
+    trial = view["trial"]
+    pending = trial["pending"]
+    if pending is not None:  # a step left under way (a refresh): end it without a move
+        return _post(client, f"/api/sessions/{sid}/drop", {
+            "step_index": trial["step_index"], "block": pending["block"], "to": None, "drag_ms": 0}), refreshed
+    block, to = human.choose(view)
+    _post(client, f"/api/sessions/{sid}/press", {"step_index": trial["step_index"], "block": block})
+    if not refreshed and block is not None:
+        return client.get(f"/api/sessions/{sid}").json(), True  # reloaded mid-drag
+    return _post(client, f"/api/sessions/{sid}/drop", {
+        "step_index": trial["step_index"], "block": block, "to": to,
+        "drag_ms": human.drag_ms(view, block, to)}), refreshed
 
 
 def _note_outcome(view: dict[str, Any], sid: str, outcomes: list[dict[str, Any]] | None) -> None:
@@ -131,45 +184,34 @@ def _note_outcome(view: dict[str, Any], sid: str, outcomes: list[dict[str, Any]]
             outcomes.append({**previous, "_key": (sid, previous["index"])})
 
 
-def _play_tower(
-    client: httpx.Client, sid: str, view: dict[str, Any], human: TowerHuman,
-    outcomes: list[dict[str, Any]] | None,
-) -> dict[str, Any]:
-    for _ in range(20_000):
-        if view["status"] == "completed":
-            return view
-        if view["status"] == "ready":
-            view = _post(client, f"/api/sessions/{sid}/trials/{view['trial']['index']}/start")
-            continue
-        trial = view["trial"]
-        pending = trial["pending"]
-        if pending is not None:  # a step left under way (e.g. a retry): end it without a move
-            block, to = pending["block"], None
-        else:
-            block, to = human.choose(view)
-            _post(client, f"/api/sessions/{sid}/press", {"step_index": trial["step_index"], "block": block})
-        view = _post(client, f"/api/sessions/{sid}/drop", {
-            "step_index": trial["step_index"], "block": block, "to": to,
-            "drag_ms": human.drag_ms(view, block, to),
-        })
-        _note_outcome(view, sid, outcomes)
-    raise RuntimeError(f"session {sid} did not finish")
-
-
 def simulate(
     study_file: Path, *, participants: int, seed: int = 0, url: str | None = None, noise: float = 0.1,
-    database_url: str | None = None,
+    database_url: str | None = None, misbehave: float = 0.0, progress: bool = False,
 ) -> SimulationSummary:
     """Play ``participants`` simulated participants; with no ``url`` a server is started here
-    (on ``database_url``, by default DATABASE_URL's database)."""
+    (on ``database_url``, by default DATABASE_URL's database). A share ``misbehave`` of them
+    misbehave, in turn through BEHAVIOURS."""
     study = load_study(study_file)
     if url is None:
         with in_process_server([study_file], database_url) as local:
-            return simulate(study_file, participants=participants, seed=seed, url=local, noise=noise)
+            return simulate(study_file, participants=participants, seed=seed, url=local, noise=noise,
+                            misbehave=misbehave, progress=progress)
     summary = SimulationSummary(study.id, url)
-    with httpx.Client(base_url=url, timeout=30) as client:
-        for i in range(participants):
+    n_bad = int(round(participants * misbehave))
+    bad = set(np.random.default_rng([seed, 10**6]).permutation(participants)[:n_bad].tolist())
+    order = iter(BEHAVIOURS * (n_bad // len(BEHAVIOURS) + 1))
+    with httpx.Client(base_url=url, timeout=60) as client:
+        for i in tqdm(range(participants), desc=f"simulating {study.id}", unit="participant",
+                      disable=not progress):
             rng = np.random.default_rng([seed, i])
-            final = play_session(client, study.id, rng, noise, outcomes=summary.outcomes)
+            who = SimulatedParticipant(i, f"SIM{seed}-{i:05d}", next(order) if i in bad else None)
+            final = play_session(client, study.id, rng, noise, outcomes=summary.outcomes,
+                                 behaviour=who.behaviour, worker_id=who.worker_id)
+            who.session_id = final["session_id"]
+            if who.behaviour == "repeat_worker":
+                again = client.post(f"/api/studies/{study.id}/sessions",
+                                    json={"simulated": True, "worker_id": who.worker_id})
+                who.turned_away_again = again.status_code == 403
             summary.sessions.append(final["session_id"])
+            summary.participants.append(who)
     return summary

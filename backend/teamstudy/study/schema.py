@@ -10,7 +10,11 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
-__all__ = ["AgentConfig", "Condition", "SolverConfig", "StudyConfig", "TaskConfig", "WeightsConfig"]
+__all__ = [
+    "AgentConfig", "Assignment", "Condition", "Consent", "Demographics", "Exclusions", "LikertItem",
+    "PostStudy", "Questionnaire", "Recruitment", "SolverConfig", "StudyConfig", "TaskConfig",
+    "WeightsConfig",
+]
 
 WEIGHT_SUM_TOLERANCE = 0.01
 SLUG = r"^[a-z0-9][a-z0-9_-]*$"
@@ -62,9 +66,93 @@ class TaskConfig(StrictModel):
 
 class TrialsConfig(StrictModel):
     goal_order: Literal["random", "yaml"] = "random"
-    # Practice trials at the start of a session, with the first condition and random goals; their
-    # data are kept and marked ``practice``.
+    # Practice trials with random goals; their data are kept and marked ``practice``. By default
+    # once, before the first condition (with its robot); ``each``: before every condition.
     practice_trials: int = Field(0, ge=0, le=10)
+    practice_before: Literal["first", "each"] = "first"
+
+
+class LikertScale(StrictModel):
+    points: int = Field(5, ge=2, le=11)
+    labels: list[str] = ["Strongly disagree", "Disagree", "Neither agree nor disagree", "Agree",
+                         "Strongly agree"]
+
+    @model_validator(mode="after")
+    def _labels_fit(self) -> LikertScale:
+        if len(self.labels) != self.points:
+            raise ValueError(f"{len(self.labels)} labels for a {self.points}-point scale")
+        return self
+
+
+class LikertItem(StrictModel):
+    id: str = Field(pattern=SLUG)
+    text: str
+    subscale: str | None = None
+    reverse: bool = False
+    # An attention check: the one acceptable answer (1-based scale point); it scores no subscale.
+    attention_answer: int | None = Field(None, ge=1)
+
+
+class Questionnaire(StrictModel):
+    """A Likert questionnaire given after each condition (the paper's Table I, adapted per task)."""
+
+    title: str = "About the robot teammate"
+    intro: str = ""
+    scale: LikertScale = LikertScale()
+    items: list[LikertItem] = Field(min_length=1)
+
+    @model_validator(mode="after")
+    def _check_items(self) -> Questionnaire:
+        ids = [i.id for i in self.items]
+        if len(set(ids)) != len(ids):
+            raise ValueError("item ids must be unique")
+        for item in self.items:
+            if item.attention_answer is not None and item.attention_answer > self.scale.points:
+                raise ValueError(f"item {item.id}: attention_answer {item.attention_answer} is off the scale")
+        return self
+
+
+class PostStudy(StrictModel):
+    """The within-subjects preference question: which teammate, and why (choice + free text)."""
+
+    question: str = "Out of the two robot teammate programs, which one do you prefer? Why?"
+    choices: list[str] = ["The first robot", "The second robot", "No preference"]
+
+
+class Demographics(StrictModel):
+    ask_age: bool = True
+    genders: list[str] = ["Female", "Male", "Non-binary", "Prefer to self-describe",
+                          "Prefer not to answer"]
+
+
+class Consent(StrictModel):
+    title: str = "Consent to take part"
+    paragraphs: list[str] = Field(min_length=1)
+    agree_label: str = "I agree to take part"
+
+
+class Assignment(StrictModel):
+    per_cell: int = Field(50, ge=1, description="target sample per cell")
+    lease_minutes: float = Field(30, gt=0, description="an unfinished session holds its cell this long")
+    counterbalance: Literal["permutations", "latin_square"] = "permutations"
+
+
+class Recruitment(StrictModel):
+    platform: Literal["mturk", "prolific", "link"] = "link"
+    payment: str = ""
+    prolific_completion_url: str | None = None
+    # Studies sharing a group count a worker once (a pilot and its main run, an MTurk and a
+    # Prolific run of one study); default: the study's own id.
+    group: str | None = None
+
+
+class Exclusions(StrictModel):
+    first_session_only: bool = True
+    incomplete_questionnaire: bool = True
+    straight_lining: bool = True
+    attention_check: bool = True
+    final_prediction_wrong: bool = False
+    max_human_moves_per_trial: int | None = None
 
 
 class StudyConfig(StrictModel):
@@ -77,6 +165,16 @@ class StudyConfig(StrictModel):
     agent: AgentConfig
     conditions: list[Condition] = Field(min_length=1)
     trials: TrialsConfig = TrialsConfig()
+    consent: Consent | None = None
+    questionnaire: Questionnaire | None = None
+    post_study: PostStudy | None = None
+    demographics: Demographics | None = None
+    debrief: str = "Thank you for taking part."
+    # Nav 2: after every robot move the participant predicts its goal and rates confidence.
+    predict_robot_goal: bool = False
+    assignment: Assignment = Assignment()
+    recruitment: Recruitment = Recruitment()
+    exclusions: Exclusions = Exclusions()
     notes: list[str] = []
 
     @field_validator("conditions")
@@ -87,6 +185,20 @@ class StudyConfig(StrictModel):
         if dupes:
             raise ValueError(f"condition names must be unique (repeated: {', '.join(dupes)})")
         return conditions
+
+    @model_validator(mode="after")
+    def _design_fits(self) -> StudyConfig:
+        if self.design == "within" and len(self.conditions) < 2:
+            raise ValueError("a within-subjects design needs at least two conditions")
+        if self.predict_robot_goal and self.task.type != "gridworld-v1":
+            raise ValueError("predict_robot_goal applies to the navigation task only")
+        if self.recruitment.platform == "prolific" and not self.recruitment.prolific_completion_url:
+            raise ValueError("recruitment.prolific_completion_url is required for Prolific")
+        return self
+
+    @property
+    def group(self) -> str:
+        return self.recruitment.group or self.id
 
     @model_validator(mode="after")
     def _effort_where_needed(self) -> StudyConfig:

@@ -43,6 +43,8 @@ export const api = {
   startTrial: (sid, index) => request("POST", `/api/sessions/${sid}/trials/${index}/start`),
   act: (sid, stepIndex, action) =>
     request("POST", `/api/sessions/${sid}/actions`, { step_index: stepIndex, action }),
+  predict: (sid, stepIndex, goal, confidence) =>
+    request("POST", `/api/sessions/${sid}/predictions`, { step_index: stepIndex, goal, confidence }),
   press: (sid, stepIndex, block) =>
     request("POST", `/api/sessions/${sid}/press`, { step_index: stepIndex, block }),
   drop: (sid, stepIndex, block, to) =>

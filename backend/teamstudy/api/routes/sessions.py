@@ -7,7 +7,14 @@ from typing import Any
 from fastapi import APIRouter, status
 
 from teamstudy.api.deps import CatalogDep, DbDep
-from teamstudy.api.schemas import ActionRequest, DropRequest, NewSession, PressRequest
+from teamstudy.api.schemas import (
+    ActionRequest,
+    DropRequest,
+    NewSession,
+    PageAnswers,
+    PredictionRequest,
+    PressRequest,
+)
 from teamstudy.services import sessions
 
 router = APIRouter(prefix="/api", tags=["participant"])
@@ -17,7 +24,7 @@ router = APIRouter(prefix="/api", tags=["participant"])
 def create_session(study_id: str, body: NewSession, db: DbDep, catalog: CatalogDep) -> dict[str, Any]:
     return sessions.create_session(
         db, catalog, study_id, condition=body.condition, participant_id=body.participant_id,
-        simulated=body.simulated, seed=body.seed,
+        worker_id=body.worker_id, platform=body.platform, simulated=body.simulated, seed=body.seed,
     )
 
 
@@ -48,4 +55,16 @@ def drop(session_id: str, body: DropRequest, db: DbDep, catalog: CatalogDep) -> 
     return sessions.drop_block(
         db, catalog, session_id, step_index=body.step_index, block=body.block, to=body.to,
         drag_ms=body.drag_ms,
+    )
+
+
+@router.post("/sessions/{session_id}/pages/{page_index}")
+def submit_page(session_id: str, page_index: int, body: PageAnswers, db: DbDep, catalog: CatalogDep) -> dict[str, Any]:
+    return sessions.submit_page(db, catalog, session_id, page_index, body.answers)
+
+
+@router.post("/sessions/{session_id}/predictions")
+def predict(session_id: str, body: PredictionRequest, db: DbDep, catalog: CatalogDep) -> dict[str, Any]:
+    return sessions.predict_goal(
+        db, catalog, session_id, step_index=body.step_index, goal=body.goal, confidence=body.confidence
     )

@@ -53,10 +53,12 @@ function render(v) {
   renderer.draw(frame(v));
   hideOverlay();
   els.stay.disabled = true;
-  if (v.status === "completed") {
-    showOverlay(`${outcomeText(v.previous_trial)}All trials are done, thank you! Your completion code is ${v.completion_code}.`, null);
-    els.turn.textContent = "Finished";
-    setPhase("completed");
+  if (v.status === "page" || v.status === "completed") {
+    // This part is over; the server shows what comes next (a questionnaire, the completion page).
+    const done = outcomeText(v.previous_trial);
+    showOverlay(`${done}This part is finished.`, "Continue");
+    els.overlayButton.onclick = () => window.location.reload();
+    setPhase("page");
     return;
   }
   if (v.status === "ready") {
@@ -68,6 +70,11 @@ function render(v) {
   }
   document.body.dataset.step = String(t.step_index);
   els.score.textContent = `Moves so far: ${t.moves} · Points so far: ${t.reward}`;
+  if (t.awaiting_prediction !== null && t.awaiting_prediction !== undefined) {
+    askPrediction(v);
+    return;
+  }
+  if (predictionForm) predictionForm.hidden = true;
   if (t.next_actor === "human") {
     els.turn.textContent = "Your turn: click a blue cell, or Stay.";
     els.stay.disabled = false;
@@ -132,3 +139,37 @@ els.overlayButton.addEventListener("click", () => {
 });
 
 api.session(sid).then(render).catch((err) => showError(err.message));
+
+// Nav 2: after each robot move the participant says which goal it is heading to, and how sure.
+const predictionForm = document.getElementById("prediction");
+
+function askPrediction(v) {
+  const box = document.getElementById("prediction-goals");
+  if (!box.childElementCount) {
+    for (const g of v.task.goals) {
+      const label = document.createElement("label");
+      label.innerHTML = `<input type="radio" name="goal" value="${g.name}"> ${g.name} `;
+      box.appendChild(label);
+    }
+  }
+  predictionForm.reset();
+  predictionForm.hidden = false;
+  els.turn.textContent = "Before you move: which goal is the robot heading to?";
+  setPhase("predict");
+}
+
+if (predictionForm) {
+  predictionForm.addEventListener("submit", (event) => {
+    event.preventDefault();
+    const data = new FormData(predictionForm);
+    const goal = data.get("goal");
+    const confidence = Number(data.get("confidence"));
+    if (!goal || !confidence) {
+      showError("Please choose a goal and how confident you are.");
+      return;
+    }
+    showError("");
+    predictionForm.hidden = true;
+    send(api.predict(sid, view.trial.awaiting_prediction, goal, confidence), view.trial.position);
+  });
+}

@@ -100,10 +100,12 @@ function render(v) {
   clearTimeout(idleTimer);
   const t = v.trial;
   hideOverlay();
-  if (v.status === "completed") {
-    showOverlay(`${outcomeText(v.previous_trial)}All towers are done, thank you! Your completion code is ${v.completion_code}.`, null);
-    els.turn.textContent = "Finished";
-    setPhase("completed");
+  if (v.status === "page" || v.status === "completed") {
+    // This part is over; the server shows what comes next (a questionnaire, the completion page).
+    const done = outcomeText(v.previous_trial);
+    showOverlay(`${done}This part is finished.`, "Continue");
+    els.overlayButton.onclick = () => window.location.reload();
+    setPhase("page");
     return;
   }
   const label = t.practice ? "practice tower" : "tower";

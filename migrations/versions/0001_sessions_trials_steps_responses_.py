@@ -1,8 +1,8 @@
-"""sessions trials steps config snapshots
+"""sessions trials steps responses predictions
 
 Revision ID: 0001
 Revises: 
-Create Date: 2026-12-13 04:08:38.816171
+Create Date: 2026-12-13 04:22:59.824186
 """
 from alembic import op
 import sqlalchemy as sa
@@ -26,10 +26,31 @@ def upgrade() -> None:
     with op.batch_alter_table('config_snapshots', schema=None) as batch_op:
         batch_op.create_index(batch_op.f('ix_config_snapshots_study_id'), ['study_id'], unique=False)
 
+    op.create_table('entry_log',
+    sa.Column('id', sa.Integer(), autoincrement=True, nullable=False),
+    sa.Column('study_id', sa.String(length=100), nullable=False),
+    sa.Column('worker_id', sa.String(length=200), nullable=True),
+    sa.Column('outcome', sa.String(length=50), nullable=False),
+    sa.Column('session_id', sa.String(length=36), nullable=True),
+    sa.Column('params', sa.JSON(), nullable=False),
+    sa.Column('created_at', sa.DateTime(timezone=True), nullable=False),
+    sa.PrimaryKeyConstraint('id')
+    )
+    with op.batch_alter_table('entry_log', schema=None) as batch_op:
+        batch_op.create_index(batch_op.f('ix_entry_log_study_id'), ['study_id'], unique=False)
+
     op.create_table('sessions',
     sa.Column('id', sa.String(length=36), nullable=False),
     sa.Column('study_id', sa.String(length=100), nullable=False),
+    sa.Column('study_group', sa.String(length=100), nullable=False),
     sa.Column('participant_id', sa.String(length=200), nullable=False),
+    sa.Column('worker_id', sa.String(length=200), nullable=True),
+    sa.Column('platform', sa.String(length=20), nullable=False),
+    sa.Column('resume_token', sa.String(length=64), nullable=False),
+    sa.Column('cell', sa.String(length=300), nullable=False),
+    sa.Column('pages', sa.JSON(), nullable=False),
+    sa.Column('page_index', sa.Integer(), nullable=False),
+    sa.Column('last_seen_at', sa.DateTime(timezone=True), nullable=False),
     sa.Column('config_hash', sa.String(length=64), nullable=False),
     sa.Column('simulated', sa.Boolean(), nullable=False),
     sa.Column('condition_order', sa.JSON(), nullable=False),
@@ -41,10 +62,49 @@ def upgrade() -> None:
     sa.Column('created_at', sa.DateTime(timezone=True), nullable=False),
     sa.Column('finished_at', sa.DateTime(timezone=True), nullable=True),
     sa.ForeignKeyConstraint(['config_hash'], ['config_snapshots.hash'], ),
-    sa.PrimaryKeyConstraint('id')
+    sa.PrimaryKeyConstraint('id'),
+    sa.UniqueConstraint('resume_token')
     )
     with op.batch_alter_table('sessions', schema=None) as batch_op:
+        batch_op.create_index(batch_op.f('ix_sessions_cell'), ['cell'], unique=False)
+        batch_op.create_index(batch_op.f('ix_sessions_study_group'), ['study_group'], unique=False)
         batch_op.create_index(batch_op.f('ix_sessions_study_id'), ['study_id'], unique=False)
+        batch_op.create_index(batch_op.f('ix_sessions_worker_id'), ['worker_id'], unique=False)
+
+    op.create_table('predictions',
+    sa.Column('id', sa.Integer(), autoincrement=True, nullable=False),
+    sa.Column('session_id', sa.String(length=36), nullable=False),
+    sa.Column('trial_index', sa.Integer(), nullable=False),
+    sa.Column('step_index', sa.Integer(), nullable=False),
+    sa.Column('robot_move', sa.Integer(), nullable=False),
+    sa.Column('goal', sa.String(length=100), nullable=False),
+    sa.Column('confidence', sa.Integer(), nullable=False),
+    sa.Column('correct', sa.Boolean(), nullable=False),
+    sa.Column('t_ms', sa.BigInteger(), nullable=False),
+    sa.Column('created_at', sa.DateTime(timezone=True), nullable=False),
+    sa.ForeignKeyConstraint(['session_id'], ['sessions.id'], ),
+    sa.PrimaryKeyConstraint('id'),
+    sa.UniqueConstraint('session_id', 'trial_index', 'step_index')
+    )
+    with op.batch_alter_table('predictions', schema=None) as batch_op:
+        batch_op.create_index(batch_op.f('ix_predictions_session_id'), ['session_id'], unique=False)
+
+    op.create_table('responses',
+    sa.Column('id', sa.Integer(), autoincrement=True, nullable=False),
+    sa.Column('session_id', sa.String(length=36), nullable=False),
+    sa.Column('page_index', sa.Integer(), nullable=False),
+    sa.Column('page', sa.String(length=50), nullable=False),
+    sa.Column('condition', sa.String(length=100), nullable=True),
+    sa.Column('item_id', sa.String(length=100), nullable=False),
+    sa.Column('value', sa.Integer(), nullable=True),
+    sa.Column('text', sa.String(length=5000), nullable=True),
+    sa.Column('created_at', sa.DateTime(timezone=True), nullable=False),
+    sa.ForeignKeyConstraint(['session_id'], ['sessions.id'], ),
+    sa.PrimaryKeyConstraint('id'),
+    sa.UniqueConstraint('session_id', 'page_index', 'item_id')
+    )
+    with op.batch_alter_table('responses', schema=None) as batch_op:
+        batch_op.create_index(batch_op.f('ix_responses_session_id'), ['session_id'], unique=False)
 
     op.create_table('steps',
     sa.Column('id', sa.Integer(), autoincrement=True, nullable=False),
@@ -109,10 +169,25 @@ def downgrade() -> None:
         batch_op.drop_index(batch_op.f('ix_steps_session_id'))
 
     op.drop_table('steps')
+    with op.batch_alter_table('responses', schema=None) as batch_op:
+        batch_op.drop_index(batch_op.f('ix_responses_session_id'))
+
+    op.drop_table('responses')
+    with op.batch_alter_table('predictions', schema=None) as batch_op:
+        batch_op.drop_index(batch_op.f('ix_predictions_session_id'))
+
+    op.drop_table('predictions')
     with op.batch_alter_table('sessions', schema=None) as batch_op:
+        batch_op.drop_index(batch_op.f('ix_sessions_worker_id'))
         batch_op.drop_index(batch_op.f('ix_sessions_study_id'))
+        batch_op.drop_index(batch_op.f('ix_sessions_study_group'))
+        batch_op.drop_index(batch_op.f('ix_sessions_cell'))
 
     op.drop_table('sessions')
+    with op.batch_alter_table('entry_log', schema=None) as batch_op:
+        batch_op.drop_index(batch_op.f('ix_entry_log_study_id'))
+
+    op.drop_table('entry_log')
     with op.batch_alter_table('config_snapshots', schema=None) as batch_op:
         batch_op.drop_index(batch_op.f('ix_config_snapshots_study_id'))
 

@@ -1,0 +1,90 @@
+"""The paper's exclusion rules, applied at export; nothing is ever deleted.
+
+Each participant (session) gets a list of reasons; ``excluded`` is true when the list is not empty.
+Rules (each can be switched off in the study's ``exclusions``):
+
+- ``repeat_session``: not the worker's first session across the study's group;
+- ``not_completed``: the session did not reach the completion page;
+- ``incomplete_questionnaire``: an item of a questionnaire page left unanswered;
+- ``straight_lining``: the same answer to every item of a questionnaire page, though some are reversed;
+- ``failed_attention_check``: an attention item answered other than asked (or not at all);
+- ``final_prediction_wrong`` (nav 2): the last goal prediction of a test trial was wrong;
+- ``too_many_moves`` (tower): more than the limit of participant moves on a test trial.
+"""
+
+from __future__ import annotations
+
+from collections import defaultdict
+from collections.abc import Iterable
+
+from teamstudy.db.models import Prediction, Response, StudySession, Trial
+from teamstudy.study.schema import StudyConfig
+
+__all__ = ["exclusion_reasons"]
+
+
+def exclusion_reasons(
+    sessions: list[StudySession],
+    configs: dict[str, StudyConfig],
+    responses: Iterable[Response],
+    trials: Iterable[Trial],
+    predictions: Iterable[Prediction],
+) -> dict[str, list[str]]:
+    """Reasons per session id; ``configs`` maps each session's config hash to its configuration."""
+    by_page: dict[tuple[str, int], dict[str, Response]] = defaultdict(dict)
+    for r in responses:
+        by_page[(r.session_id, r.page_index)][r.item_id] = r
+    trials_of: dict[str, list[Trial]] = defaultdict(list)
+    for t in trials:
+        trials_of[t.session_id].append(t)
+    last_prediction: dict[tuple[str, int], Prediction] = {}
+    for p in sorted(predictions, key=lambda p: (p.session_id, p.trial_index, p.step_index)):
+        last_prediction[(p.session_id, p.trial_index)] = p
+    first_of_worker: dict[tuple[str, str], str] = {}
+    for s in sorted(sessions, key=lambda s: (s.created_at, s.id)):
+        if s.worker_id:
+            first_of_worker.setdefault((s.study_group, s.worker_id), s.id)
+
+    out: dict[str, list[str]] = {}
+    for s in sessions:
+        config = configs[s.config_hash]
+        rules = config.exclusions
+        reasons: list[str] = []
+        if rules.first_session_only and s.worker_id and first_of_worker[(s.study_group, s.worker_id)] != s.id:
+            reasons.append("repeat_session")
+        if s.status != "completed":
+            reasons.append("not_completed")
+        q = config.questionnaire
+        incomplete = straight = attention = False
+        for index, page in enumerate(s.pages):
+            if page["kind"] != "questionnaire" or q is None or index >= s.page_index and s.status != "completed":
+                continue
+            answers = by_page.get((s.id, index), {})
+            scored = [i for i in q.items if i.attention_answer is None]
+            if any(i.id not in answers for i in scored):
+                incomplete = True
+            values = [answers[i.id].value for i in scored if i.id in answers]
+            if len(values) > 1 and len(set(values)) == 1 and any(i.reverse for i in scored):
+                straight = True
+            for item in q.items:
+                if item.attention_answer is not None:
+                    given = answers.get(item.id)
+                    if given is None or given.value != item.attention_answer:
+                        attention = True
+        if rules.incomplete_questionnaire and incomplete:
+            reasons.append("incomplete_questionnaire")
+        if rules.straight_lining and straight:
+            reasons.append("straight_lining")
+        if rules.attention_check and attention:
+            reasons.append("failed_attention_check")
+        tests = [t for t in trials_of.get(s.id, []) if not t.practice and t.status in ("succeeded", "failed")]
+        if rules.final_prediction_wrong and any(
+            (s.id, t.trial_index) in last_prediction and not last_prediction[(s.id, t.trial_index)].correct
+            for t in tests
+        ):
+            reasons.append("final_prediction_wrong")
+        limit = rules.max_human_moves_per_trial
+        if limit is not None and any((t.human_moves or 0) > limit for t in tests):
+            reasons.append("too_many_moves")
+        out[s.id] = reasons
+    return out

@@ -1,0 +1,55 @@
+"""A session's page sequence and trials, resolved when it starts.
+
+Consent, instructions, then per condition (in the session's order): practice trials (before the
+first condition, or before each), the test trials, the questionnaire about that condition's robot;
+then the post-study preference question (within-subjects), demographics, and the completion page.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from teamstudy.study.schema import StudyConfig
+
+__all__ = ["SessionPlan", "plan_session"]
+
+
+@dataclass(frozen=True)
+class SessionPlan:
+    pages: list[dict[str, Any]]
+    trials: list[tuple[str, str, bool]]  # (condition, goal, practice) by trial index
+
+
+def plan_session(config: StudyConfig, order: list[str], goals: list[str], seed: int) -> SessionPlan:
+    rng = np.random.default_rng(seed)
+    pages: list[dict[str, Any]] = []
+    trials: list[tuple[str, str, bool]] = []
+
+    def block(condition: str, sequence: list[str], practice: bool) -> None:
+        first = len(trials)
+        trials.extend((condition, g, practice) for g in sequence)
+        pages.append({"kind": "trials", "condition": condition, "practice": practice,
+                      "trials": list(range(first, len(trials)))})
+
+    if config.consent is not None:
+        pages.append({"kind": "consent"})
+    pages.append({"kind": "instructions"})
+    for k, condition in enumerate(order):
+        if config.trials.practice_trials and (k == 0 or config.trials.practice_before == "each"):
+            block(condition, [goals[int(rng.integers(len(goals)))] for _ in range(config.trials.practice_trials)], True)
+        if config.trials.goal_order == "random":
+            sequence = [goals[i] for i in rng.permutation(len(goals))]
+        else:
+            sequence = list(goals)
+        block(condition, sequence, False)
+        if config.questionnaire is not None:
+            pages.append({"kind": "questionnaire", "condition": condition, "position": k + 1})
+    if config.post_study is not None and config.design == "within":
+        pages.append({"kind": "post_study"})
+    if config.demographics is not None:
+        pages.append({"kind": "demographics"})
+    pages.append({"kind": "complete"})
+    return SessionPlan(pages, trials)
