@@ -51,7 +51,7 @@ def postgres_server() -> Iterator[str]:
     data, log = root / "data", root / "log"
     subprocess.run(_as_postgres([str(PG_BIN / "initdb"), "-D", str(data), "-U", "postgres",
                                  "--auth=trust", "-E", "UTF8"]), check=True, capture_output=True)
-    options = f"-c listen_addresses=127.0.0.1 -p {port} -k {root} -c fsync=off"
+    options = f"-c listen_addresses=127.0.0.1 -p {port} -k {root} -c fsync=off -c max_connections=400"
     subprocess.run(_as_postgres([str(PG_BIN / "pg_ctl"), "-D", str(data), "-l", str(log), "-w",
                                  "-o", options, "start"]), check=True, capture_output=True)
     try:
@@ -127,33 +127,46 @@ def free_port() -> int:
         return int(s.getsockname()[1])
 
 
+def start_server(args: list[str], env: dict[str, str], port: int) -> subprocess.Popen:
+    """Start a server process and wait until it answers /healthz (fails the test with its output)."""
+    proc = subprocess.Popen(args, env={**os.environ, **env}, cwd=REPO_ROOT, stdout=subprocess.PIPE,
+                            stderr=subprocess.STDOUT, text=True)
+    base = f"http://127.0.0.1:{port}"
+    deadline = time.monotonic() + 90
+    while True:
+        try:
+            if httpx.get(f"{base}/healthz", timeout=1).status_code == 200:
+                return proc
+        except httpx.HTTPError:
+            pass
+        if proc.poll() is not None or time.monotonic() > deadline:
+            proc.kill()
+            out = proc.stdout.read() if proc.stdout else ""
+            pytest.fail(f"the server did not start:\n{out}")
+        time.sleep(0.1)
+
+
+def stop_server(proc: subprocess.Popen) -> str:
+    """Stop a server started by start_server; returns what it printed (for failure messages)."""
+    proc.terminate()
+    try:
+        out, _ = proc.communicate(timeout=15)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        out, _ = proc.communicate()
+    return out or ""
+
+
 @pytest.fixture(scope="session")
-def live_server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[tuple[str, str]]:
+def live_server(tmp_path_factory: pytest.TempPathFactory, cache_dir: Path) -> Iterator[tuple[str, str]]:
     """`teamstudy serve` in a subprocess on a free port; yields (base URL, database URL)."""
     db = tmp_path_factory.mktemp("live") / "live.db"
     url = f"sqlite:///{db}"
     port = free_port()
-    env = {**os.environ, "DATABASE_URL": url, "PORT": str(port)}
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "teamstudy.cli", "serve", "--log-level", "warning"],
-        env=env, cwd=REPO_ROOT, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-    )
-    base = f"http://127.0.0.1:{port}"
-    deadline = time.monotonic() + 60
-    while True:
-        try:
-            if httpx.get(f"{base}/healthz", timeout=1).status_code == 200:
-                break
-        except httpx.HTTPError:
-            pass
-        if proc.poll() is not None or time.monotonic() > deadline:
-            out = proc.stdout.read() if proc.stdout else ""
-            proc.kill()
-            pytest.fail(f"teamstudy serve did not start:\n{out}")
-        time.sleep(0.1)
-    yield base, url
-    proc.terminate()
-    proc.wait(timeout=10)
+    proc = start_server([sys.executable, "-m", "teamstudy.cli", "serve", "--log-level", "warning"],
+                        {"DATABASE_URL": url, "PORT": str(port), "CACHE_DIR": str(cache_dir)}, port)
+    yield f"http://127.0.0.1:{port}", url
+    stop_server(proc)
 
 
 @pytest.fixture(scope="session")

@@ -76,11 +76,11 @@ def create_session(
         if earlier:
             first = earlier[0]
             if first.study_id == study_id and first.status == "active":
+                token = first.resume_token
                 db.add(EntryLog(study_id=study_id, worker_id=worker_id, outcome="resumed",
                                 session_id=first.id, params=entry_params or {}))
                 db.commit()
-                return {**get_session_view(db, catalog, first.id), "resumed": True,
-                        "resume_token": first.resume_token}
+                return {**get_session_view(db, catalog, first.id), "resumed": True, "resume_token": token}
             db.add(EntryLog(study_id=study_id, worker_id=worker_id, outcome="turned_away",
                             session_id=first.id, params=entry_params or {}))
             db.commit()
@@ -137,8 +137,8 @@ def create_session(
             worker_id=worker_id, platform=platform, simulated=simulated,
             entry_params=entry_params, seed=seed,
         )
-    view = get_session_view(db, catalog, session_id)
-    return {**view, "resumed": False, "resume_token": db.get(StudySession, session_id).resume_token}
+    token = db.get(StudySession, session_id).resume_token  # type: ignore[union-attr]
+    return {**get_session_view(db, catalog, session_id), "resumed": False, "resume_token": token}
 
 
 def _load(db: Session, session_id: str, *, lock: bool) -> StudySession:
@@ -159,9 +159,14 @@ def _trial_count(db: Session, session: StudySession) -> int:
 
 
 def get_session_view(db: Session, catalog: StudyCatalog, session_id: str) -> dict[str, Any]:
-    session = _load(db, session_id, lock=False)
-    runtime = catalog.runtime_for(db, session.config_hash)
-    return session_view(db, session, runtime)
+    """The participant's view of a session. Ends its read transaction before returning: on SQLite
+    every transaction holds the write lock, and a request's session is closed only after the reply."""
+    try:
+        session = _load(db, session_id, lock=False)
+        runtime = catalog.runtime_for(db, session.config_hash)
+        return session_view(db, session, runtime)
+    finally:
+        db.rollback()
 
 
 def _finish_trial(db: Session, session: StudySession, runtime: StudyRuntime, trial: Trial) -> None:

@@ -42,8 +42,10 @@ def landing(request: Request, study_id: str, db: DbDep, catalog: CatalogDep) -> 
     token = request.cookies.get(_cookie(study_id))
     if token:
         existing = db.scalar(select(StudySession).where(StudySession.resume_token == token))
-        if existing is not None and existing.study_id == study_id:
-            return RedirectResponse(f"/play/{existing.id}", status_code=303)
+        resume = existing.id if existing is not None and existing.study_id == study_id else None
+        db.rollback()  # end the read transaction now (on SQLite it holds the write lock)
+        if resume:
+            return RedirectResponse(f"/play/{resume}", status_code=303)
     params = {k: query[k] for k in ENTRY_PARAMS if k in query}
     return templates.TemplateResponse(request, "landing.html", {"study": study, "params": params})
 
@@ -107,12 +109,21 @@ def _render_page(request: Request, session: StudySession, runtime: Any, error: s
     return templates.TemplateResponse(request, name, context, status_code=status_code)
 
 
-@router.get("/play/{session_id}", response_class=HTMLResponse)
-def play(request: Request, session_id: str, db: DbDep, catalog: CatalogDep) -> Response:
+def _page_of(request: Request, db: Any, catalog: Any, session_id: str, error: str = "",
+             status_code: int = 200) -> Response:
     session = db.get(StudySession, session_id)
     if session is None:
         raise NotFound("This session does not exist. Please open the study link again.")
-    return _render_page(request, session, catalog.runtime_for(db, session.config_hash))
+    try:
+        return _render_page(request, session, catalog.runtime_for(db, session.config_hash), error,
+                            status_code)
+    finally:
+        db.rollback()  # end the read transaction before the reply
+
+
+@router.get("/play/{session_id}", response_class=HTMLResponse)
+def play(request: Request, session_id: str, db: DbDep, catalog: CatalogDep) -> Response:
+    return _page_of(request, db, catalog, session_id)
 
 
 @router.post("/play/{session_id}/pages/{page_index}")
@@ -125,15 +136,14 @@ async def submit(request: Request, session_id: str, page_index: int, db: DbDep, 
         db.rollback()  # a repeated or stale form: show the page the session is really on
     except InvalidRequest as exc:
         db.rollback()
-        session = db.get(StudySession, session_id)
-        assert session is not None
-        return _render_page(request, session, catalog.runtime_for(db, session.config_hash),
-                            error=exc.message, status_code=422)
+        return _page_of(request, db, catalog, session_id, error=exc.message, status_code=422)
     session = db.get(StudySession, session_id)
     assert session is not None
     runtime = catalog.runtime_for(db, session.config_hash)
-    if (session.status == "completed" and session.platform == "prolific"
-            and runtime.config.recruitment.prolific_completion_url):
+    done, platform = session.status == "completed", session.platform
+    db.rollback()
+    completion_url = runtime.config.recruitment.prolific_completion_url
+    if done and platform == "prolific" and completion_url:
         # Only now that the final save is committed does the participant go back to Prolific.
-        return RedirectResponse(runtime.config.recruitment.prolific_completion_url, status_code=303)
+        return RedirectResponse(completion_url, status_code=303)
     return RedirectResponse(f"/play/{session_id}", status_code=303)
