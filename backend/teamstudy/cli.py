@@ -104,6 +104,41 @@ def cmd_bench(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_links(args: argparse.Namespace) -> int:
+    from teamstudy.recruitment.links import study_links
+    from teamstudy.study.loader import StudyError, load_study
+
+    try:
+        study = load_study(_study_path(args.study))
+    except StudyError as exc:
+        print(str(exc), file=sys.stderr)
+        return 2
+    for name, link in study_links(study, args.base_url).items():
+        print(f"{name}: {link}")
+    return 0
+
+
+def cmd_mturk_create_hit(args: argparse.Namespace) -> int:
+    from teamstudy.recruitment.mturk import HitRequest, create_hit, mturk_client
+    from teamstudy.study.loader import load_study
+
+    study = load_study(_study_path(args.study))
+    url = args.url or f"{args.base_url.rstrip('/')}/s/{study.id}"
+    request = HitRequest(url=url, reward=args.reward, assignments=args.assignments)
+    result = create_hit(mturk_client(sandbox=args.sandbox), study, request)
+    where = "sandbox" if args.sandbox else "production"
+    print(f"teamstudy: created HIT {result['hit_id']} ({where}) for {study.id} -> {url}")
+    return 0
+
+
+def _study_path(value: str) -> Path:
+    """A study given by file or by id (studies/<id>.yaml)."""
+    path = Path(value)
+    if path.suffix in (".yaml", ".yml"):
+        return path
+    return get_settings().studies_dir / f"{value}.yaml"
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="teamstudy", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
@@ -140,6 +175,21 @@ def build_parser() -> argparse.ArgumentParser:
                    help="write recruitment ids as they are (default: pseudonymized by a keyed hash)")
     p.add_argument("--no-simulated", action="store_true", help="leave simulated participants out")
     p.set_defaults(func=cmd_export)
+
+    p = sub.add_parser("links", help="print a study's direct, MTurk and Prolific links")
+    p.add_argument("study", help="a study id or YAML file")
+    p.add_argument("--base-url", default="http://127.0.0.1:8000", help="where the server is reached")
+    p.set_defaults(func=cmd_links)
+
+    mturk = sub.add_parser("mturk", help="Mechanical Turk").add_subparsers(dest="mturk_command", required=True)
+    p = mturk.add_parser("create-hit", help="post the study as an ExternalQuestion HIT (boto3)")
+    p.add_argument("study", help="a study id or YAML file")
+    p.add_argument("--sandbox", action="store_true", help="the requester sandbox")
+    p.add_argument("--reward", required=True, help="USD per assignment, e.g. 1.50")
+    p.add_argument("--assignments", type=int, required=True)
+    p.add_argument("--base-url", default="http://127.0.0.1:8000")
+    p.add_argument("--url", default=None, help="the study URL (https); default: BASE_URL/s/STUDY")
+    p.set_defaults(func=cmd_mturk_create_hit)
 
     p = sub.add_parser("bench", help="time the solvers and the agent beside pymdptoolbox")
     p.add_argument("--quick", action="store_true", help="skip the large synthetic MDP")

@@ -7,7 +7,7 @@ from fastapi.exceptions import RequestValidationError
 from fastapi.responses import HTMLResponse, JSONResponse, Response
 from fastapi.staticfiles import StaticFiles
 
-from teamstudy.api.routes import pages, sessions
+from teamstudy.api.routes import pages, researcher, sessions
 from teamstudy.api.templating import FRONTEND, templates
 from teamstudy.core.settings import Settings, get_settings
 from teamstudy.services.catalog import StudyCatalog
@@ -31,6 +31,7 @@ def create_app(settings: Settings | None = None, catalog: StudyCatalog | None = 
     app.mount("/static", StaticFiles(directory=str(FRONTEND / "static")), name="static")
     app.include_router(sessions.router)
     app.include_router(pages.router)
+    app.include_router(researcher.router)
 
     @app.get("/healthz")
     def healthz() -> dict[str, object]:

@@ -23,6 +23,7 @@ ALLOWED = {
     "services": {"mdp", "planning", "tasks", "agents", "study", "db", "core"},
     "api": {"services", "study", "db", "core"},
     "sim": {"study", "core", "main", "db", "services"},
+    "recruitment": {"study", "core"},
 }
 WEB_OR_DB = {"fastapi", "starlette", "sqlalchemy", "alembic", "uvicorn", "httpx", "jinja2", "psycopg"}
 

@@ -1,0 +1,1 @@
+"""Recruitment platforms: MTurk HITs and Prolific links for a study."""
