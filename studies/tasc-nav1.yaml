@@ -67,6 +67,7 @@ demographics:
 debrief: Thank you for taking part! The robot's behaviour differed between participants; this helps us learn which robot behaviour people find the most team-like.
 recruitment:
   platform: mturk              # an MTurk link; the same study also works from a plain or Prolific link
+  prolific_completion_url: https://app.prolific.com/submissions/complete?cc=TEAMSTUDY
   payment: "$1.50 for about 10 minutes"
 assignment:
   per_cell: 51

@@ -81,6 +81,7 @@ demographics:
 debrief: Thank you for taking part! The robot's behaviour differed between participants and between the two parts of this study; this helps us learn which robot behaviour people find the most team-like.
 recruitment:
   platform: mturk              # an MTurk link; the same study also works from a plain or Prolific link
+  prolific_completion_url: https://app.prolific.com/submissions/complete?cc=TEAMSTUDY
   payment: "$2.25 for about 15 minutes"
 assignment:
   per_cell: 14

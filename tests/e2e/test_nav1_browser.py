@@ -41,17 +41,11 @@ def shortest_path_step(view: dict) -> dict:
     return min(moves, key=lambda m: dist.get((m["x"], m["y"]), 999))
 
 
-def test_participant_plays_a_nav1_trial_by_clicking(page: Page, live_server, tmp_path) -> None:
-    base, db_url = live_server
-    page.set_viewport_size({"width": 1280, "height": 800})
-    page.goto(f"{base}/s/tasc-nav1?condition=equal")
-    expect(page.get_by_role("heading", name="Drive the car together")).to_be_visible()
-    through_consent(page)
-    sid = page.url.rsplit("/", 1)[1]
-    expect(page.locator("#overlay-button")).to_have_text("Start trial 1 of 5")
-    page.click("#overlay-button")
-    clicked = []
-    for _ in range(40):
+def play_trial_by_clicking(page: Page, base: str, sid: str, refresh_after: int | None = None) -> list[str]:
+    """Click the shortest path's next cell on each turn until the trial ends; returns the moves.
+    With ``refresh_after``, the page is reloaded once after that many moves."""
+    clicked: list[str] = []
+    for _ in range(60):
         page.wait_for_function(SETTLED)
         if page.evaluate("document.body.dataset.phase") != "your-turn":
             break
@@ -66,7 +60,23 @@ def test_participant_plays_a_nav1_trial_by_clicking(page: Page, live_server, tmp
         page.wait_for_function(
             f"({SETTLED}) && document.body.dataset.step !== '{step}' || document.body.dataset.phase !== 'your-turn'"
         )
+        if refresh_after is not None and len(clicked) == refresh_after:
+            page.reload()
     page.wait_for_function(SETTLED)
+    return clicked
+
+
+def test_participant_plays_a_nav1_trial_by_clicking(page: Page, live_server, tmp_path) -> None:
+    base, db_url = live_server
+    page.set_viewport_size({"width": 1280, "height": 800})
+    page.goto(f"{base}/s/tasc-nav1?condition=equal")
+    expect(page.get_by_role("heading", name="Drive the car together")).to_be_visible()
+    through_consent(page)
+    sid = page.url.rsplit("/", 1)[1]
+    expect(page.locator("#overlay-button")).to_have_text("Start trial 1 of 5")
+    page.click("#overlay-button")
+    clicked = play_trial_by_clicking(page, base, sid)
+    view = httpx.get(f"{base}/api/sessions/{sid}").json()
     expect(page.locator("#overlay-text")).to_contain_text("The car reached the goal.")
     expect(page.locator("#overlay-button")).to_have_text("Start trial 2 of 5")
     page.screenshot(path=str(tmp_path / "nav1-after-trial.png"))
