@@ -22,3 +22,13 @@ export function showOverlay(text, buttonLabel) {
 export function hideOverlay() {
   document.getElementById("overlay").hidden = true;
 }
+
+// When the trials of this part are over the server moves on to a form page (a questionnaire, the
+// completion page): say how the last trial went, and reload to show what comes next.
+export function partOver(view, lastTrialText) {
+  if (view.status !== "page" && view.status !== "completed") return false;
+  showOverlay(`${lastTrialText}This part is finished.`, "Continue");
+  document.getElementById("overlay-button").onclick = () => window.location.reload();
+  setPhase("page");
+  return true;
+}

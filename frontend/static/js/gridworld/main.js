@@ -1,6 +1,6 @@
 // The navigation task page: shows the server's state, sends the participant's chosen move.
 import { api } from "../api.js";
-import { hideOverlay, setPhase as markPhase, showError, showOverlay } from "../page.js";
+import { hideOverlay, partOver, setPhase as markPhase, showError, showOverlay } from "../page.js";
 import { GridRenderer } from "./render.js";
 
 const ROBOT_MOVE_MS = 450;
@@ -53,14 +53,7 @@ function render(v) {
   renderer.draw(frame(v));
   hideOverlay();
   els.stay.disabled = true;
-  if (v.status === "page" || v.status === "completed") {
-    // This part is over; the server shows what comes next (a questionnaire, the completion page).
-    const done = outcomeText(v.previous_trial);
-    showOverlay(`${done}This part is finished.`, "Continue");
-    els.overlayButton.onclick = () => window.location.reload();
-    setPhase("page");
-    return;
-  }
+  if (partOver(v, outcomeText(v.previous_trial))) return;
   if (v.status === "ready") {
     const label = `Start trial ${t.number} of ${v.trial_count}`;
     showOverlay(outcomeText(v.previous_trial) + (t.goal ? "Your goal is the dark green cell." : "Watch the robot: it knows the goal."), label);

@@ -2,7 +2,7 @@
 // The server decides the robot's move at the press, applies both moves at the drop, and owns the
 // exhaustion meter; this page only shows what the server says.
 import { api } from "../api.js";
-import { hideOverlay, setPhase as markPhase, showError, showOverlay } from "../page.js";
+import { hideOverlay, partOver, setPhase as markPhase, showError, showOverlay } from "../page.js";
 import { AREAS, areaAt, areaOf, blockWidth, landing, slot } from "./layout.js";
 
 const root = document.querySelector(".play");
@@ -100,14 +100,7 @@ function render(v) {
   clearTimeout(idleTimer);
   const t = v.trial;
   hideOverlay();
-  if (v.status === "page" || v.status === "completed") {
-    // This part is over; the server shows what comes next (a questionnaire, the completion page).
-    const done = outcomeText(v.previous_trial);
-    showOverlay(`${done}This part is finished.`, "Continue");
-    els.overlayButton.onclick = () => window.location.reload();
-    setPhase("page");
-    return;
-  }
+  if (partOver(v, outcomeText(v.previous_trial))) return;
   const label = t.practice ? "practice tower" : "tower";
   els.progress.textContent = `${t.practice ? "Practice" : "Tower"} ${t.number} of ${v.trial_count}`;
   drawTarget(t.target);
