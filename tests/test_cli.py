@@ -52,3 +52,22 @@ def test_serve_refuses_an_invalid_study(tmp_path: Path) -> None:
     out = run("serve", env={"STUDIES_DIR": str(tmp_path), "DATABASE_URL": f"sqlite:///{tmp_path / 'x.db'}"})
     assert out.returncode == 2
     assert "refusing to start" in out.stderr and "broken.yaml:1 task: Field required" in out.stderr
+
+
+def test_simulate_drives_a_running_server(live_server) -> None:
+    import httpx
+
+    base, db_url = live_server
+    out = run("simulate", "studies/tasc-tower.yaml", "--participants", "1", "--url", base, "--quiet")
+    assert out.returncode == 0, out.stderr
+    assert f"simulated 1 participants of tasc-tower on {base}: 7 trials" in out.stdout
+    from sqlalchemy import select
+
+    from teamstudy.db.engine import session_factory
+    from teamstudy.db.models import StudySession
+
+    with session_factory(db_url)() as db:
+        towers = db.scalars(select(StudySession).where(StudySession.study_id == "tasc-tower",
+                                                       StudySession.simulated.is_(True))).all()
+    assert len(towers) == 1 and towers[0].status == "completed"
+    assert httpx.get(f"{base}/api/sessions/{towers[0].id}").json()["status"] == "completed"

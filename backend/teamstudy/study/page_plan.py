@@ -1,8 +1,10 @@
 """A session's page sequence and trials, resolved when it starts.
 
-Consent, instructions, then per condition (in the session's order): practice trials (before the
-first condition, or before each), the test trials, the questionnaire about that condition's robot;
-then the post-study preference question (within-subjects), demographics, and the completion page.
+The study's ``pages`` list, in order (by default consent, instructions, conditions, post-study,
+demographics; sections the study does not configure are left out), then the completion page.
+``conditions`` expands, per condition in the session's order, to practice trials (before the first
+condition, or before each), the test trials, and the questionnaire about that condition's robot.
+The post-study preference question is for within-subjects designs only.
 """
 
 from __future__ import annotations
@@ -34,22 +36,26 @@ def plan_session(config: StudyConfig, order: list[str], goals: list[str], seed: 
         pages.append({"kind": "trials", "condition": condition, "practice": practice,
                       "trials": list(range(first, len(trials)))})
 
-    if config.consent is not None:
-        pages.append({"kind": "consent"})
-    pages.append({"kind": "instructions"})
-    for k, condition in enumerate(order):
-        if config.trials.practice_trials and (k == 0 or config.trials.practice_before == "each"):
-            block(condition, [goals[int(rng.integers(len(goals)))] for _ in range(config.trials.practice_trials)], True)
-        if config.trials.goal_order == "random":
-            sequence = [goals[i] for i in rng.permutation(len(goals))]
-        else:
-            sequence = list(goals)
-        block(condition, sequence, False)
-        if config.questionnaire is not None:
-            pages.append({"kind": "questionnaire", "condition": condition, "position": k + 1})
-    if config.post_study is not None and config.design == "within":
-        pages.append({"kind": "post_study"})
-    if config.demographics is not None:
-        pages.append({"kind": "demographics"})
+    for section in config.pages:
+        if section == "consent" and config.consent is not None:
+            pages.append({"kind": "consent"})
+        elif section == "instructions":
+            pages.append({"kind": "instructions"})
+        elif section == "conditions":
+            for k, condition in enumerate(order):
+                if config.trials.practice_trials and (k == 0 or config.trials.practice_before == "each"):
+                    practice = [goals[int(rng.integers(len(goals)))] for _ in range(config.trials.practice_trials)]
+                    block(condition, practice, True)
+                if config.trials.goal_order == "random":
+                    sequence = [goals[i] for i in rng.permutation(len(goals))]
+                else:
+                    sequence = list(goals)
+                block(condition, sequence, False)
+                if config.questionnaire is not None:
+                    pages.append({"kind": "questionnaire", "condition": condition, "position": k + 1})
+        elif section == "post_study" and config.post_study is not None and config.design == "within":
+            pages.append({"kind": "post_study"})
+        elif section == "demographics" and config.demographics is not None:
+            pages.append({"kind": "demographics"})
     pages.append({"kind": "complete"})
     return SessionPlan(pages, trials)

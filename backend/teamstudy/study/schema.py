@@ -172,6 +172,12 @@ class StudyConfig(StrictModel):
     debrief: str = "Thank you for taking part."
     # Nav 2: after every robot move the participant predicts its goal and rates confidence.
     predict_robot_goal: bool = False
+    # The page sequence, in order. ``conditions`` stands for every condition's practice, trials and
+    # questionnaire; the completion page (with the debrief) always comes last. Default: every
+    # configured section in this order.
+    pages: list[Literal["consent", "instructions", "conditions", "post_study", "demographics"]] = [
+        "consent", "instructions", "conditions", "post_study", "demographics",
+    ]
     assignment: Assignment = Assignment()
     recruitment: Recruitment = Recruitment()
     exclusions: Exclusions = Exclusions()
@@ -194,6 +200,14 @@ class StudyConfig(StrictModel):
             raise ValueError("predict_robot_goal applies to the navigation task only")
         if self.recruitment.platform == "prolific" and not self.recruitment.prolific_completion_url:
             raise ValueError("recruitment.prolific_completion_url is required for Prolific")
+        return self
+
+    @model_validator(mode="after")
+    def _pages_fit(self) -> StudyConfig:
+        if len(set(self.pages)) != len(self.pages):
+            raise ValueError("pages: each page may appear once")
+        if "conditions" not in self.pages:
+            raise ValueError("pages: 'conditions' (the trials) is required")
         return self
 
     @property
