@@ -198,14 +198,11 @@ def bench_decisions(count: int) -> list[str]:
         t0 = time.perf_counter_ns()
         agent.decide(cell, belief, robot_goal=told)
         times.append((time.perf_counter_ns() - t0) / 1e3)
-    times.sort()
-    p99 = times[min(len(times) - 1, int(np.ceil(0.99 * len(times))) - 1)]
     lines.append(
         f"TASC decision latency, agent alone, {count} decisions in {len(samples)} robot states of "
         "simulated nav 1 and nav 2 trials:"
     )
-    lines.append(f"  median {statistics.median(times):.1f} us   p99 {p99:.1f} us   max {times[-1]:.1f} us"
-                 "   (target: p99 under 1 ms)")
+    lines.append(_latency(times, "1 ms"))
     return lines
 
 
@@ -286,7 +283,7 @@ def bench_tower_decisions(count: int) -> list[str]:
     from sqlalchemy import select
 
     from teamstudy.db.engine import session_factory
-    from teamstudy.db.models import Step, StudySession, Trial
+    from teamstudy.db.models import Step, Trial
     from teamstudy.sim.runner import simulate
 
     with tempfile.TemporaryDirectory() as tmp:
@@ -319,14 +316,19 @@ def bench_tower_decisions(count: int) -> list[str]:
         t0 = time.perf_counter_ns()
         agent.decide_simultaneous(state, belief, pressed)
         times.append((time.perf_counter_ns() - t0) / 1e3)
-    times.sort()
-    p99 = times[min(len(times) - 1, int(np.ceil(0.99 * len(times))) - 1)]
     return [
         f"TASC tower decision latency (C_A from intent + candidates), agent alone, {count} decisions"
         f" in {len(samples)} states of simulated tower trials:",
-        f"  median {statistics.median(times):.1f} us   p99 {p99:.1f} us   max {times[-1]:.1f} us"
-        "   (target: p99 under 10 ms)",
+        _latency(times, "10 ms"),
     ]
+
+
+def _latency(times_us: list[float], target: str) -> str:
+    """Median, p99 and max of decision times in microseconds."""
+    times = sorted(times_us)
+    p99 = times[min(len(times) - 1, int(np.ceil(0.99 * len(times))) - 1)]
+    return (f"  median {statistics.median(times):.1f} us   p99 {p99:.1f} us   max {times[-1]:.1f} us"
+            f"   (target: p99 under {target})")
 
 
 def run_bench(*, quick: bool = False, decisions: int = 1000) -> None:

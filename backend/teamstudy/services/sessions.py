@@ -13,7 +13,7 @@ import uuid
 from typing import Any
 
 import numpy as np
-from sqlalchemy import func, select
+from sqlalchemy import select
 from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session
 
@@ -152,10 +152,6 @@ def _trial(db: Session, session: StudySession, index: int) -> Trial | None:
     return db.scalar(
         select(Trial).where(Trial.session_id == session.id, Trial.trial_index == index)
     )
-
-
-def _trial_count(db: Session, session: StudySession) -> int:
-    return db.scalar(select(func.count()).where(Trial.session_id == session.id)) or 0
 
 
 def get_session_view(db: Session, catalog: StudyCatalog, session_id: str) -> dict[str, Any]:

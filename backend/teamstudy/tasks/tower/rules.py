@@ -14,6 +14,7 @@ from typing import Any
 
 __all__ = [
     "MOVES",
+    "MOVE_AREAS",
     "TowerSpec",
     "TowerState",
     "action_block",
