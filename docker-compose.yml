@@ -38,6 +38,7 @@ services:
       DATABASE_URL: postgresql+psycopg://teamstudy:teamstudy@db:5432/teamstudy
       CACHE_DIR: /app/data/cache
       RESEARCHER_TOKEN: ${RESEARCHER_TOKEN:-}
+      ALLOW_CONDITION_OVERRIDE: "false"
       PSEUDONYM_KEY: ${PSEUDONYM_KEY:-}
     command: /venv/bin/uvicorn teamstudy.main:create_app --factory --host 0.0.0.0 --port 8000 --workers 4 --proxy-headers
     ports:

@@ -47,3 +47,18 @@ def test_static_modules_are_served(client) -> None:
                  "/static/css/site.css"):
         r = client.get(path)
         assert r.status_code == 200 and len(r.content) < 20_000
+
+
+def test_condition_override_can_be_turned_off(settings, catalog) -> None:
+    from fastapi.testclient import TestClient
+
+    from teamstudy.main import create_app
+
+    app = create_app(settings.model_copy(update={"allow_condition_override": False}), catalog)
+    with TestClient(app) as c:
+        r = c.post("/api/studies/tasc-nav1/sessions", json={"condition": "value"})
+        assert r.status_code == 422 and "assigns conditions itself" in r.json()["detail"]
+        page = c.post("/s/tasc-nav1/start", data={"condition": "value"}, follow_redirects=False)
+        assert page.status_code == 303  # started, with the condition the server assigned
+        index = c.get("/").text
+        assert "condition=" not in index and "legibility" not in index  # no condition names shown

@@ -30,6 +30,9 @@ class Settings(BaseSettings):
     # The researcher pages and API answer only with this token (a login form or a Bearer header);
     # unset, the researcher side is closed.
     researcher_token: str | None = None
+    # ``?condition=NAME`` on a study link overrides assignment (for pilots and development). Turn it
+    # off in production so that a participant cannot pick a condition.
+    allow_condition_override: bool = True
     # Key of the keyed hash that pseudonymizes recruitment ids in exports; unset, one is generated
     # once and kept in data/pseudonym.key.
     pseudonym_key: str | None = None

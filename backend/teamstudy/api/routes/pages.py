@@ -8,7 +8,7 @@ from fastapi import APIRouter, Request
 from fastapi.responses import HTMLResponse, RedirectResponse, Response
 from sqlalchemy import select
 
-from teamstudy.api.deps import CatalogDep, DbDep
+from teamstudy.api.deps import CatalogDep, DbDep, SettingsDep
 from teamstudy.api.templating import templates
 from teamstudy.db.models import StudySession
 from teamstudy.services import sessions
@@ -51,9 +51,12 @@ def landing(request: Request, study_id: str, db: DbDep, catalog: CatalogDep) -> 
 
 
 @router.post("/s/{study_id}/start")
-async def start(request: Request, study_id: str, db: DbDep, catalog: CatalogDep) -> Response:
+async def start(request: Request, study_id: str, db: DbDep, catalog: CatalogDep,
+                settings: SettingsDep) -> Response:
     form = await request.form()
     params = {k: str(form[k]) for k in ENTRY_PARAMS if form.get(k)}
+    if not settings.allow_condition_override:
+        params.pop("condition", None)
     worker = params.get("workerId") or params.get("PROLIFIC_PID")
     platform = "mturk" if "workerId" in params else "prolific" if "PROLIFIC_PID" in params else "link"
     try:

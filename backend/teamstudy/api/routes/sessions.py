@@ -6,7 +6,8 @@ from typing import Any
 
 from fastapi import APIRouter, status
 
-from teamstudy.api.deps import CatalogDep, DbDep
+from teamstudy.api.deps import CatalogDep, DbDep, SettingsDep
+from teamstudy.services.errors import InvalidRequest
 from teamstudy.api.schemas import (
     ActionRequest,
     DropRequest,
@@ -21,7 +22,11 @@ router = APIRouter(prefix="/api", tags=["participant"])
 
 
 @router.post("/studies/{study_id}/sessions", status_code=status.HTTP_201_CREATED)
-def create_session(study_id: str, body: NewSession, db: DbDep, catalog: CatalogDep) -> dict[str, Any]:
+def create_session(
+    study_id: str, body: NewSession, db: DbDep, catalog: CatalogDep, settings: SettingsDep
+) -> dict[str, Any]:
+    if body.condition is not None and not settings.allow_condition_override:
+        raise InvalidRequest("this server assigns conditions itself (ALLOW_CONDITION_OVERRIDE is off)")
     return sessions.create_session(
         db, catalog, study_id, condition=body.condition, participant_id=body.participant_id,
         worker_id=body.worker_id, platform=body.platform, simulated=body.simulated, seed=body.seed,
