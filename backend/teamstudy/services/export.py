@@ -34,27 +34,27 @@ __all__ = [
 ]
 
 PARTICIPANT_COLUMNS = [
-    "participant", "session_id", "study", "study_group", "platform", "condition_order", "cell",
+    "participant_id", "session_id", "study", "study_group", "platform", "condition_order", "cell",
     "status", "simulated", "excluded", "exclusion_reasons", "worker_id", "assignment_id", "hit_id",
     "prolific_study_id", "prolific_session_id", "seed", "created_at", "finished_at", "config_hash",
 ]
 TRIAL_COLUMNS = [
-    "participant", "session_id", "study", "condition", "trial_index", "practice", "goal",
+    "participant_id", "session_id", "study", "condition", "trial_index", "practice", "goal",
     "status", "reward", "task_time_s", "path_length", "human_moves", "robot_moves",
     "human_counter_moves", "first_correct_prediction", "confidence_changes", "exhaustion_pct",
     "restarts", "started_at", "ended_at", "config_hash", "simulated", "excluded",
 ]
 STEP_COLUMNS = [
-    "participant", "session_id", "study", "condition", "trial_index", "goal", "step_index",
+    "participant_id", "session_id", "study", "condition", "trial_index", "goal", "step_index",
     "actor", "state_before", "action", "state_after", "reward", "t_ms", "decision", "details",
     "config_hash", "simulated",
 ]
 PREDICTION_COLUMNS = [
-    "participant", "session_id", "study", "condition", "trial_index", "practice", "goal",
+    "participant_id", "session_id", "study", "condition", "trial_index", "practice", "goal",
     "step_index", "robot_move", "predicted_goal", "confidence", "correct", "t_ms", "simulated",
 ]
 SURVEY_COLUMNS = [
-    "participant", "session_id", "study", "condition", "page", "row_type", "item_id", "subscale",
+    "participant_id", "session_id", "study", "condition", "page", "row_type", "item_id", "subscale",
     "reverse", "raw", "scored", "text", "simulated", "excluded",
 ]
 FORMULA_START = ("=", "+", "-", "@", "\t", "\r")
