@@ -176,6 +176,11 @@ async function send(promise) {
 
 async function onIdle() {
   if (phase !== "input") return;
+  if (document.hidden) {
+    // Nobody is looking: do not let the robot play on alone; wait for the participant to return.
+    idleTimer = setTimeout(onIdle, view.task.idle_timeout_ms);
+    return;
+  }
   setPhase("step");
   const step = view.trial.step_index;
   els.turn.textContent = "The robot is moving…";
