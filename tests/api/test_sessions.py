@@ -196,3 +196,27 @@ def test_a_finished_trial_records_its_measures(client, db_url) -> None:
     assert steps[-1].state_after == {"x": goal["x"], "y": goal["y"]}
     assert trial.human_moves + trial.robot_moves == len(steps)
     assert view["previous_trial"]["reward"] == trial.reward
+
+
+def test_the_lease_lapses_and_a_page_load_renews_it(client, db_url, catalog) -> None:
+    from datetime import timedelta
+
+    from teamstudy.db.models import utcnow
+    from teamstudy.services.assignment import cell_counts
+
+    sid = client.post("/api/studies/tasc-nav1/sessions", json={"condition": "equal"}).json()["session_id"]
+    study = catalog.studies["tasc-nav1"]
+    with session_factory(db_url)() as db:
+        assert cell_counts(db, study, simulated=False) == {"equal": 1}
+        db.get(StudySession, sid).last_seen_at = utcnow() - timedelta(minutes=31)
+        db.commit()
+        assert cell_counts(db, study, simulated=False) == {}  # past the 30-minute lease
+    client.get(f"/api/sessions/{sid}")
+    with session_factory(db_url)() as db:
+        assert cell_counts(db, study, simulated=False) == {"equal": 1}
+    with session_factory(db_url)() as db:
+        db.get(StudySession, sid).last_seen_at = utcnow() - timedelta(minutes=31)
+        db.commit()
+    client.get(f"/play/{sid}")
+    with session_factory(db_url)() as db:
+        assert cell_counts(db, study, simulated=False) == {"equal": 1}

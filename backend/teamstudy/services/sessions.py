@@ -154,11 +154,17 @@ def _trial(db: Session, session: StudySession, index: int) -> Trial | None:
     )
 
 
-def get_session_view(db: Session, catalog: StudyCatalog, session_id: str) -> dict[str, Any]:
-    """The participant's view of a session. Ends its read transaction before returning: on SQLite
-    every transaction holds the write lock, and a request's session is closed only after the reply."""
+def get_session_view(
+    db: Session, catalog: StudyCatalog, session_id: str, *, seen: bool = False
+) -> dict[str, Any]:
+    """The participant's view of a session; ``seen`` also renews its lease (a page load counts as
+    activity). Ends its transaction before returning: on SQLite every transaction holds the write
+    lock, and a request's session is closed only after the reply."""
     try:
         session = _load(db, session_id, lock=False)
+        if seen and session.status == "active":
+            session.last_seen_at = utcnow()
+            db.commit()
         runtime = catalog.runtime_for(db, session.config_hash)
         return session_view(db, session, runtime)
     finally:

@@ -10,7 +10,7 @@ from sqlalchemy import select
 
 from teamstudy.api.deps import CatalogDep, DbDep, SettingsDep
 from teamstudy.api.templating import templates
-from teamstudy.db.models import StudySession
+from teamstudy.db.models import StudySession, utcnow
 from teamstudy.services import sessions
 from teamstudy.services.errors import Conflict, InvalidRequest, NotFound, TurnedAway
 
@@ -117,6 +117,9 @@ def _page_of(request: Request, db: Any, catalog: Any, session_id: str, error: st
     session = db.get(StudySession, session_id)
     if session is None:
         raise NotFound("This session does not exist. Please open the study link again.")
+    if session.status == "active":
+        session.last_seen_at = utcnow()  # a page load renews the session's hold on its cell
+        db.commit()
     try:
         return _render_page(request, session, catalog.runtime_for(db, session.config_hash), error,
                             status_code)

@@ -35,7 +35,7 @@ def create_session(
 
 @router.get("/sessions/{session_id}")
 def get_session(session_id: str, db: DbDep, catalog: CatalogDep) -> dict[str, Any]:
-    return sessions.get_session_view(db, catalog, session_id)
+    return sessions.get_session_view(db, catalog, session_id, seen=True)
 
 
 @router.post("/sessions/{session_id}/trials/{trial_index}/start")
