@@ -24,25 +24,24 @@ install: $(VENV)/.installed
 
 install-test: $(VENV)/.installed-test
 
+# Install a Debian package when FILE is missing (root only): $(call apt_ensure,FILE,PACKAGE,WHY)
+define apt_ensure
+	@if [ ! -x $(1) ]; then \
+	  if [ "$$(id -u)" != 0 ]; then \
+	    echo "make test: $(1) is missing and installing it needs root: run 'sudo apt-get install -y $(2)'" >&2; exit 1; \
+	  fi; \
+	  echo "make test: installing Debian's $(2) $(3)"; \
+	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $(2) >/dev/null; \
+	fi
+endef
+
 # Playwright cannot download its own browser here: the tests use Debian's Chromium.
 chromium:
-	@if [ ! -x $(CHROMIUM) ]; then \
-	  if [ "$$(id -u)" != 0 ]; then \
-	    echo "make test: $(CHROMIUM) is missing and installing it needs root: run 'sudo apt-get install -y chromium'" >&2; exit 1; \
-	  fi; \
-	  echo "make test: installing Debian's chromium for the browser tests"; \
-	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null; \
-	fi
+	$(call apt_ensure,$(CHROMIUM),chromium,for the browser tests)
 
 # The database tests run on SQLite and on a throwaway PostgreSQL 15 cluster the suite starts itself.
 postgres:
-	@if [ ! -x $(PG_INITDB) ]; then \
-	  if [ "$$(id -u)" != 0 ]; then \
-	    echo "make test: PostgreSQL 15 is missing and installing it needs root: run 'sudo apt-get install -y postgresql'" >&2; exit 1; \
-	  fi; \
-	  echo "make test: installing Debian's postgresql for the database tests"; \
-	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq postgresql >/dev/null; \
-	fi
+	$(call apt_ensure,$(PG_INITDB),postgresql,for the database tests)
 
 run: install
 	PORT=$(PORT) $(BIN)/teamstudy serve

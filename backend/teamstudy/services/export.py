@@ -24,9 +24,8 @@ from typing import Any
 from sqlalchemy import select
 from sqlalchemy.orm import Session
 
-from teamstudy.db.models import ConfigSnapshot, Prediction, Response, Step, StudySession, Trial
-from teamstudy.services.exclusions import exclusion_reasons
-from teamstudy.study.schema import StudyConfig
+from teamstudy.db.models import Prediction, Response, Step, StudySession
+from teamstudy.services.records import load_records
 
 __all__ = [
     "ExportSummary", "PARTICIPANT_COLUMNS", "STEP_COLUMNS", "TRIAL_COLUMNS", "export_all",
@@ -126,21 +125,10 @@ def export_all(
     """
     out.mkdir(parents=True, exist_ok=True)
     (out / "configs").mkdir(exist_ok=True)
-    query = select(StudySession).order_by(StudySession.created_at, StudySession.id)
-    if study_id:
-        query = query.where(StudySession.study_id == study_id)
-    if not include_simulated:
-        query = query.where(StudySession.simulated.is_(False))
-    sessions = {s.id: s for s in db.scalars(query)}
-    snapshots = {h: db.get(ConfigSnapshot, h) for h in {s.config_hash for s in sessions.values()}}
-    configs = {h: StudyConfig.model_validate(snap.config) for h, snap in snapshots.items() if snap}
-    trials = [t for t in db.scalars(select(Trial).order_by(Trial.session_id, Trial.trial_index))
-              if t.session_id in sessions]
-    responses = [r for r in db.scalars(select(Response).order_by(Response.session_id, Response.page_index, Response.id))
-                 if r.session_id in sessions]
-    predictions = [p for p in db.scalars(select(Prediction).order_by(Prediction.session_id, Prediction.trial_index, Prediction.step_index))
-                   if p.session_id in sessions]
-    reasons = exclusion_reasons(list(sessions.values()), configs, responses, trials, predictions)
+    records = load_records(db, study_id=study_id, simulated=None if include_simulated else False)
+    sessions, snapshots = records.sessions, records.snapshots
+    configs, reasons = records.configs, records.reasons
+    trials, responses, predictions = records.trials, records.responses, records.predictions
 
     def ident(value: str | None) -> str:
         return (value or "") if raw_ids else pseudonym(key, value)
@@ -179,10 +167,13 @@ def export_all(
             ])
     with open(out / "steps.csv", "w", newline="", encoding="utf-8") as fh:
         w = _Writer(fh, STEP_COLUMNS)
-        for st in db.scalars(select(Step).order_by(Step.session_id, Step.trial_index, Step.step_index, Step.id)):
-            s = sessions.get(st.session_id)
-            if s is None:
-                continue
+        steps = select(Step).join(StudySession, Step.session_id == StudySession.id)
+        if study_id:
+            steps = steps.where(StudySession.study_id == study_id)
+        if not include_simulated:
+            steps = steps.where(StudySession.simulated.is_(False))
+        for st in db.scalars(steps.order_by(Step.session_id, Step.trial_index, Step.step_index, Step.id)):
+            s = sessions[st.session_id]
             t = trial_of[(st.session_id, st.trial_index)]
             w.row([
                 who(s), st.session_id, s.study_id, t.condition, st.trial_index, t.goal, st.step_index,
@@ -220,7 +211,6 @@ def export_all(
                        subscale, "", "", sum(values) / len(values), "", int(s.simulated),
                        int(bool(reasons[s.id]))])
     for digest, snapshot in sorted(snapshots.items()):
-        assert snapshot is not None
         (out / "configs" / f"{digest}.json").write_text(
             json.dumps({"hash": digest, "config": snapshot.config}, indent=2, sort_keys=True),
             encoding="utf-8",

@@ -5,14 +5,12 @@ from __future__ import annotations
 from datetime import timedelta
 from typing import Any
 
-from sqlalchemy import select
 from sqlalchemy.orm import Session
 
-from teamstudy.db.models import ConfigSnapshot, Prediction, Response, StudySession, Trial, utcnow
+from teamstudy.db.models import StudySession, utcnow
 from teamstudy.services.catalog import StudyCatalog
-from teamstudy.services.exclusions import exclusion_reasons
+from teamstudy.services.records import load_records
 from teamstudy.study.assignment import cell_key, cells
-from teamstudy.study.schema import StudyConfig
 
 __all__ = ["study_progress"]
 
@@ -20,20 +18,10 @@ __all__ = ["study_progress"]
 def study_progress(db: Session, catalog: StudyCatalog, *, include_simulated: bool = False) -> list[dict[str, Any]]:
     out = []
     for study in catalog.studies.values():
-        query = select(StudySession).where(StudySession.study_id == study.id)
-        if not include_simulated:
-            query = query.where(StudySession.simulated.is_(False))
-        sessions = list(db.scalars(query.order_by(StudySession.created_at)))
-        ids = {s.id for s in sessions}
+        records = load_records(db, study_id=study.id, simulated=None if include_simulated else False)
+        sessions = list(records.sessions.values())
+        reasons = records.reasons
         cutoff = utcnow() - timedelta(minutes=study.assignment.lease_minutes)
-        configs = {h: StudyConfig.model_validate(db.get(ConfigSnapshot, h).config)  # type: ignore[union-attr]
-                   for h in {s.config_hash for s in sessions}}
-        reasons = exclusion_reasons(
-            sessions, configs,
-            [r for r in db.scalars(select(Response)) if r.session_id in ids],
-            [t for t in db.scalars(select(Trial)) if t.session_id in ids],
-            [p for p in db.scalars(select(Prediction)) if p.session_id in ids],
-        ) if sessions else {}
 
         def seen(s: StudySession) -> bool:
             last = s.last_seen_at if s.last_seen_at.tzinfo else s.last_seen_at.replace(tzinfo=cutoff.tzinfo)

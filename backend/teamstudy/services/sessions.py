@@ -192,23 +192,31 @@ def _commit_or_conflict(db: Session, catalog: StudyCatalog, session_id: str, mes
         raise Conflict(message, get_session_view(db, catalog, session_id)) from None
 
 
+def _open(db: Session, catalog: StudyCatalog, session_id: str):  # type: ignore[no-untyped-def]
+    """Lock a session for a change, renew its lease, and return it with its runtime and a factory
+    of Conflict errors that carry the participant's current view."""
+    session = _load(db, session_id, lock=True)
+    session.last_seen_at = utcnow()
+    runtime = catalog.runtime_for(db, session.config_hash)
+
+    def conflict(message: str) -> Conflict:
+        return Conflict(message, session_view(db, session, runtime))
+
+    return session, runtime, conflict
+
+
 def start_trial(db: Session, catalog: StudyCatalog, session_id: str, trial_index: int) -> dict[str, Any]:
     """Begin trial ``trial_index`` (the robot makes its first move if it moves first).
 
     Idempotent: starting the trial that is already running returns the current state.
     """
-    session = _load(db, session_id, lock=True)
-    session.last_seen_at = utcnow()
-    runtime = catalog.runtime_for(db, session.config_hash)
+    session, runtime, conflict = _open(db, catalog, session_id)
     if session.status != "active":
-        raise Conflict("this session is over", session_view(db, session, runtime))
+        raise conflict("this session is over")
     if session.pages[session.page_index]["kind"] != "trials":
-        raise Conflict("finish the current page first", session_view(db, session, runtime))
+        raise conflict("finish the current page first")
     if trial_index != session.current_trial:
-        raise Conflict(
-            f"trial {trial_index} cannot start now: the current trial is {session.current_trial}",
-            session_view(db, session, runtime),
-        )
+        raise conflict(f"trial {trial_index} cannot start now: the current trial is {session.current_trial}")
     trial = _trial(db, session, trial_index)
     assert trial is not None
     if trial.status != "pending":
@@ -263,13 +271,7 @@ def apply_human_action(
 
 def _active_trial(db: Session, catalog: StudyCatalog, session_id: str):  # type: ignore[no-untyped-def]
     """Lock the session and return it with its runtime, its running trial and a conflict factory."""
-    session = _load(db, session_id, lock=True)
-    session.last_seen_at = utcnow()
-    runtime = catalog.runtime_for(db, session.config_hash)
-
-    def conflict(message: str) -> Conflict:
-        return Conflict(message, session_view(db, session, runtime))
-
+    session, runtime, conflict = _open(db, catalog, session_id)
     if session.status != "active":
         raise conflict("this session is over")
     trial = _trial(db, session, session.current_trial)
@@ -315,13 +317,7 @@ def submit_page(
     db: Session, catalog: StudyCatalog, session_id: str, page_index: int, answers: dict[str, str]
 ) -> dict[str, Any]:
     """A consent, instructions, questionnaire, post-study or demographics page, submitted."""
-    session = _load(db, session_id, lock=True)
-    session.last_seen_at = utcnow()
-    runtime = catalog.runtime_for(db, session.config_hash)
-
-    def conflict(message: str) -> Conflict:
-        return Conflict(message, session_view(db, session, runtime))
-
+    session, runtime, conflict = _open(db, catalog, session_id)
     flow.record_answers(db, session, runtime.config, page_index, answers, conflict)
     _commit_or_conflict(db, catalog, session_id, f"page {page_index} was already submitted")
     return get_session_view(db, catalog, session_id)

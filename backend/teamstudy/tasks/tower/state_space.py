@@ -72,7 +72,19 @@ class StateSpace:
     def terminal(self) -> int:
         return self.n_states
 
+    @cached_property
+    def _indices(self) -> dict[TowerState, int]:
+        return {}
+
     def index(self, state: TowerState) -> int:
+        """The state's index; remembered, since an agent looks the same states up again and again
+        (for values, then for the heuristic, in every decision)."""
+        known = self._indices.get(state)
+        if known is None:
+            known = self._indices[state] = self._lookup(state)
+        return known
+
+    def _lookup(self, state: TowerState) -> int:
         loc = np.zeros(self.n_blocks, dtype=np.int64)
         for b in state.prep:
             loc[b] = PREP
