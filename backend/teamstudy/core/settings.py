@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from functools import lru_cache
 from pathlib import Path
 
@@ -30,24 +31,52 @@ class Settings(BaseSettings):
     # The researcher pages and API answer only with this token (a login form or a Bearer header);
     # unset, the researcher side is closed.
     researcher_token: str | None = None
-    # ``?condition=NAME`` on a study link overrides assignment (for pilots and development). Turn it
-    # off in production so that a participant cannot pick a condition.
-    allow_condition_override: bool = True
+    # ``?condition=NAME`` on a study link overrides assignment, for pilots. Off unless turned on
+    # here or by ``teamstudy serve --pilot`` (the start-up banner then says so).
+    allow_condition_override: bool = False
+    # Clients holding this key (the CLI's ``simulate``) may set the fields that belong to the
+    # server: ``simulated``, ``seed``, ``participant_id`` and a drag's ``drag_ms``. Unset, one is
+    # generated once and kept in data/simulation.key, where a local ``simulate`` finds it.
+    simulation_key: str | None = None
+    # The only origins an MTurk ``turkSubmitTo`` may name (the completion form posts there).
+    mturk_submit_origins: list[str] = ["https://www.mturk.com", "https://workersandbox.mturk.com"]
+    # The only hosts a Prolific completion URL may name (always https).
+    prolific_completion_hosts: list[str] = ["app.prolific.com", "app.prolific.co"]
+    # Participant routes refuse larger bodies with 413.
+    max_body_bytes: int = 64 * 1024
+    # Researcher login: after this many failures from one client address within the window, that
+    # address is locked out for the window. The address comes from the trusted proxy header.
+    login_max_failures: int = 5
+    login_window_seconds: int = 900
+    # How long a researcher login cookie lasts.
+    login_cookie_hours: int = 12
     # Key of the keyed hash that pseudonymizes recruitment ids in exports; unset, one is generated
     # once and kept in data/pseudonym.key.
     pseudonym_key: str | None = None
 
     def pseudonym_key_bytes(self) -> bytes:
-        if self.pseudonym_key:
-            return self.pseudonym_key.encode()
-        path = self.cache_dir.parent / "pseudonym.key"
+        return (self.pseudonym_key or self._kept_secret("pseudonym.key")).encode()
+
+    def simulation_key_value(self) -> str:
+        return self.simulation_key or self._kept_secret("simulation.key")
+
+    def _kept_secret(self, name: str) -> str:
+        """A random secret generated once and kept (mode 600) beside the cache under data/."""
+        path = self.cache_dir.parent / name
         if not path.exists():
             import secrets
 
             path.parent.mkdir(parents=True, exist_ok=True)
-            path.write_text(secrets.token_hex(32))
-            path.chmod(0o600)
-        return path.read_text().strip().encode()
+            tmp = path.with_suffix(f".{secrets.token_hex(4)}.tmp")
+            tmp.write_text(secrets.token_hex(32))
+            tmp.chmod(0o600)
+            try:
+                os.link(tmp, path)  # atomic: two processes starting at once agree on one secret
+            except FileExistsError:
+                pass
+            finally:
+                tmp.unlink()
+        return path.read_text().strip()
 
 
 @lru_cache
