@@ -18,6 +18,7 @@ import pytest
 
 from teamstudy.core.settings import REPO_ROOT, Settings
 from teamstudy.db.migrate import upgrade
+from tests.utils import SIM_KEY
 
 CHROMIUM = "/usr/bin/chromium"
 CHROMIUM_ARGS = [
@@ -108,7 +109,9 @@ def catalog(cache_dir: Path):  # type: ignore[no-untyped-def]
 
 @pytest.fixture
 def settings(db_url: str, cache_dir: Path) -> Settings:
-    return Settings(database_url=db_url, studies_dir=STUDIES, cache_dir=cache_dir)
+    # A pilot server (``?condition=`` picks the condition) that knows the tests' simulation key.
+    return Settings(database_url=db_url, studies_dir=STUDIES, cache_dir=cache_dir,
+                    allow_condition_override=True, simulation_key=SIM_KEY)
 
 
 @pytest.fixture
@@ -164,7 +167,8 @@ def live_server(tmp_path_factory: pytest.TempPathFactory, cache_dir: Path) -> It
     url = f"sqlite:///{db}"
     port = free_port()
     proc = start_server([sys.executable, "-m", "teamstudy.cli", "serve", "--log-level", "warning"],
-                        {"DATABASE_URL": url, "PORT": str(port), "CACHE_DIR": str(cache_dir)}, port)
+                        {"DATABASE_URL": url, "PORT": str(port), "CACHE_DIR": str(cache_dir),
+                         "ALLOW_CONDITION_OVERRIDE": "true", "SIMULATION_KEY": SIM_KEY}, port)
     yield f"http://127.0.0.1:{port}", url
     stop_server(proc)
 

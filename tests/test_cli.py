@@ -9,6 +9,7 @@ import sys
 from pathlib import Path
 
 from teamstudy.core.settings import REPO_ROOT
+from tests.utils import SIM_KEY
 
 
 def run(*args: str, env: dict | None = None) -> subprocess.CompletedProcess:
@@ -58,7 +59,8 @@ def test_simulate_drives_a_running_server(live_server) -> None:
     import httpx
 
     base, db_url = live_server
-    out = run("simulate", "studies/tasc-tower.yaml", "--participants", "1", "--url", base, "--quiet")
+    out = run("simulate", "studies/tasc-tower.yaml", "--participants", "1", "--url", base, "--quiet",
+              env={"SIMULATION_KEY": SIM_KEY})
     assert out.returncode == 0, out.stderr
     assert f"simulated 1 participants of tasc-tower on {base}: 7 trials" in out.stdout
     from sqlalchemy import select

@@ -2,6 +2,11 @@
 
 from __future__ import annotations
 
+# The simulation key of the test servers, and the header that carries it: only such a client may
+# set the fields that belong to the server (simulated, seed, participant_id, drag_ms).
+SIM_KEY = "test-simulation-key"
+SIM = {"X-Simulation-Key": SIM_KEY}
+
 FORM_ANSWERS = {"consent": {"agree": "yes"}, "instructions": {}}
 
 

@@ -4,14 +4,15 @@ from __future__ import annotations
 
 from fastapi import FastAPI, Request
 from fastapi.exceptions import RequestValidationError
-from fastapi.responses import HTMLResponse, JSONResponse, Response
+from fastapi.responses import JSONResponse, Response
 from fastapi.staticfiles import StaticFiles
 
+from teamstudy.api.request_limits import RequestLimits
 from teamstudy.api.routes import pages, researcher, sessions
 from teamstudy.api.templating import FRONTEND, templates
 from teamstudy.core.settings import Settings, get_settings
 from teamstudy.services.catalog import StudyCatalog
-from teamstudy.services.errors import ServiceError
+from teamstudy.services.errors import ServiceError, TurnedAway
 
 __all__ = ["create_app"]
 
@@ -32,6 +33,7 @@ def create_app(settings: Settings | None = None, catalog: StudyCatalog | None = 
     app.include_router(sessions.router)
     app.include_router(pages.router)
     app.include_router(researcher.router)
+    app.add_middleware(RequestLimits, max_body_bytes=settings.max_body_bytes)
 
     @app.get("/healthz")
     def healthz() -> dict[str, object]:
@@ -40,6 +42,11 @@ def create_app(settings: Settings | None = None, catalog: StudyCatalog | None = 
     @app.exception_handler(ServiceError)
     def service_error(request: Request, exc: ServiceError) -> Response:
         if _wants_html(request):
+            if isinstance(exc, TurnedAway):
+                return templates.TemplateResponse(
+                    request, "turned_away.html", {"message": exc.message, "heading": exc.heading},
+                    status_code=exc.status_code,
+                )
             return templates.TemplateResponse(
                 request, "error.html", {"message": exc.message}, status_code=exc.status_code
             )
@@ -51,10 +58,13 @@ def create_app(settings: Settings | None = None, catalog: StudyCatalog | None = 
     @app.exception_handler(RequestValidationError)
     def invalid_body(request: Request, exc: RequestValidationError) -> Response:
         problems = "; ".join(
-            f"{'.'.join(str(p) for p in e['loc'][1:]) or 'body'}: {e['msg']}" for e in exc.errors()
+            f"{'.'.join(str(p) for p in e['loc'][1:]) or 'body'}: {e['msg'].removeprefix('Value error, ')}"
+            for e in exc.errors()
         )
         if _wants_html(request):
-            return HTMLResponse(f"Bad request: {problems}", status_code=422)
+            return templates.TemplateResponse(
+                request, "error.html", {"message": f"Bad request: {problems}"}, status_code=422
+            )
         return JSONResponse({"detail": problems}, status_code=422)
 
     return app

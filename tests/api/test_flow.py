@@ -22,8 +22,9 @@ def test_mturk_preview_starts_nothing(client) -> None:
 
 
 def test_a_finished_worker_is_turned_away_and_logged(client, db_url) -> None:
-    first = client.post("/api/studies/tasc-nav1/sessions", json={"worker_id": "WK9"}).json()
-    again = client.post("/api/studies/tasc-nav1/sessions", json={"worker_id": "WK9"}).json()
+    first = client.post("/api/studies/tasc-nav1/sessions", json={"worker_id": "WK9", "platform": "mturk"}).json()
+    again = client.post("/api/studies/tasc-nav1/sessions", json={
+        "worker_id": "WK9", "platform": "mturk", "resume_token": first["resume_token"]}).json()
     assert again["session_id"] == first["session_id"] and again["resumed"] is True
     with session_factory(db_url)() as db:
         from teamstudy.db.models import StudySession
@@ -35,7 +36,7 @@ def test_a_finished_worker_is_turned_away_and_logged(client, db_url) -> None:
     assert r.status_code == 403 and "already taken part" in r.text
     with session_factory(db_url)() as db:
         outcomes = [e.outcome for e in db.scalars(select(EntryLog).order_by(EntryLog.id))]
-    assert outcomes == ["resumed", "turned_away"]
+    assert outcomes == ["resumed_by_token", "turned_away"]
 
 
 def play_grid_trial(client, view):
@@ -55,6 +56,7 @@ def play_grid_trial(client, view):
 def test_nav2_predictions_questionnaire_scoring_and_prolific_return(client, db_url, tmp_path) -> None:
     created = client.post("/api/studies/tasc-nav2/sessions", json={
         "worker_id": "PRO1", "platform": "prolific", "condition": "value"}).json()
+    assert created["status"] == "page", created
     sid = created["session_id"]
     view = to_trials(client, created)
     # Before predicting, the participant may not move.

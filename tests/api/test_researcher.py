@@ -39,8 +39,10 @@ def test_nothing_is_reachable_without_logging_in(open_client) -> None:
 
 
 def test_progress_and_download(open_client) -> None:
-    for _ in range(2):
-        created = open_client.post("/api/studies/tasc-nav1/sessions", json={"worker_id": "W-A1"}).json()
+    created = {}
+    for _ in range(2):  # the second entry resumes the first with its resume token
+        created = open_client.post("/api/studies/tasc-nav1/sessions", json={
+            "worker_id": "W-A1", "resume_token": created.get("resume_token")}).json()
     view = to_trials(open_client, created)
     assert view["status"] == "ready"
     text = json.dumps(view)

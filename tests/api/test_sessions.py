@@ -7,11 +7,11 @@ from sqlalchemy import func, select
 from teamstudy.db.engine import session_factory
 from teamstudy.db.models import ConfigSnapshot, Step, StudySession, Trial
 from teamstudy.tasks.gridworld.rules import apply_move
-from tests.utils import to_trials
+from tests.utils import SIM, to_trials
 
 
 def new_session(client, study="tasc-nav1", **body):
-    r = client.post(f"/api/studies/{study}/sessions", json=body)
+    r = client.post(f"/api/studies/{study}/sessions", json=body, headers=SIM)
     assert r.status_code == 201, r.text
     return to_trials(client, r.json())
 

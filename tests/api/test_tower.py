@@ -10,14 +10,14 @@ from sqlalchemy.orm.attributes import flag_modified
 
 from teamstudy.db.engine import session_factory
 from teamstudy.db.models import Step, Trial
-from tests.utils import to_trials
+from tests.utils import SIM, to_trials
 
 RATE = 8.2  # studies/tasc-tower.yaml
 
 
 def start(client, simulated=True, condition="value"):
     created = client.post("/api/studies/tasc-tower/sessions",
-                          json={"condition": condition, "simulated": simulated, "seed": 1}).json()
+                          json={"condition": condition, "simulated": simulated, "seed": 1}, headers=SIM).json()
     sid = to_trials(client, created)["session_id"]
     view = client.post(f"/api/sessions/{sid}/trials/0/start").json()
     assert view["trial"]["practice"] is True and view["trial"]["state"]["storage"] == list(range(7))
@@ -53,7 +53,7 @@ def test_a_time_step_is_two_rows_and_the_meter_adds_rate_times_drag(client, db_u
     other = client.post(f"/api/sessions/{sid}/press", json={"step_index": 0, "block": 4})
     assert other.status_code == 409
     dropped = client.post(f"/api/sessions/{sid}/drop",
-                          json={"step_index": 0, "block": 5, "to": "prep", "drag_ms": 1500}).json()
+                          json={"step_index": 0, "block": 5, "to": "prep", "drag_ms": 1500}, headers=SIM).json()
     assert dropped["trial"]["exhaustion"] == pytest.approx(RATE * 1.5)
     assert sorted(dropped["trial"]["state"]["prep"]) == sorted([5, robot["block"]])
     rows = steps_of(db_url, sid)
@@ -74,7 +74,7 @@ def test_a_real_participant_is_timed_by_the_server(client, db_url) -> None:
     sid, _ = start(client, simulated=False)
     client.post(f"/api/sessions/{sid}/press", json={"step_index": 0, "block": 0})
     refused = client.post(f"/api/sessions/{sid}/drop",
-                          json={"step_index": 0, "block": 0, "to": "prep", "drag_ms": 1})
+                          json={"step_index": 0, "block": 0, "to": "prep", "drag_ms": 1}, headers=SIM)
     assert refused.status_code == 422 and "simulated participants only" in refused.json()["detail"]
     time.sleep(0.3)
     view = client.post(f"/api/sessions/{sid}/drop", json={"step_index": 0, "block": 0, "to": "prep"}).json()
@@ -86,9 +86,9 @@ def test_a_real_participant_is_timed_by_the_server(client, db_url) -> None:
 def test_illegal_drops_and_releases_are_idle(client, db_url) -> None:
     sid, _ = start(client)
     client.post(f"/api/sessions/{sid}/press", json={"step_index": 0, "block": 3})
-    client.post(f"/api/sessions/{sid}/drop", json={"step_index": 0, "block": 3, "to": "table", "drag_ms": 400})
+    client.post(f"/api/sessions/{sid}/drop", json={"step_index": 0, "block": 3, "to": "table", "drag_ms": 400}, headers=SIM)
     client.post(f"/api/sessions/{sid}/press", json={"step_index": 1, "block": 3})
-    client.post(f"/api/sessions/{sid}/drop", json={"step_index": 1, "block": 3, "to": None, "drag_ms": 200})
+    client.post(f"/api/sessions/{sid}/drop", json={"step_index": 1, "block": 3, "to": None, "drag_ms": 200}, headers=SIM)
     human = [r for r in steps_of(db_url, sid) if r.actor == "human"]
     assert [h.action for h in human] == ["idle", "idle"]  # storage -> table is not a move
     assert [h.details["drop"] for h in human] == ["table", None]
@@ -117,7 +117,7 @@ def test_a_robot_move_made_illegal_by_the_participant_is_void(client, db_url) ->
     # Make the robot's plan take block 5 off the table; the participant then stacks 2 on it.
     edit_trial(db_url, sid, pending_chosen="removeblock_table:5")
     view = client.post(f"/api/sessions/{sid}/drop",
-                       json={"step_index": 0, "block": 2, "to": "table", "drag_ms": 500}).json()
+                       json={"step_index": 0, "block": 2, "to": "table", "drag_ms": 500}, headers=SIM).json()
     human, bot = steps_of(db_url, sid)
     assert human.action == "place_table:2" and bot.action == "removeblock_table:5"
     assert bot.details == {"void": True} and bot.state_after == bot.state_before
@@ -130,7 +130,7 @@ def test_at_the_limit_the_tower_starts_over(client, db_url) -> None:
     edit_trial(db_url, sid, table=[5, 2], exhaustion=99.0)
     client.post(f"/api/sessions/{sid}/press", json={"step_index": 0, "block": 1})
     view = client.post(f"/api/sessions/{sid}/drop",
-                       json={"step_index": 0, "block": 1, "to": "prep", "drag_ms": 1000}).json()
+                       json={"step_index": 0, "block": 1, "to": "prep", "drag_ms": 1000}, headers=SIM).json()
     assert view["trial"]["state"] == {"storage": list(range(7)), "prep": [], "table": []}
     assert view["trial"]["exhaustion"] == 0 and view["trial"]["restarts"] == 1
     assert any(e["action"] == "restart" for e in view["events"])
@@ -155,7 +155,7 @@ def test_a_built_tower_records_its_measures(client, db_url) -> None:
             to = "table" if block in state["prep"] else "prep"
         client.post(f"/api/sessions/{sid}/press", json={"step_index": t["step_index"], "block": block})
         view = client.post(f"/api/sessions/{sid}/drop", json={
-            "step_index": t["step_index"], "block": block, "to": to, "drag_ms": 700}).json()
+            "step_index": t["step_index"], "block": block, "to": to, "drag_ms": 700}, headers=SIM).json()
         drags += 1
     assert view["previous_trial"]["status"] == "succeeded"
     rows = steps_of(db_url, sid)

@@ -21,9 +21,9 @@ def test_mturk_participant_from_link_to_external_submit(page: Page, live_server)
         submitted["url"] = route.request.url
         route.fulfill(status=200, body="<p>HIT submitted</p>", content_type="text/html")
 
-    page.route("**/mturk/externalSubmit", capture)
+    page.route("https://workersandbox.mturk.com/mturk/externalSubmit", capture)
     link = (f"{base}/s/tasc-nav1?workerId=E2EWORKER&assignmentId=ASG42&hitId=HIT7"
-            f"&turkSubmitTo={base}/fake-mturk")
+            "&turkSubmitTo=https://workersandbox.mturk.com")
     page.goto(link)
     page.click("#start")
     page.wait_for_url("**/play/*")
@@ -50,7 +50,7 @@ def test_mturk_participant_from_link_to_external_submit(page: Page, live_server)
     expect(page.get_by_role("heading", name="All done: thank you!")).to_be_visible()
     code = page.locator("#completion-code").inner_text()
     form = page.locator("#mturk-form")
-    assert form.get_attribute("action") == f"{base}/fake-mturk/mturk/externalSubmit"
+    assert form.get_attribute("action") == "https://workersandbox.mturk.com/mturk/externalSubmit"
     page.click("#submit-hit")
     page.wait_for_function("document.body.innerText.includes('HIT submitted')")
     assert "assignmentId=ASG42" in submitted["body"] and f"completionCode={code}" in submitted["body"]
@@ -67,3 +67,13 @@ def test_mturk_participant_from_link_to_external_submit(page: Page, live_server)
     page.goto(link.replace("ASG42", "ASG43"))
     page.click("#start")
     expect(page.get_by_role("heading", name="You have already taken part")).to_be_visible()
+
+
+def test_a_hostile_turk_submit_to_never_reaches_a_form(page: Page, live_server) -> None:
+    base, _ = live_server
+    dialogs: list[str] = []
+    page.on("dialog", lambda d: (dialogs.append(d.message), d.dismiss()))
+    page.goto(f"{base}/s/tasc-nav1?workerId=EVIL1&assignmentId=A1&hitId=H1"
+              "&turkSubmitTo=javascript:alert(document.domain)//x")
+    expect(page.locator("p.error")).to_contain_text("does not come from Mechanical Turk")
+    assert page.locator("#start").count() == 0 and dialogs == []

@@ -6,25 +6,50 @@ from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
+from teamstudy.core.text_fields import ANSWERS_MAX, FreeText, ItemId, Name, RecruitmentId, Token
+
+STEP_INDEX_MAX = 1_000_000
+BLOCK_MAX = 1000
+
 __all__ = ["ActionRequest", "DropRequest", "NewSession", "PageAnswers", "PredictionRequest", "PressRequest"]
 
 
+# The fields of NewSession that belong to the server: only a client sending the simulation key
+# (the X-Simulation-Key header) may set them.
+SERVER_FIELDS = ("participant_id", "simulated", "seed")
+
+
 class NewSession(BaseModel):
+    """A new participant. A worker id already seen resumes its session only with ``resume_token``
+    or the platform ids of the entry that created it (MTurk: ``assignment_id`` and ``hit_id``;
+    Prolific: ``prolific_study_id`` and ``prolific_session_id``)."""
+
     model_config = ConfigDict(extra="forbid")
 
-    condition: str | None = None
-    participant_id: str | None = Field(None, max_length=200)
-    worker_id: str | None = Field(None, max_length=200)
+    condition: Name | None = Field(None, description="pilot servers only: the condition to assign")
+    worker_id: RecruitmentId | None = None
     platform: Literal["mturk", "prolific", "link"] = "link"
-    simulated: bool = False
-    seed: int | None = Field(None, ge=0, lt=2**48)
+    assignment_id: RecruitmentId | None = None
+    hit_id: RecruitmentId | None = None
+    prolific_study_id: RecruitmentId | None = None
+    prolific_session_id: RecruitmentId | None = None
+    resume_token: Token | None = None
+    participant_id: Name | None = Field(None, description="simulation clients only")
+    simulated: bool = Field(False, description="simulation clients only")
+    seed: int | None = Field(None, ge=0, lt=2**48, description="simulation clients only")
+
+    def entry_params(self) -> dict[str, str]:
+        """The platform ids under the names the platforms give them in a study link."""
+        names = {"assignment_id": "assignmentId", "hit_id": "hitId",
+                 "prolific_study_id": "STUDY_ID", "prolific_session_id": "SESSION_ID"}
+        return {names[k]: v for k, v in self.model_dump(include=set(names)).items() if v}
 
 
 class ActionRequest(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
-    step_index: int = Field(ge=0, description="the step index this move is expected to take")
-    action: str = Field(max_length=50)
+    step_index: int = Field(ge=0, le=STEP_INDEX_MAX, description="the step index this move is expected to take")
+    action: Name
 
 
 class PressRequest(BaseModel):
@@ -32,8 +57,8 @@ class PressRequest(BaseModel):
 
     model_config = ConfigDict(extra="forbid")
 
-    step_index: int = Field(ge=0)
-    block: int | None = Field(None, ge=0)
+    step_index: int = Field(ge=0, le=STEP_INDEX_MAX)
+    block: int | None = Field(None, ge=0, le=BLOCK_MAX)
 
 
 class DropRequest(BaseModel):
@@ -41,12 +66,12 @@ class DropRequest(BaseModel):
 
     model_config = ConfigDict(extra="forbid")
 
-    step_index: int = Field(ge=0)
-    block: int | None = Field(None, ge=0)
+    step_index: int = Field(ge=0, le=STEP_INDEX_MAX)
+    block: int | None = Field(None, ge=0, le=BLOCK_MAX)
     to: Literal["storage", "prep", "table"] | None = None
     drag_ms: int | None = Field(
         None, ge=0, le=600_000,
-        description="simulated participants only: the drag's duration (real ones are timed by the server)",
+        description="simulation clients only: the drag's duration (real ones are timed by the server)",
     )
 
 
@@ -55,12 +80,12 @@ class PageAnswers(BaseModel):
 
     model_config = ConfigDict(extra="forbid")
 
-    answers: dict[str, str] = {}
+    answers: dict[ItemId, FreeText] = Field({}, max_length=ANSWERS_MAX)
 
 
 class PredictionRequest(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
-    step_index: int = Field(ge=0, description="the robot move this prediction follows")
-    goal: str = Field(max_length=100)
+    step_index: int = Field(ge=0, le=STEP_INDEX_MAX, description="the robot move this prediction follows")
+    goal: Name
     confidence: int = Field(ge=1, le=5)

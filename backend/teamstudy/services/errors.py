@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import Any
 
-__all__ = ["Conflict", "InvalidRequest", "NotFound", "ServiceError", "TurnedAway"]
+__all__ = ["Conflict", "Forbidden", "InvalidRequest", "NotFound", "ServiceError", "TurnedAway"]
 
 
 class ServiceError(Exception):
@@ -33,6 +33,17 @@ class InvalidRequest(ServiceError):
 
 
 class TurnedAway(ServiceError):
-    """A worker id that already took part in this study (or its group) and may not again."""
+    """A worker id that already took part in this study (or its group) and may not again, or
+    whose session is under way and this entry cannot prove it is theirs."""
+
+    status_code = 403
+
+    def __init__(self, message: str, heading: str = "You have already taken part") -> None:
+        super().__init__(message)
+        self.heading = heading
+
+
+class Forbidden(ServiceError):
+    """The request sets something this client may not (a field that belongs to the server)."""
 
     status_code = 403

@@ -56,7 +56,13 @@ SURVEY_COLUMNS = [
     "participant_id", "session_id", "study", "condition", "page", "row_type", "item_id", "subscale",
     "reverse", "raw", "scored", "text", "simulated", "excluded",
 ]
-FORMULA_START = ("=", "+", "-", "@", "\t", "\r")
+# What a spreadsheet may take for the start of a formula (or of a DDE command): the ASCII signs,
+# their full-width and small forms (some spreadsheets fold them to ASCII), and the minus sign.
+FORMULA_SIGNS = frozenset("=+-@|;" "\uff1d\uff0b\uff0d\uff20\uff5c\uff1b" "\ufe62\ufe63\ufe66\u2212")
+# What a spreadsheet may skip before such a sign: whitespace and line breaks, the byte-order mark,
+# zero-width characters and the bidirectional controls.
+INVISIBLE_LEAD = frozenset("\ufeff\u200b\u200c\u200d\u2060\u180e" "\u200e\u200f\u061c"
+                           "\u202a\u202b\u202c\u202d\u202e\u2066\u2067\u2068\u2069")
 
 
 @dataclass(frozen=True)
@@ -69,8 +75,21 @@ class ExportSummary:
 
 
 def neutralize(value: Any) -> Any:
-    """A text cell a spreadsheet would run as a formula gets a leading apostrophe."""
-    if isinstance(value, str) and value.startswith(FORMULA_START):
+    """A text cell a spreadsheet would run as a formula gets a leading apostrophe.
+
+    A formula sign counts after any run of whitespace or invisible characters (``" =1"``,
+    ``"\\n=1"``, ``"\\ufeff=1"``, ``"\\u202e=1"``, ``"＝1"``). A text that itself begins with an
+    apostrophe gets one more, so that the rule reverses exactly: drop one leading apostrophe from
+    any cell that has one (docs/data-dictionary.md). Numbers are left as they are.
+    """
+    if not isinstance(value, str) or not value:
+        return value
+    if value[0] in "'\t\r":  # OWASP's list has tab and carriage return as formula starts too
+        return "'" + value
+    lead = 0
+    while lead < len(value) and (value[lead].isspace() or value[lead] in INVISIBLE_LEAD):
+        lead += 1
+    if lead < len(value) and value[lead] in FORMULA_SIGNS:
         return "'" + value
     return value
 

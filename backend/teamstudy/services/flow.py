@@ -9,13 +9,13 @@ from typing import Any
 
 from sqlalchemy.orm import Session
 
+from teamstudy.core.text_fields import ANSWERS_MAX, FREE_TEXT_MAX, ITEM_ID_MAX, TextRefused, check_text
 from teamstudy.db.models import Response, StudySession, utcnow
 from teamstudy.services.errors import InvalidRequest
 from teamstudy.study.schema import StudyConfig
 
 __all__ = ["advance", "current_page", "record_answers"]
 
-MAX_TEXT = 5000
 
 
 def current_page(session: StudySession) -> dict[str, Any]:
@@ -40,10 +40,24 @@ def _int_in(raw: str, low: int, high: int, what: str) -> int:
     return value
 
 
+def _check_sizes(answers: dict[str, str]) -> None:
+    """Every answer within the declared limits (core.text_fields), the same for the API and the
+    forms: too long, or a control character, is refused whole, never cut."""
+    if len(answers) > ANSWERS_MAX:
+        raise InvalidRequest(f"{len(answers)} answers on one page; the most allowed is {ANSWERS_MAX}")
+    try:
+        for key, value in answers.items():
+            check_text(key, max_length=ITEM_ID_MAX, what="an answer's name")
+            check_text(value, max_length=FREE_TEXT_MAX, multiline=True, what=f"the answer {key!r}")
+    except TextRefused as exc:
+        raise InvalidRequest(str(exc)) from None
+
+
 def _answers_for(config: StudyConfig, page: dict[str, Any], answers: dict[str, str]) -> list[tuple[str, int | None, str | None]]:
     """(item id, value, text) rows for a page's answers; unanswered items are simply absent
     (an incomplete questionnaire is an exclusion rule, applied at export, not a refusal)."""
     kind = page["kind"]
+    _check_sizes(answers)
     given = {k: v for k, v in answers.items() if v not in (None, "")}
     rows: list[tuple[str, int | None, str | None]] = []
     if kind == "consent":
@@ -66,7 +80,7 @@ def _answers_for(config: StudyConfig, page: dict[str, Any], answers: dict[str, s
         if "choice" in given:
             rows.append(("choice", _int_in(given["choice"], 1, len(ps.choices), "choice"), None))
         if "why" in given:
-            rows.append(("why", None, str(given["why"])[:MAX_TEXT]))
+            rows.append(("why", None, given["why"]))
     elif kind == "demographics":
         d = config.demographics
         assert d is not None
@@ -75,7 +89,7 @@ def _answers_for(config: StudyConfig, page: dict[str, Any], answers: dict[str, s
         if "gender" in given:
             rows.append(("gender", _int_in(given["gender"], 1, len(d.genders), "gender"), None))
         if "gender_text" in given:
-            rows.append(("gender_text", None, str(given["gender_text"])[:MAX_TEXT]))
+            rows.append(("gender_text", None, given["gender_text"]))
     return rows
 
 

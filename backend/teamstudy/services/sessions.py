@@ -36,12 +36,81 @@ __all__ = [
 ]
 
 
-def _existing_sessions(db: Session, study: StudyConfig, worker_id: str) -> list[StudySession]:
+# Without the resume cookie, a worker resumes only with the ids the platform gave the entry that
+# created the session: psiTurk's (workerId, assignmentId, hitId) on MTurk, (PROLIFIC_PID, STUDY_ID,
+# SESSION_ID) on Prolific. A worker id alone is no credential: it shows in URLs and screenshots.
+RESUME_KEYS: dict[str, tuple[str, ...]] = {
+    "mturk": ("assignmentId", "hitId"),
+    "prolific": ("STUDY_ID", "SESSION_ID"),
+}
+ALREADY_TAKEN_PART = (
+    "Our records show that you have already taken part in this study, and it can be taken only "
+    "once. Thank you for your interest; please return the task."
+)
+UNDER_WAY_ELSEWHERE = (
+    "This study is already under way for your worker ID, in another browser or from another "
+    "task link. To go on, open the study again from the same task link, in the browser you started "
+    "it in. If you did not start this study, please contact the researcher."
+)
+
+
+def _existing_sessions(db: Session, study: StudyConfig, platform: str, worker_id: str) -> list[StudySession]:
+    """The worker's sessions in the study's group; the platforms' ids are separate namespaces."""
     return list(db.scalars(
         select(StudySession)
-        .where(StudySession.study_group == study.group, StudySession.worker_id == worker_id)
+        .where(StudySession.study_group == study.group, StudySession.platform == platform,
+               StudySession.worker_id == worker_id)
         .order_by(StudySession.created_at)
     ))
+
+
+def _holds_resume_key(session: StudySession, platform: str, params: dict[str, str]) -> bool:
+    names = RESUME_KEYS.get(platform)
+    stored = session.entry_params or {}
+    return bool(names) and all(params.get(n) and stored.get(n) == params[n] for n in names)  # type: ignore[union-attr]
+
+
+def _resumable(
+    earlier: list[StudySession], study_id: str, platform: str, params: dict[str, str],
+    resume_token: str | None,
+) -> tuple[StudySession | None, str]:
+    """The session this entry may resume, and how it proved it may (cookie or platform ids)."""
+    for session in earlier:
+        if session.study_id != study_id:
+            continue
+        if resume_token and secrets.compare_digest(session.resume_token.encode(), resume_token.encode()):
+            return session, "resumed_by_token"
+        if _holds_resume_key(session, platform, params):
+            return session, "resumed_by_platform_ids"
+    return None, ""
+
+
+def _enter_as_known_worker(
+    db: Session, catalog: StudyCatalog, study: StudyConfig, *, platform: str, worker_id: str,
+    params: dict[str, str], resume_token: str | None,
+) -> dict[str, Any] | None:
+    """Resume the worker's session if this entry proves it is theirs; refuse (and log) an entry
+    that cannot; None for a worker id not seen in this study's group."""
+    lock_study(db, study.group)
+    earlier = _existing_sessions(db, study, platform, worker_id)
+    if not earlier:
+        return None
+    mine, how = _resumable(earlier, study.id, platform, params, resume_token)
+    if mine is not None:
+        db.add(EntryLog(study_id=study.id, worker_id=worker_id, outcome=how, session_id=mine.id,
+                        params=params))
+        db.commit()
+        token = mine.resume_token
+        return {**get_session_view(db, catalog, mine.id), "resumed": True, "resume_token": token}
+    first = earlier[0]
+    under_way = first.study_id == study.id and first.status == "active"
+    outcome = "refused_without_resume_key" if under_way else "turned_away"
+    db.add(EntryLog(study_id=study.id, worker_id=worker_id, outcome=outcome, session_id=first.id,
+                    params=params))
+    db.commit()
+    if under_way:
+        raise TurnedAway(UNDER_WAY_ELSEWHERE, heading="This study is already under way")
+    raise TurnedAway(ALREADY_TAKEN_PART)
 
 
 def create_session(
@@ -56,13 +125,17 @@ def create_session(
     simulated: bool = False,
     entry_params: dict[str, str] | None = None,
     seed: int | None = None,
+    resume_token: str | None = None,
 ) -> dict[str, Any]:
     """Start a participant's session (or resume theirs); the configuration is snapshotted now.
 
     The participant goes to the least-filled cell (see services.assignment). ``condition`` is a
-    pilot override: that condition (between), or the order starting with it (within). A worker id
-    with an unfinished session in this study resumes it; one that finished, or took part in another
-    study of the same group, is turned away (and the entry logged).
+    pilot override: that condition (between), or the order starting with it (within).
+
+    A worker id already seen in the study's group (on the same platform) resumes its session
+    only with that session's ``resume_token`` (the cookie) or the platform ids of the entry that
+    created it (``RESUME_KEYS``); any other entry with that worker id is refused with TurnedAway
+    and logged, and the existing session is left as it was.
     """
     study = catalog.studies.get(study_id)
     if study is None:
@@ -71,23 +144,10 @@ def create_session(
     if condition is not None and condition not in names:
         raise InvalidRequest(f"unknown condition {condition!r}; this study has {', '.join(names)}")
     if worker_id:
-        lock_study(db, study.group)
-        earlier = _existing_sessions(db, study, worker_id)
-        if earlier:
-            first = earlier[0]
-            if first.study_id == study_id and first.status == "active":
-                token = first.resume_token
-                db.add(EntryLog(study_id=study_id, worker_id=worker_id, outcome="resumed",
-                                session_id=first.id, params=entry_params or {}))
-                db.commit()
-                return {**get_session_view(db, catalog, first.id), "resumed": True, "resume_token": token}
-            db.add(EntryLog(study_id=study_id, worker_id=worker_id, outcome="turned_away",
-                            session_id=first.id, params=entry_params or {}))
-            db.commit()
-            raise TurnedAway(
-                "Our records show that you have already taken part in this study, and it can be "
-                "taken only once. Thank you for your interest; please return the task."
-            )
+        resumed = _enter_as_known_worker(db, catalog, study, platform=platform, worker_id=worker_id,
+                                         params=entry_params or {}, resume_token=resume_token)
+        if resumed is not None:
+            return resumed
     seed = secrets.randbits(48) if seed is None else int(seed)
     rng = np.random.default_rng(seed)
     if condition is None:
@@ -135,7 +195,7 @@ def create_session(
         return create_session(
             db, catalog, study_id, condition=condition, participant_id=participant_id,
             worker_id=worker_id, platform=platform, simulated=simulated,
-            entry_params=entry_params, seed=seed,
+            entry_params=entry_params, seed=seed, resume_token=resume_token,
         )
     token = db.get(StudySession, session_id).resume_token  # type: ignore[union-attr]
     return {**get_session_view(db, catalog, session_id), "resumed": False, "resume_token": token}

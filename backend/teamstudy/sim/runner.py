@@ -21,7 +21,7 @@ from teamstudy.sim.human_model import GridHuman
 from teamstudy.sim.tower_human import TowerHuman
 from teamstudy.study.loader import load_study
 
-__all__ = ["SimulationSummary", "in_process_server", "play_session", "simulate"]
+__all__ = ["SimulationRefused", "SimulationSummary", "in_process_server", "play_session", "simulate"]
 
 
 @dataclass
@@ -94,10 +94,19 @@ def in_process_server(study_files: list[Path], database_url: str | None = None) 
         thread.join(timeout=10)
 
 
+class SimulationRefused(RuntimeError):
+    """The server does not accept this client's simulation key."""
+
+
 def _post(client: httpx.Client, url: str, body: dict[str, Any] | None = None) -> dict[str, Any]:
     response = client.post(url, json=body)
     if response.status_code == 409:
         return response.json()["state"]
+    if response.status_code == 403 and "simulation key" in response.text:
+        raise SimulationRefused(
+            f"{client.base_url} refused the simulation key: set SIMULATION_KEY to the server's "
+            "(a local server keeps it in data/simulation.key)"
+        )
     response.raise_for_status()
     return response.json()
 
@@ -200,7 +209,12 @@ def simulate(
     n_bad = int(round(participants * misbehave))
     bad = set(np.random.default_rng([seed, 10**6]).permutation(participants)[:n_bad].tolist())
     order = iter(BEHAVIOURS * (n_bad // len(BEHAVIOURS) + 1))
-    with httpx.Client(base_url=url, timeout=60) as client:
+    from teamstudy.core.settings import get_settings
+
+    # The fields that belong to the server (simulated, seed, drag_ms) need the simulation key: a
+    # local server keeps it under data/, a remote one needs the SIMULATION_KEY setting here too.
+    headers = {"X-Simulation-Key": get_settings().simulation_key_value()}
+    with httpx.Client(base_url=url, timeout=60, headers=headers) as client:
         for i in tqdm(range(participants), desc=f"simulating {study.id}", unit="participant",
                       disable=not progress):
             rng = np.random.default_rng([seed, i])

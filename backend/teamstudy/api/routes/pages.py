@@ -4,12 +4,20 @@ from __future__ import annotations
 
 from typing import Any
 
+import logging
+
 from fastapi import APIRouter, Request
 from fastapi.responses import HTMLResponse, RedirectResponse, Response
 from sqlalchemy import select
+from starlette.concurrency import run_in_threadpool
 
 from teamstudy.api.deps import CatalogDep, DbDep, SettingsDep
 from teamstudy.api.templating import templates
+from teamstudy.core.allowed_urls import allowed_completion_url, allowed_submit_origin
+from teamstudy.core.settings import Settings
+from teamstudy.core.text_fields import (
+    ANSWERS_MAX, NAME_MAX, RECRUITMENT_ID_MAX, SUBMIT_URL_MAX, TOKEN_MAX, TextRefused, check_text,
+)
 from teamstudy.db.models import StudySession, utcnow
 from teamstudy.services import sessions
 from teamstudy.services.errors import Conflict, InvalidRequest, NotFound, TurnedAway
@@ -20,6 +28,36 @@ MTURK_PARAMS = ("workerId", "assignmentId", "hitId", "turkSubmitTo")
 PROLIFIC_PARAMS = ("PROLIFIC_PID", "STUDY_ID", "SESSION_ID")
 ENTRY_PARAMS = ("condition", *MTURK_PARAMS, *PROLIFIC_PARAMS)
 PREVIEW = "ASSIGNMENT_ID_NOT_AVAILABLE"
+# The longest each entry parameter may be (the same limits as the API's NewSession).
+ENTRY_PARAM_MAX = {k: RECRUITMENT_ID_MAX for k in (*MTURK_PARAMS, *PROLIFIC_PARAMS)} | {
+    "turkSubmitTo": SUBMIT_URL_MAX, "condition": NAME_MAX,
+}
+log = logging.getLogger("teamstudy.entry")
+
+
+def _entry_params(source: Any, settings: Settings) -> dict[str, str]:
+    """The study link's parameters, checked: InvalidRequest for one too long, holding a control
+    character, or a turkSubmitTo that is not an allowed MTurk origin."""
+    params: dict[str, str] = {}
+    for name in ENTRY_PARAMS:
+        value = source.get(name)
+        if not value:
+            continue
+        try:
+            params[name] = check_text(str(value), max_length=ENTRY_PARAM_MAX[name], what=name)
+        except TextRefused as exc:
+            raise InvalidRequest(f"This study link is damaged ({exc}). Please open it again from "
+                                 "the page that gave it to you.") from None
+    if "turkSubmitTo" in params:
+        origin = allowed_submit_origin(params["turkSubmitTo"], settings.mturk_submit_origins)
+        if origin is None:
+            raise InvalidRequest("This study link does not come from Mechanical Turk (its "
+                                 "turkSubmitTo is not a Mechanical Turk address). Please open the "
+                                 "task again from Mechanical Turk.")
+        params["turkSubmitTo"] = origin
+    if not settings.allow_condition_override:
+        params.pop("condition", None)
+    return params
 
 
 def _cookie(study_id: str) -> str:
@@ -31,58 +69,95 @@ def index(request: Request, catalog: CatalogDep) -> Response:
     return templates.TemplateResponse(request, "index.html", {"studies": catalog.studies.values()})
 
 
+def _worker(params: dict[str, str]) -> tuple[str, str | None]:
+    """(platform, worker id) of a study link's parameters."""
+    if "workerId" in params:
+        return "mturk", params["workerId"]
+    if "PROLIFIC_PID" in params:
+        return "prolific", params["PROLIFIC_PID"]
+    return "link", None
+
+
+def _resume_token(request: Request, study_id: str) -> str | None:
+    token = request.cookies.get(_cookie(study_id))
+    try:
+        return check_text(token, max_length=TOKEN_MAX) if token else None
+    except TextRefused:
+        return None
+
+
 @router.get("/s/{study_id}", response_class=HTMLResponse)
-def landing(request: Request, study_id: str, db: DbDep, catalog: CatalogDep) -> Response:
+def landing(request: Request, study_id: str, db: DbDep, catalog: CatalogDep,
+            settings: SettingsDep) -> Response:
     study = catalog.studies.get(study_id)
     if study is None:
         raise NotFound(f"There is no study called “{study_id}”. Please check the link you were given.")
     query = request.query_params
     if query.get("assignmentId") == PREVIEW:
         return templates.TemplateResponse(request, "preview.html", {"study": study})
-    token = request.cookies.get(_cookie(study_id))
+    params = _entry_params(query, settings)
+    token = _resume_token(request, study_id)
     if token:
         existing = db.scalar(select(StudySession).where(StudySession.resume_token == token))
-        resume = existing.id if existing is not None and existing.study_id == study_id else None
+        platform, worker = _worker(params)
+        # The cookie resumes its own session only: another worker in the same browser starts anew.
+        mine = (existing is not None and existing.study_id == study_id
+                and (worker is None or (existing.platform, existing.worker_id) == (platform, worker)))
+        resume = existing.id if mine and existing is not None else None
         db.rollback()  # end the read transaction now (on SQLite it holds the write lock)
         if resume:
             return RedirectResponse(f"/play/{resume}", status_code=303)
-    params = {k: query[k] for k in ENTRY_PARAMS if k in query}
     return templates.TemplateResponse(request, "landing.html", {"study": study, "params": params})
 
 
 @router.post("/s/{study_id}/start")
 async def start(request: Request, study_id: str, db: DbDep, catalog: CatalogDep,
                 settings: SettingsDep) -> Response:
-    form = await request.form()
-    params = {k: str(form[k]) for k in ENTRY_PARAMS if form.get(k)}
-    if not settings.allow_condition_override:
-        params.pop("condition", None)
-    worker = params.get("workerId") or params.get("PROLIFIC_PID")
-    platform = "mturk" if "workerId" in params else "prolific" if "PROLIFIC_PID" in params else "link"
+    # Only reading the form is asynchronous: the database work runs in the thread pool, so that a
+    # wait on a lock (SQLite's write lock) never holds up the event loop and other requests.
+    form = await request.form(max_fields=ANSWERS_MAX, max_files=0)
+    return await run_in_threadpool(_start, request, study_id, form, db, catalog, settings)
+
+
+def _start(request: Request, study_id: str, form: Any, db: Any, catalog: Any, settings: Settings) -> Response:
+    params = _entry_params(form, settings)
+    platform, worker = _worker(params)
     try:
         view = sessions.create_session(
             db, catalog, study_id, condition=params.pop("condition", None), worker_id=worker,
-            platform=platform, entry_params=params,
+            platform=platform, entry_params=params, resume_token=_resume_token(request, study_id),
         )
     except TurnedAway as exc:
-        return templates.TemplateResponse(request, "turned_away.html", {"message": exc.message},
-                                          status_code=403)
+        log.info("entry refused: study %s, platform %s", study_id, platform)
+        return templates.TemplateResponse(request, "turned_away.html",
+                                          {"message": exc.message, "heading": exc.heading}, status_code=403)
     response = RedirectResponse(f"/play/{view['session_id']}", status_code=303)
     response.set_cookie(_cookie(study_id), view["resume_token"], httponly=True, samesite="lax",
                         max_age=7 * 24 * 3600)
     return response
 
 
-def _mturk_form(session: StudySession) -> dict[str, str] | None:
+def _mturk_form(session: StudySession, settings: Settings) -> dict[str, str] | None:
+    """The completion form's target: only an allowed MTurk origin (checked again here, for
+    sessions stored before the allow-list)."""
     params = session.entry_params or {}
     if session.platform != "mturk" or not params.get("turkSubmitTo") or not params.get("assignmentId"):
         return None
-    return {"action": params["turkSubmitTo"].rstrip("/") + "/mturk/externalSubmit",
-            "assignment_id": params["assignmentId"]}
+    origin = allowed_submit_origin(params["turkSubmitTo"], settings.mturk_submit_origins)
+    if origin is None:
+        return None
+    return {"action": origin + "/mturk/externalSubmit", "assignment_id": params["assignmentId"]}
 
 
-def _render_page(request: Request, session: StudySession, runtime: Any, error: str = "",
-                 status_code: int = 200) -> Response:
+def _prolific_url(session: StudySession, runtime: Any, settings: Settings) -> str | None:
+    url = runtime.config.recruitment.prolific_completion_url
+    if session.platform != "prolific" or not url:
+        return None
+    return url if allowed_completion_url(url, settings.prolific_completion_hosts) else None
+
+
+def _render_page(request: Request, session: StudySession, runtime: Any, settings: Settings,
+                 error: str = "", status_code: int = 200) -> Response:
     study = runtime.config
     page = session.pages[session.page_index]
     context: dict[str, Any] = {"study": study, "session_id": session.id, "page_index": session.page_index,
@@ -107,13 +182,13 @@ def _render_page(request: Request, session: StudySession, runtime: Any, error: s
         context["d"] = study.demographics
     else:
         name = "complete.html"
-        context.update(code=session.completion_code, mturk=_mturk_form(session),
-                       prolific_url=study.recruitment.prolific_completion_url if session.platform == "prolific" else None)
+        context.update(code=session.completion_code, mturk=_mturk_form(session, settings),
+                       prolific_url=_prolific_url(session, runtime, settings))
     return templates.TemplateResponse(request, name, context, status_code=status_code)
 
 
-def _page_of(request: Request, db: Any, catalog: Any, session_id: str, error: str = "",
-             status_code: int = 200) -> Response:
+def _page_of(request: Request, db: Any, catalog: Any, settings: Settings, session_id: str,
+             error: str = "", status_code: int = 200) -> Response:
     session = db.get(StudySession, session_id)
     if session is None:
         raise NotFound("This session does not exist. Please open the study link again.")
@@ -121,35 +196,42 @@ def _page_of(request: Request, db: Any, catalog: Any, session_id: str, error: st
         session.last_seen_at = utcnow()  # a page load renews the session's hold on its cell
         db.commit()
     try:
-        return _render_page(request, session, catalog.runtime_for(db, session.config_hash), error,
-                            status_code)
+        return _render_page(request, session, catalog.runtime_for(db, session.config_hash), settings,
+                            error, status_code)
     finally:
         db.rollback()  # end the read transaction before the reply
 
 
 @router.get("/play/{session_id}", response_class=HTMLResponse)
-def play(request: Request, session_id: str, db: DbDep, catalog: CatalogDep) -> Response:
-    return _page_of(request, db, catalog, session_id)
+def play(request: Request, session_id: str, db: DbDep, catalog: CatalogDep, settings: SettingsDep) -> Response:
+    return _page_of(request, db, catalog, settings, session_id)
 
 
 @router.post("/play/{session_id}/pages/{page_index}")
-async def submit(request: Request, session_id: str, page_index: int, db: DbDep, catalog: CatalogDep) -> Response:
-    form = await request.form()
-    answers = {k: str(v) for k, v in form.items()}
+async def submit(request: Request, session_id: str, page_index: int, db: DbDep, catalog: CatalogDep,
+                 settings: SettingsDep) -> Response:
+    form = await request.form(max_fields=ANSWERS_MAX, max_files=0)
+    # The database work runs in the thread pool (see ``start``).
+    return await run_in_threadpool(_submit, request, session_id, page_index, form, db, catalog, settings)
+
+
+def _submit(request: Request, session_id: str, page_index: int, form: Any, db: Any, catalog: Any,
+            settings: Settings) -> Response:
+    answers = {str(k): str(v) for k, v in form.items()}
     try:
         sessions.submit_page(db, catalog, session_id, page_index, answers)
     except Conflict:
         db.rollback()  # a repeated or stale form: show the page the session is really on
     except InvalidRequest as exc:
         db.rollback()
-        return _page_of(request, db, catalog, session_id, error=exc.message, status_code=422)
+        return _page_of(request, db, catalog, settings, session_id, error=exc.message, status_code=422)
     session = db.get(StudySession, session_id)
     assert session is not None
     runtime = catalog.runtime_for(db, session.config_hash)
-    done, platform = session.status == "completed", session.platform
+    done = session.status == "completed"
+    completion_url = _prolific_url(session, runtime, settings)
     db.rollback()
-    completion_url = runtime.config.recruitment.prolific_completion_url
-    if done and platform == "prolific" and completion_url:
+    if done and completion_url:
         # Only now that the final save is committed does the participant go back to Prolific.
         return RedirectResponse(completion_url, status_code=303)
     return RedirectResponse(f"/play/{session_id}", status_code=303)

@@ -6,9 +6,9 @@ from typing import Any
 
 from fastapi import APIRouter, status
 
-from teamstudy.api.deps import CatalogDep, DbDep, SettingsDep
-from teamstudy.services.errors import InvalidRequest
+from teamstudy.api.deps import SIMULATION_KEY_HEADER, CatalogDep, DbDep, SettingsDep, SimulationClientDep
 from teamstudy.api.schemas import (
+    SERVER_FIELDS,
     ActionRequest,
     DropRequest,
     NewSession,
@@ -17,19 +17,27 @@ from teamstudy.api.schemas import (
     PressRequest,
 )
 from teamstudy.services import sessions
+from teamstudy.services.errors import Forbidden, InvalidRequest
 
 router = APIRouter(prefix="/api", tags=["participant"])
 
 
 @router.post("/studies/{study_id}/sessions", status_code=status.HTTP_201_CREATED)
 def create_session(
-    study_id: str, body: NewSession, db: DbDep, catalog: CatalogDep, settings: SettingsDep
+    study_id: str, body: NewSession, db: DbDep, catalog: CatalogDep, settings: SettingsDep,
+    simulation_client: SimulationClientDep,
 ) -> dict[str, Any]:
     if body.condition is not None and not settings.allow_condition_override:
-        raise InvalidRequest("this server assigns conditions itself (ALLOW_CONDITION_OVERRIDE is off)")
+        raise InvalidRequest("this server assigns conditions itself (it is not a pilot server)")
+    # A field at its default (None, or simulated: false) sets nothing; seed 0 is a choice.
+    set_by_client = [f for f in SERVER_FIELDS if getattr(body, f) is not None and getattr(body, f) is not False]
+    if set_by_client and not simulation_client:
+        raise Forbidden(f"{', '.join(set_by_client)}: set by the server; only a client sending the "
+                        f"simulation key ({SIMULATION_KEY_HEADER}) may choose them")
     return sessions.create_session(
         db, catalog, study_id, condition=body.condition, participant_id=body.participant_id,
         worker_id=body.worker_id, platform=body.platform, simulated=body.simulated, seed=body.seed,
+        entry_params=body.entry_params(), resume_token=body.resume_token,
     )
 
 
@@ -56,7 +64,11 @@ def press(session_id: str, body: PressRequest, db: DbDep, catalog: CatalogDep) -
 
 
 @router.post("/sessions/{session_id}/drop")
-def drop(session_id: str, body: DropRequest, db: DbDep, catalog: CatalogDep) -> dict[str, Any]:
+def drop(session_id: str, body: DropRequest, db: DbDep, catalog: CatalogDep,
+         simulation_client: SimulationClientDep) -> dict[str, Any]:
+    if body.drag_ms is not None and not simulation_client:
+        raise Forbidden(f"drag_ms: the server times a drag; only a client sending the simulation key "
+                        f"({SIMULATION_KEY_HEADER}) may give its duration")
     return sessions.drop_block(
         db, catalog, session_id, step_index=body.step_index, block=body.block, to=body.to,
         drag_ms=body.drag_ms,

@@ -1,0 +1,141 @@
+"""Input limits (issue 7, points 7 and 8): a body limit that answers 413; one declared maximum per
+text field, the same on the API and the forms, on both databases; over it a clear 422, never a
+silent cut; control characters refused with 422, never a 500."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+from sqlalchemy import select
+
+from teamstudy.core.text_fields import FREE_TEXT_MAX, RECRUITMENT_ID_MAX
+from teamstudy.db.engine import session_factory
+from teamstudy.db.models import Response, StudySession
+from tests.utils import SIM, to_trials
+
+
+def post_json(client, url: str, body: dict, headers: dict | None = None):
+    """POST ``body`` as ASCII JSON, so that a lone surrogate travels as its escape ``\\ud800``."""
+    return client.post(url, content=json.dumps(body), headers={"content-type": "application/json",
+                                                              **(headers or {})})
+
+
+def sessions_in(db_url: str) -> int:
+    with session_factory(db_url)() as db:
+        return len(db.scalars(select(StudySession)).all())
+
+
+def post_study_page(client, db_url: str) -> tuple[str, int]:
+    """A nav 2 session moved to its post-study page (choice and free text)."""
+    created = client.post("/api/studies/tasc-nav2/sessions", json={}).json()
+    sid = created["session_id"]
+    with session_factory(db_url)() as db:
+        s = db.get(StudySession, sid)
+        s.page_index = next(i for i, p in enumerate(s.pages) if p["kind"] == "post_study")
+        db.commit()
+        return sid, s.page_index
+
+
+def test_a_body_over_the_limit_gets_413(client, db_url) -> None:
+    sid = client.post("/api/studies/tasc-nav1/sessions", json={}).json()["session_id"]
+    big = {"answers": {"agree": "yes", "x": "a" * 70_000}}
+    r = client.post(f"/api/sessions/{sid}/pages/0", json=big)
+    assert r.status_code == 413 and "65,536 bytes" in r.json()["detail"]
+
+    def chunks():  # no Content-Length: the body arrives in chunks
+        yield b'{"answers": {"agree": "yes", "x": "'
+        for _ in range(80):
+            yield b"a" * 1000
+        yield b'"}}'
+
+    r = client.post(f"/api/sessions/{sid}/pages/0", content=chunks(), headers={"content-type": "application/json"})
+    assert r.status_code == 413
+    form = client.post(f"/play/{sid}/pages/0", data={"agree": "yes", "x": "a" * 70_000})
+    assert form.status_code == 413 and "too large" in form.text
+    assert client.get(f"/api/sessions/{sid}").json()["page"]["index"] == 0  # nothing applied
+    assert client.post(f"/api/sessions/{sid}/pages/0", json={"answers": {"agree": "yes"}}).status_code == 200
+
+
+def test_a_worker_id_over_its_maximum_is_refused_the_same_everywhere(client, db_url) -> None:
+    long_id = "W" * (RECRUITMENT_ID_MAX + 1)
+    r = client.post("/api/studies/tasc-nav1/sessions", json={"worker_id": long_id, "platform": "mturk"})
+    assert r.status_code == 422 and "worker_id" in r.json()["detail"]
+    page = client.post("/s/tasc-nav1/start", data={"workerId": "W" * 300})
+    assert page.status_code == 422 and "workerId is 300 characters long" in page.text
+    landing = client.get("/s/tasc-nav1", params={"workerId": "W" * 300})
+    assert landing.status_code == 422
+    assert client.post("/s/tasc-nav1/start", data={"workerId": "W" * 1_000_000}).status_code == 413
+    assert sessions_in(db_url) == 0
+    exact = client.post("/s/tasc-nav1/start", data={"workerId": "W" * RECRUITMENT_ID_MAX},
+                        follow_redirects=False)
+    assert exact.status_code == 303
+    with session_factory(db_url)() as db:
+        assert db.scalars(select(StudySession)).one().worker_id == "W" * RECRUITMENT_ID_MAX
+
+
+def test_free_text_over_its_maximum_is_refused_not_cut(client, db_url) -> None:
+    sid, index = post_study_page(client, db_url)
+    too_long = "x" * (FREE_TEXT_MAX + 1)
+    r = client.post(f"/api/sessions/{sid}/pages/{index}", json={"answers": {"choice": "1", "why": too_long}})
+    assert r.status_code == 422 and "5,000" in r.json()["detail"]
+    form = client.post(f"/play/{sid}/pages/{index}", data={"choice": "1", "why": too_long})
+    assert form.status_code == 422 and "5,001 characters long" in form.text
+    with session_factory(db_url)() as db:
+        assert db.scalars(select(Response).where(Response.session_id == sid)).all() == []
+    exact = "é\n" * (FREE_TEXT_MAX // 2)  # line breaks belong in free text
+    r = client.post(f"/api/sessions/{sid}/pages/{index}", json={"answers": {"choice": "1", "why": exact}})
+    assert r.status_code == 200
+    with session_factory(db_url)() as db:
+        why = db.scalars(select(Response).where(Response.session_id == sid, Response.item_id == "why")).one()
+        assert why.text == exact
+
+
+@pytest.mark.parametrize("bad", ["a\x00b", "\x07", "x\x1b[31m", "\x85", "\ud800"])
+def test_control_characters_get_422_and_the_page_can_still_be_sent(client, db_url, bad) -> None:
+    for body in ({"worker_id": bad, "platform": "mturk"}, {"participant_id": bad}):
+        r = post_json(client, "/api/studies/tasc-nav1/sessions", body, headers=SIM)
+        assert r.status_code == 422, body
+    if "\ud800" not in bad:
+        assert client.post("/s/tasc-nav1/start", data={"workerId": bad}).status_code == 422
+        assert client.get("/s/tasc-nav1", params={"PROLIFIC_PID": bad}).status_code == 422
+    assert sessions_in(db_url) == 0
+    sid, index = post_study_page(client, db_url)
+    r = post_json(client, f"/api/sessions/{sid}/pages/{index}", {"answers": {"choice": "1", "why": bad}})
+    assert r.status_code == 422
+    if "\ud800" not in bad:
+        assert client.post(f"/play/{sid}/pages/{index}", data={"choice": "1", "why": bad}).status_code == 422
+    r = client.post(f"/api/sessions/{sid}/pages/{index}", json={"answers": {"choice": "1", "why": "fine"}})
+    assert r.status_code == 200  # the participant could send the page once the text was fixed
+
+
+def test_demographics_free_text_with_nul(client, db_url) -> None:
+    created = client.post("/api/studies/tasc-nav1/sessions", json={}).json()
+    sid = created["session_id"]
+    with session_factory(db_url)() as db:
+        s = db.get(StudySession, sid)
+        s.page_index = next(i for i, p in enumerate(s.pages) if p["kind"] == "demographics")
+        db.commit()
+        index = s.page_index
+    r = client.post(f"/api/sessions/{sid}/pages/{index}", json={"answers": {"gender": "4", "gender_text": "a\x00"}})
+    assert r.status_code == 422 and "U+0000" in r.json()["detail"]
+    form = client.post(f"/play/{sid}/pages/{index}", data={"gender": "4", "gender_text": "a\x00"})
+    assert form.status_code == 422
+
+
+@pytest.mark.parametrize("path", ["/api/sessions/a%00b", "/api/sessions/a%00b/actions", "/play/a%00b",
+                                  "/play/a%00b/pages/0", "/s/tasc%00nav1", "/api/studies/x%01/sessions"])
+def test_control_characters_in_the_path_get_422(client, path) -> None:
+    r = client.post(path, json={"step_index": 0, "action": "idle"}) if path.endswith(("actions", "sessions", "/0")) \
+        else client.get(path)
+    assert r.status_code == 422 and "control character" in r.text
+
+
+def test_step_indices_and_names_are_bounded(client) -> None:
+    created = client.post("/api/studies/tasc-nav1/sessions", json={}).json()
+    sid = to_trials(client, created)["session_id"]
+    for body in ({"step_index": 10**30, "action": "idle"}, {"step_index": 0, "action": "N" * 101},
+                 {"step_index": 0, "action": ""}):
+        assert client.post(f"/api/sessions/{sid}/actions", json=body).status_code == 422
+    r = client.post(f"/api/sessions/{sid}/pages/0", json={"answers": {str(i): "1" for i in range(201)}})
+    assert r.status_code == 422
