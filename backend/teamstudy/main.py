@@ -7,7 +7,9 @@ from fastapi.exceptions import RequestValidationError
 from fastapi.responses import JSONResponse, Response
 from fastapi.staticfiles import StaticFiles
 
+from teamstudy.api.openapi import install_openapi
 from teamstudy.api.request_limits import RequestLimits
+from teamstudy.api.responses import api_errors
 from teamstudy.api.routes import pages, researcher, sessions
 from teamstudy.api.templating import FRONTEND, templates
 from teamstudy.core.settings import Settings, get_settings
@@ -34,8 +36,9 @@ def create_app(settings: Settings | None = None, catalog: StudyCatalog | None = 
     app.include_router(pages.router)
     app.include_router(researcher.router)
     app.add_middleware(RequestLimits, max_body_bytes=settings.max_body_bytes)
+    install_openapi(app, catalog)
 
-    @app.get("/healthz")
+    @app.get("/healthz", responses=api_errors())
     def healthz() -> dict[str, object]:
         return {"ok": True, "studies": sorted(catalog.studies)}
 

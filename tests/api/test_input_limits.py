@@ -9,10 +9,13 @@ import json
 import pytest
 from sqlalchemy import select
 
-from teamstudy.core.text_fields import FREE_TEXT_MAX, RECRUITMENT_ID_MAX
 from teamstudy.db.engine import session_factory
 from teamstudy.db.models import Response, StudySession
 from tests.utils import SIM, to_trials
+
+# The declared maxima (core/text_fields.py), as the data dictionary states them.
+RECRUITMENT_ID_MAX = 64
+FREE_TEXT_MAX = 5000
 
 
 def post_json(client, url: str, body: dict, headers: dict | None = None):

@@ -2,16 +2,17 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Annotated, Any
 
 import logging
 
-from fastapi import APIRouter, Request
+from fastapi import APIRouter, Path, Request
 from fastapi.responses import HTMLResponse, RedirectResponse, Response
 from sqlalchemy import select
 from starlette.concurrency import run_in_threadpool
 
 from teamstudy.api.deps import CatalogDep, DbDep, SettingsDep
+from teamstudy.api.responses import html_page, page_errors, redirect
 from teamstudy.api.templating import templates
 from teamstudy.core.allowed_urls import allowed_completion_url, allowed_submit_origin
 from teamstudy.core.settings import Settings
@@ -64,7 +65,8 @@ def _cookie(study_id: str) -> str:
     return f"ts_resume_{study_id}"
 
 
-@router.get("/", response_class=HTMLResponse)
+@router.get("/", response_class=HTMLResponse,
+            responses={**html_page("the studies on this server"), **page_errors()})
 def index(request: Request, catalog: CatalogDep) -> Response:
     return templates.TemplateResponse(request, "index.html", {"studies": catalog.studies.values()})
 
@@ -86,7 +88,9 @@ def _resume_token(request: Request, study_id: str) -> str | None:
         return None
 
 
-@router.get("/s/{study_id}", response_class=HTMLResponse)
+@router.get("/s/{study_id}", response_class=HTMLResponse,
+            responses={**html_page("the study's landing page (or an MTurk preview)"),
+                       **redirect("the resume cookie's session"), **page_errors(404)})
 def landing(request: Request, study_id: str, db: DbDep, catalog: CatalogDep,
             settings: SettingsDep) -> Response:
     study = catalog.studies.get(study_id)
@@ -110,7 +114,8 @@ def landing(request: Request, study_id: str, db: DbDep, catalog: CatalogDep,
     return templates.TemplateResponse(request, "landing.html", {"study": study, "params": params})
 
 
-@router.post("/s/{study_id}/start")
+@router.post("/s/{study_id}/start", response_class=RedirectResponse, status_code=303,
+             responses={**redirect("the new (or resumed) session's page"), **page_errors(400, 403, 404)})
 async def start(request: Request, study_id: str, db: DbDep, catalog: CatalogDep,
                 settings: SettingsDep) -> Response:
     # Only reading the form is asynchronous: the database work runs in the thread pool, so that a
@@ -202,13 +207,16 @@ def _page_of(request: Request, db: Any, catalog: Any, settings: Settings, sessio
         db.rollback()  # end the read transaction before the reply
 
 
-@router.get("/play/{session_id}", response_class=HTMLResponse)
+@router.get("/play/{session_id}", response_class=HTMLResponse,
+            responses={**html_page("the page the session is on"), **page_errors(404)})
 def play(request: Request, session_id: str, db: DbDep, catalog: CatalogDep, settings: SettingsDep) -> Response:
     return _page_of(request, db, catalog, settings, session_id)
 
 
-@router.post("/play/{session_id}/pages/{page_index}")
-async def submit(request: Request, session_id: str, page_index: int, db: DbDep, catalog: CatalogDep,
+@router.post("/play/{session_id}/pages/{page_index}", response_class=RedirectResponse, status_code=303,
+             responses={**redirect("the session's next page, or the Prolific completion URL"),
+                        **page_errors(400, 404)})
+async def submit(request: Request, session_id: str, page_index: Annotated[int, Path(ge=0, le=10_000)], db: DbDep, catalog: CatalogDep,
                  settings: SettingsDep) -> Response:
     form = await request.form(max_fields=ANSWERS_MAX, max_files=0)
     # The database work runs in the thread pool (see ``start``).

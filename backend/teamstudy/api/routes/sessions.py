@@ -2,10 +2,11 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Annotated, Any
 
-from fastapi import APIRouter, status
+from fastapi import APIRouter, Path, status
 
+from teamstudy.api.responses import api_errors
 from teamstudy.api.deps import SIMULATION_KEY_HEADER, CatalogDep, DbDep, SettingsDep, SimulationClientDep
 from teamstudy.api.schemas import (
     SERVER_FIELDS,
@@ -22,7 +23,8 @@ from teamstudy.services.errors import Forbidden, InvalidRequest
 router = APIRouter(prefix="/api", tags=["participant"])
 
 
-@router.post("/studies/{study_id}/sessions", status_code=status.HTTP_201_CREATED)
+@router.post("/studies/{study_id}/sessions", status_code=status.HTTP_201_CREATED,
+             responses=api_errors(403, 404))
 def create_session(
     study_id: str, body: NewSession, db: DbDep, catalog: CatalogDep, settings: SettingsDep,
     simulation_client: SimulationClientDep,
@@ -41,29 +43,29 @@ def create_session(
     )
 
 
-@router.get("/sessions/{session_id}")
+@router.get("/sessions/{session_id}", responses=api_errors(404))
 def get_session(session_id: str, db: DbDep, catalog: CatalogDep) -> dict[str, Any]:
     return sessions.get_session_view(db, catalog, session_id, seen=True)
 
 
-@router.post("/sessions/{session_id}/trials/{trial_index}/start")
-def start_trial(session_id: str, trial_index: int, db: DbDep, catalog: CatalogDep) -> dict[str, Any]:
+@router.post("/sessions/{session_id}/trials/{trial_index}/start", responses=api_errors(404, 409))
+def start_trial(session_id: str, trial_index: Annotated[int, Path(ge=0, le=10_000)], db: DbDep, catalog: CatalogDep) -> dict[str, Any]:
     return sessions.start_trial(db, catalog, session_id, trial_index)
 
 
-@router.post("/sessions/{session_id}/actions")
+@router.post("/sessions/{session_id}/actions", responses=api_errors(404, 409))
 def act(session_id: str, body: ActionRequest, db: DbDep, catalog: CatalogDep) -> dict[str, Any]:
     return sessions.apply_human_action(
         db, catalog, session_id, step_index=body.step_index, action=body.action
     )
 
 
-@router.post("/sessions/{session_id}/press")
+@router.post("/sessions/{session_id}/press", responses=api_errors(404, 409))
 def press(session_id: str, body: PressRequest, db: DbDep, catalog: CatalogDep) -> dict[str, Any]:
     return sessions.press_block(db, catalog, session_id, step_index=body.step_index, block=body.block)
 
 
-@router.post("/sessions/{session_id}/drop")
+@router.post("/sessions/{session_id}/drop", responses=api_errors(403, 404, 409))
 def drop(session_id: str, body: DropRequest, db: DbDep, catalog: CatalogDep,
          simulation_client: SimulationClientDep) -> dict[str, Any]:
     if body.drag_ms is not None and not simulation_client:
@@ -75,12 +77,12 @@ def drop(session_id: str, body: DropRequest, db: DbDep, catalog: CatalogDep,
     )
 
 
-@router.post("/sessions/{session_id}/pages/{page_index}")
-def submit_page(session_id: str, page_index: int, body: PageAnswers, db: DbDep, catalog: CatalogDep) -> dict[str, Any]:
+@router.post("/sessions/{session_id}/pages/{page_index}", responses=api_errors(404, 409))
+def submit_page(session_id: str, page_index: Annotated[int, Path(ge=0, le=10_000)], body: PageAnswers, db: DbDep, catalog: CatalogDep) -> dict[str, Any]:
     return sessions.submit_page(db, catalog, session_id, page_index, body.answers)
 
 
-@router.post("/sessions/{session_id}/predictions")
+@router.post("/sessions/{session_id}/predictions", responses=api_errors(404, 409))
 def predict(session_id: str, body: PredictionRequest, db: DbDep, catalog: CatalogDep) -> dict[str, Any]:
     return sessions.predict_goal(
         db, catalog, session_id, step_index=body.step_index, goal=body.goal, confidence=body.confidence

@@ -1,0 +1,51 @@
+"""The OpenAPI document, completed with what only the loaded studies know: the names a condition,
+a goal and an action may take. (The bodies accept any short name; the service refuses one that the
+session's study does not have with 422, so the document lists the names that can succeed.)"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from fastapi import FastAPI
+from fastapi.openapi.utils import get_openapi
+
+from teamstudy.services.catalog import StudyCatalog
+
+__all__ = ["install_openapi"]
+
+
+def _names(catalog: StudyCatalog) -> dict[tuple[str, str], list[str]]:
+    conditions: set[str] = set()
+    goals: set[str] = set()
+    actions: set[str] = set()
+    for study_id, study in catalog.studies.items():
+        conditions.update(c.name for c in study.conditions)
+        task = catalog.runtime_for_loaded(study_id).task
+        goals.update(task.goal_names)
+        actions.update(task.actions)
+    return {("NewSession", "condition"): sorted(conditions), ("PredictionRequest", "goal"): sorted(goals),
+            ("ActionRequest", "action"): sorted(actions)}
+
+
+def _set_enum(prop: dict[str, Any], values: list[str]) -> None:
+    """Give a property (perhaps ``anyOf: [string, null]``) its allowed strings."""
+    for option in prop.get("anyOf", [prop]):
+        if option.get("type") == "string":
+            option["enum"] = values
+
+
+def install_openapi(app: FastAPI, catalog: StudyCatalog) -> None:
+    """Build the app's document once, on first request, with the catalog's names as enums."""
+
+    def document() -> dict[str, Any]:
+        if app.openapi_schema is None:
+            schema = get_openapi(title=app.title, version=app.version, routes=app.routes,
+                                 description=app.description)
+            models = schema.get("components", {}).get("schemas", {})
+            for (model, field), values in _names(catalog).items():
+                if model in models:
+                    _set_enum(models[model]["properties"][field], values)
+            app.openapi_schema = schema
+        return app.openapi_schema
+
+    app.openapi = document  # type: ignore[method-assign]

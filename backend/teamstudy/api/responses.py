@@ -1,0 +1,61 @@
+"""What every route may answer, as its OpenAPI ``responses``: the error body (``detail`` is a
+string, and a 409 carries the participant's current ``state``), redirects, HTML pages and the zip.
+
+Two statuses can come from any route, before it runs: 413 from the body limit and 422 from a
+control character in the address (``api/request_limits.py``); every route lists them.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from pydantic import BaseModel, Field
+
+__all__ = ["ErrorBody", "api_errors", "html_page", "page_errors", "redirect", "zip_file"]
+
+
+class ErrorBody(BaseModel):
+    """The body of every error the JSON API answers."""
+
+    detail: str = Field(description="what is wrong, in words a participant or researcher can act on")
+    state: dict[str, Any] | None = Field(
+        None, description="409 only: the session as it is now, so that the page can show it")
+
+
+WHY = {
+    400: "the form could not be read",
+    401: "the researcher token is missing or wrong",
+    403: "not allowed: a field that belongs to the server, a worker who already took part, or a "
+         "closed researcher side",
+    404: "no such study or session",
+    409: "the request does not fit the session's state (a retried or stale step); the reply holds "
+         "the current state",
+    413: "the body is larger than the server accepts",
+    422: "invalid input: a field is missing, too long, holds a control character, or is not allowed",
+    429: "too many failed logins from this address; try again later",
+}
+HTML = {"text/html": {"schema": {"type": "string"}}}
+
+
+def api_errors(*codes: int) -> dict[int | str, dict[str, Any]]:
+    """JSON errors with ErrorBody; 413 and 422 are always included."""
+    return {code: {"model": ErrorBody, "description": WHY[code]} for code in sorted({*codes, 413, 422})}
+
+
+def page_errors(*codes: int) -> dict[int | str, dict[str, Any]]:
+    """Errors of an HTML route: a page that says what is wrong; 413 and 422 are always included."""
+    return {code: {"description": WHY[code], "content": HTML} for code in sorted({*codes, 413, 422})}
+
+
+def html_page(description: str) -> dict[int | str, dict[str, Any]]:
+    return {200: {"description": description, "content": HTML}}
+
+
+def redirect(description: str) -> dict[int | str, dict[str, Any]]:
+    return {303: {"description": description,
+                  "headers": {"Location": {"schema": {"type": "string"}, "description": "where to go"}}}}
+
+
+def zip_file(description: str) -> dict[int | str, dict[str, Any]]:
+    return {200: {"description": description,
+                  "content": {"application/zip": {"schema": {"type": "string", "format": "binary"}}}}}
