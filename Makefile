@@ -5,8 +5,9 @@ BIN := $(VENV)/bin
 PORT ?= 8000
 CHROMIUM := /usr/bin/chromium
 PG_INITDB := /usr/lib/postgresql/15/bin/initdb
+DOCKER_COMPOSE := /usr/bin/docker-compose
 
-.PHONY: run test install install-test chromium postgres bench clean
+.PHONY: run test install install-test chromium postgres docker-compose bench clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -43,10 +44,14 @@ chromium:
 postgres:
 	$(call apt_ensure,$(PG_INITDB),postgresql,for the database tests)
 
+# No Docker engine runs here: the deployment tests validate docker-compose.yml with docker-compose.
+docker-compose:
+	$(call apt_ensure,$(DOCKER_COMPOSE),docker-compose,for the deployment tests)
+
 run: install
 	PORT=$(PORT) $(BIN)/teamstudy serve
 
-test: install-test chromium postgres
+test: install-test chromium postgres docker-compose
 	$(BIN)/python -m pytest $(PYTEST_ARGS)
 
 bench: install-test

@@ -8,14 +8,36 @@ import subprocess
 import sys
 from pathlib import Path
 
+import httpx
+import pytest
+
 from teamstudy.core.settings import REPO_ROOT
+from tests.conftest import free_port, start_server, stop_server
+
+PILOT_BANNER = ("\033[31mPILOT MODE: ?condition=NAME picks a participant's condition. "
+                "Never use this for a real study.\033[0m")
+# No AWS credentials can be found, and none is looked for on the network (instance metadata).
+NO_AWS = {"AWS_SHARED_CREDENTIALS_FILE": "/nonexistent", "AWS_CONFIG_FILE": "/nonexistent",
+          "AWS_EC2_METADATA_DISABLED": "true"}
+AWS_VARIABLES = ("AWS_ACCESS_KEY_ID", "AWS_SECRET_ACCESS_KEY", "AWS_SESSION_TOKEN", "AWS_PROFILE",
+                 "AWS_DEFAULT_PROFILE", "AWS_CONTAINER_CREDENTIALS_RELATIVE_URI",
+                 "AWS_CONTAINER_CREDENTIALS_FULL_URI", "AWS_WEB_IDENTITY_TOKEN_FILE")
 
 
-def run(*args: str, env: dict | None = None) -> subprocess.CompletedProcess:
+def run(*args: str, env: dict | None = None,
+        unset: tuple[str, ...] = ()) -> subprocess.CompletedProcess:
+    environ = {k: v for k, v in os.environ.items() if k not in unset}
     return subprocess.run(
         [sys.executable, "-m", "teamstudy.cli", *args], cwd=REPO_ROOT, capture_output=True, text=True,
-        env={**os.environ, **(env or {})}, timeout=300,
+        env={**environ, **(env or {})}, timeout=300,
     )
+
+
+def one_line(out: subprocess.CompletedProcess) -> str:
+    """The command failed with a single line on stderr (no traceback); returns it."""
+    assert out.returncode == 2, (out.returncode, out.stderr)
+    assert "Traceback" not in out.stderr and len(out.stderr.strip().splitlines()) == 1, out.stderr
+    return out.stderr.strip()
 
 
 def test_validate_reports_ok_and_errors(tmp_path: Path) -> None:
@@ -71,3 +93,103 @@ def test_simulate_drives_a_running_server(live_server) -> None:
                                                        StudySession.simulated.is_(True))).all()
     assert len(towers) == 1 and towers[0].status == "completed"
     assert httpx.get(f"{base}/api/sessions/{towers[0].id}").json()["status"] == "completed"
+
+
+def serve(args: list[str], tmp_path: Path, cache_dir: Path) -> tuple[str, subprocess.Popen]:
+    port = free_port()
+    env = {"DATABASE_URL": f"sqlite:///{tmp_path / 'serve.db'}", "PORT": str(port),
+           "CACHE_DIR": str(cache_dir), "ALLOW_CONDITION_OVERRIDE": "false"}
+    proc = start_server([sys.executable, "-m", "teamstudy.cli", "serve", *args], env, port)
+    return f"http://127.0.0.1:{port}", proc
+
+
+def test_serve_pilot_lets_the_link_pick_a_condition_in_every_worker(tmp_path: Path,
+                                                                    cache_dir: Path) -> None:
+    base, proc = serve(["--pilot", "--workers", "2"], tmp_path, cache_dir)
+    pick = {"condition": "legibility"}
+    try:
+        # Each request may land on either worker: all of them must have the override.
+        made = [httpx.post(f"{base}/api/studies/tasc-nav1/sessions", json=pick) for _ in range(6)]
+    finally:
+        output = stop_server(proc)
+    assert [r.status_code for r in made] == [201] * 6, [r.text for r in made]
+    assert PILOT_BANNER in output
+    assert f"condition legibility: {base}/s/tasc-nav1?condition=legibility" in output
+    from sqlalchemy import select
+
+    from teamstudy.db.engine import session_factory
+    from teamstudy.db.models import StudySession
+
+    with session_factory(f"sqlite:///{tmp_path / 'serve.db'}")() as db:
+        assert {s.cell for s in db.scalars(select(StudySession))} == {"legibility"}
+
+
+def test_serve_without_pilot_assigns_conditions_itself(tmp_path: Path, cache_dir: Path) -> None:
+    base, proc = serve([], tmp_path, cache_dir)
+    try:
+        picked = httpx.post(f"{base}/api/studies/tasc-nav1/sessions",
+                            json={"condition": "legibility"})
+    finally:
+        output = stop_server(proc)
+    assert 400 <= picked.status_code < 500
+    assert "PILOT MODE" not in output and "?condition=" not in output
+    assert f"Drive the car together: {base}/s/tasc-nav1\n" in output
+
+
+def test_links_refuse_plain_http_for_the_platforms_but_not_for_a_lab() -> None:
+    out = run("links", "tasc-nav1", "--base-url", "http://study.example.org")
+    assert out.stdout == "direct: http://study.example.org/s/tasc-nav1\n"
+    assert one_line(out) == (
+        "teamstudy: the MTurk and Prolific links need an https base URL (got "
+        "http://study.example.org; plain http is only for 127.0.0.1 or localhost): use "
+        "--base-url https://study.example.org")
+    local = run("links", "tasc-nav1", "--base-url", "http://localhost:8000")
+    assert local.returncode == 0
+    assert "mturk_external_question: http://localhost:8000/s/tasc-nav1" in local.stdout
+    ok = run("links", "tasc-nav1", "--base-url", "https://study.example.org")
+    assert ok.returncode == 0, ok.stderr
+    assert ok.stdout.splitlines()[:2] == [
+        "direct: https://study.example.org/s/tasc-nav1",
+        "mturk_external_question: https://study.example.org/s/tasc-nav1"]
+
+
+@pytest.mark.parametrize("args", [
+    ["links", "nostudy"],
+    ["mturk", "create-hit", "nostudy", "--reward", "1.50", "--assignments", "3",
+     "--base-url", "https://x.org"],
+])
+def test_an_unknown_study_is_one_line(args: list[str]) -> None:
+    assert one_line(run(*args)) == "teamstudy: no study 'nostudy' (looked for studies/nostudy.yaml)"
+
+
+def create_hit(*args: str) -> subprocess.CompletedProcess:
+    return run("mturk", "create-hit", *args, env=NO_AWS, unset=AWS_VARIABLES)
+
+
+def test_create_hit_refuses_plain_http_before_anything_else() -> None:
+    out = create_hit("tasc-nav1", "--sandbox", "--reward", "1.50", "--assignments", "3",
+                     "--base-url", "http://study.example.org")
+    assert one_line(out) == ("teamstudy: MTurk shows only https:// external questions "
+                             "(got http://study.example.org/s/tasc-nav1)")
+
+
+def test_create_hit_without_aws_credentials_is_one_line() -> None:
+    out = create_hit("tasc-nav1", "--sandbox", "--reward", "1.50", "--assignments", "3",
+                     "--base-url", "https://study.example.org")
+    assert one_line(out).startswith(
+        "teamstudy: no AWS credentials: set AWS_ACCESS_KEY_ID and AWS_SECRET_ACCESS_KEY")
+
+
+def test_create_hit_refuses_a_reward_that_is_not_an_amount() -> None:
+    out = create_hit("tasc-nav1", "--sandbox", "--reward", "abc", "--assignments", "3",
+                     "--base-url", "https://study.example.org")
+    assert one_line(out) == ("teamstudy: --reward must be US dollars per assignment, such as 1.50 "
+                             "(got 'abc')")
+
+
+def test_create_hit_reports_an_invalid_study_file(tmp_path: Path) -> None:
+    (tmp_path / "broken.yaml").write_text("id: broken\ntitle: x\ndesign: between\n")
+    out = create_hit(str(tmp_path / "broken.yaml"), "--sandbox", "--reward", "1.50",
+                     "--assignments", "3", "--base-url", "https://study.example.org")
+    assert out.returncode == 2 and "Traceback" not in out.stderr
+    assert f"{tmp_path / 'broken.yaml'}:1 task: Field required" in out.stderr.splitlines()

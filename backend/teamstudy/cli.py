@@ -3,24 +3,71 @@
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from teamstudy.core.settings import Settings, get_settings
 
+if TYPE_CHECKING:
+    from teamstudy.study.schema import StudyConfig
+
 __all__ = ["main"]
+
+PILOT_BANNER = (
+    "PILOT MODE: ?condition=NAME picks a participant's condition. Never use this for a real study."
+)
+
+
+def _red(text: str) -> str:
+    """Red on a terminal and in `docker compose logs` alike; NO_COLOR (no-color.org) turns it
+    off."""
+    return text if os.environ.get("NO_COLOR") else f"\033[31m{text}\033[0m"
 
 
 def _links(settings: Settings, host: str, port: int) -> list[str]:
+    """Each study's link; with the condition override on (a pilot), one per condition as well."""
     from teamstudy.study.loader import load_studies
 
     base = f"http://{host}:{port}"
     out = []
     for study in load_studies(settings.studies_dir).values():
         out.append(f"  {study.title}: {base}/s/{study.id}")
-        for c in study.conditions:
-            out.append(f"      condition {c.name}: {base}/s/{study.id}?condition={c.name}")
+        if settings.allow_condition_override:
+            for c in study.conditions:
+                out.append(f"      condition {c.name}: {base}/s/{study.id}?condition={c.name}")
     return out
+
+
+def _shown(url: str) -> str:
+    """A database URL fit for a log: the password (in DATABASE_URL under docker compose) masked."""
+    from sqlalchemy.engine import make_url
+
+    return make_url(url).render_as_string(hide_password=True)
+
+
+def _schema_problem(url: str) -> str | None:
+    """Why the database cannot be served without migrating it first, or None when it is current."""
+    from alembic.runtime.migration import MigrationContext
+    from alembic.script import ScriptDirectory
+    from sqlalchemy.exc import OperationalError
+
+    from teamstudy.db.engine import get_engine
+    from teamstudy.db.migrate import alembic_config
+
+    heads = set(ScriptDirectory.from_config(alembic_config(url)).get_heads())
+    engine = get_engine(url)
+    try:
+        with engine.connect() as conn:
+            current = set(MigrationContext.configure(conn).get_current_heads())
+    except OperationalError as exc:
+        return f"cannot reach the database: {' '.join(str(exc.orig).split())}"
+    finally:
+        engine.dispose()  # the workers open their own connections
+    if current != heads:
+        return "the database is not at the newest schema: run `teamstudy migrate` first"
+    return None
 
 
 def cmd_serve(args: argparse.Namespace) -> int:
@@ -30,20 +77,43 @@ def cmd_serve(args: argparse.Namespace) -> int:
     from teamstudy.main import create_app
     from teamstudy.study.loader import StudyError
 
+    if args.pilot:
+        # Set in the environment, not only in this process's settings: each uvicorn worker is a
+        # new process that reads its settings afresh.
+        os.environ["ALLOW_CONDITION_OVERRIDE"] = "true"
+        get_settings.cache_clear()
     settings = get_settings()
     port = args.port or settings.port
     host = args.host or settings.host
     try:
+        # Loads, validates and solves every study before any worker starts: an invalid study stops
+        # the server here, and the workers find the solved MDPs in the cache.
         app = create_app(settings)
     except StudyError as exc:
         print("teamstudy: refusing to start, a study is invalid:", file=sys.stderr)
         print(str(exc), file=sys.stderr)
         return 2
-    upgrade(settings.database_url)
-    print(f"teamstudy: database {settings.database_url}")
-    print(f"teamstudy: serving on http://{host}:{port}/  (participant links below)")
+    if args.migrate:
+        upgrade(settings.database_url)
+    elif problem := _schema_problem(settings.database_url):
+        print(f"teamstudy: refusing to start, {problem}", file=sys.stderr)
+        return 2
+    trusted = args.forwarded_allow_ips or os.environ.get("FORWARDED_ALLOW_IPS") or "127.0.0.1,::1"
+    print(f"teamstudy: database {_shown(settings.database_url)}")
+    workers = f", {args.workers} workers" if args.workers > 1 else ""
+    print(f"teamstudy: serving on http://{host}:{port}/{workers}  (participant links below)")
+    if args.proxy_headers:
+        print(f"teamstudy: X-Forwarded-For and X-Forwarded-Proto trusted only from {trusted}")
+    if settings.allow_condition_override:
+        print(_red(PILOT_BANNER))
     print("\n".join(_links(settings, host, port)), flush=True)
-    uvicorn.run(app, host=host, port=port, log_level=args.log_level)
+    options = {"host": host, "port": port, "log_level": args.log_level,
+               "proxy_headers": args.proxy_headers, "forwarded_allow_ips": trusted}
+    if args.workers > 1:
+        del app  # each worker builds its own from the same settings (the environment)
+        uvicorn.run("teamstudy.main:create_app", factory=True, workers=args.workers, **options)
+    else:
+        uvicorn.run(app, **options)
     return 0
 
 
@@ -52,7 +122,7 @@ def cmd_migrate(_: argparse.Namespace) -> int:
 
     settings = get_settings()
     upgrade(settings.database_url)
-    print(f"teamstudy: {settings.database_url} is at the newest schema")
+    print(f"teamstudy: {_shown(settings.database_url)} is at the newest schema")
     return 0
 
 
@@ -105,38 +175,60 @@ def cmd_bench(args: argparse.Namespace) -> int:
 
 
 def cmd_links(args: argparse.Namespace) -> int:
-    from teamstudy.recruitment.links import study_links
-    from teamstudy.study.loader import StudyError, load_study
+    from teamstudy.recruitment.errors import RecruitmentError
+    from teamstudy.recruitment.links import direct_link, platform_links
 
-    try:
-        study = load_study(_study_path(args.study))
-    except StudyError as exc:
-        print(str(exc), file=sys.stderr)
+    study = _load_named_study(args.study)
+    if study is None:
         return 2
-    for name, link in study_links(study, args.base_url).items():
+    try:
+        print(f"direct: {direct_link(study, args.base_url)}", flush=True)
+        links = platform_links(study, args.base_url)
+    except RecruitmentError as exc:
+        print(f"teamstudy: {exc}", file=sys.stderr)
+        return 2
+    for name, link in links.items():
         print(f"{name}: {link}")
     return 0
 
 
 def cmd_mturk_create_hit(args: argparse.Namespace) -> int:
-    from teamstudy.recruitment.mturk import HitRequest, create_hit, mturk_client
-    from teamstudy.study.loader import load_study
+    from teamstudy.recruitment.errors import RecruitmentError
+    from teamstudy.recruitment.links import direct_link
+    from teamstudy.recruitment.mturk import HitRequest, create_hit, hit_parameters, mturk_client
 
-    study = load_study(_study_path(args.study))
-    url = args.url or f"{args.base_url.rstrip('/')}/s/{study.id}"
-    request = HitRequest(url=url, reward=args.reward, assignments=args.assignments)
-    result = create_hit(mturk_client(sandbox=args.sandbox), study, request)
+    study = _load_named_study(args.study)
+    if study is None:
+        return 2
+    try:
+        url = args.url or direct_link(study, args.base_url)
+        request = HitRequest(url=url, reward=args.reward, assignments=args.assignments)
+        hit_parameters(study, request)  # a wrong request is refused before looking for credentials
+        result = create_hit(mturk_client(sandbox=args.sandbox), study, request)
+    except RecruitmentError as exc:
+        print(f"teamstudy: {exc}", file=sys.stderr)
+        return 2
     where = "sandbox" if args.sandbox else "production"
     print(f"teamstudy: created HIT {result['hit_id']} ({where}) for {study.id} -> {url}")
     return 0
 
 
-def _study_path(value: str) -> Path:
-    """A study given by file or by id (studies/<id>.yaml)."""
+def _load_named_study(value: str) -> StudyConfig | None:
+    """The study given by file or by id (STUDIES_DIR/<id>.yaml); None once stderr says why not."""
+    from teamstudy.study.loader import StudyError, load_study
+
     path = Path(value)
-    if path.suffix in (".yaml", ".yml"):
-        return path
-    return get_settings().studies_dir / f"{value}.yaml"
+    if path.suffix not in (".yaml", ".yml"):
+        path = get_settings().studies_dir / f"{value}.yaml"
+        if not path.is_file():
+            shown = os.path.relpath(path) if path.is_relative_to(Path.cwd()) else str(path)
+            print(f"teamstudy: no study '{value}' (looked for {shown})", file=sys.stderr)
+            return None
+    try:
+        return load_study(path)
+    except StudyError as exc:
+        print(str(exc), file=sys.stderr)
+        return None
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -144,9 +236,22 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True)
 
     p = sub.add_parser("serve", help="migrate the database, load the studies and serve them")
-    p.add_argument("--host", default=None)
+    p.add_argument("--host", default=None, help="default: HOST or 127.0.0.1")
     p.add_argument("--port", type=int, default=None, help="default: PORT or 8000")
     p.add_argument("--log-level", default="info")
+    p.add_argument("--workers", type=int, default=1, help="worker processes (default 1)")
+    p.add_argument("--pilot", action="store_true",
+                   help="let ?condition=NAME pick a participant's condition (never for a real "
+                        "study)")
+    p.add_argument("--proxy-headers", action=argparse.BooleanOptionalAction, default=True,
+                   help="take the client address and scheme from X-Forwarded-* headers, from the "
+                        "--forwarded-allow-ips addresses only (default: on)")
+    p.add_argument("--forwarded-allow-ips", default=None,
+                   help="the reverse proxy's addresses (default: FORWARDED_ALLOW_IPS or "
+                        "127.0.0.1,::1)")
+    p.add_argument("--no-migrate", dest="migrate", action="store_false",
+                   help="do not migrate; refuse to start unless the database is at the newest "
+                        "schema (the migration runs once, on its own, before the workers)")
     p.set_defaults(func=cmd_serve)
 
     p = sub.add_parser("migrate", help="bring the database to the newest schema")
@@ -178,7 +283,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("links", help="print a study's direct, MTurk and Prolific links")
     p.add_argument("study", help="a study id or YAML file")
-    p.add_argument("--base-url", default="http://127.0.0.1:8000", help="where the server is reached")
+    p.add_argument("--base-url", default="http://127.0.0.1:8000",
+                   help="where participants reach the server; https unless it is 127.0.0.1 or "
+                        "localhost (a lab's direct link may be http)")
     p.set_defaults(func=cmd_links)
 
     mturk = sub.add_parser("mturk", help="Mechanical Turk").add_subparsers(dest="mturk_command", required=True)
@@ -187,7 +294,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--sandbox", action="store_true", help="the requester sandbox")
     p.add_argument("--reward", required=True, help="USD per assignment, e.g. 1.50")
     p.add_argument("--assignments", type=int, required=True)
-    p.add_argument("--base-url", default="http://127.0.0.1:8000")
+    p.add_argument("--base-url", default="http://127.0.0.1:8000",
+                   help="where workers reach the server, https (e.g. https://study.example.org)")
     p.add_argument("--url", default=None, help="the study URL (https); default: BASE_URL/s/STUDY")
     p.set_defaults(func=cmd_mturk_create_hit)
 

@@ -2,13 +2,23 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import boto3
 import pytest
 from botocore.stub import ANY, Stubber
 
 from teamstudy.core.settings import REPO_ROOT
-from teamstudy.recruitment.links import study_links
-from teamstudy.recruitment.mturk import HitRequest, create_hit, external_question, hit_parameters
+from teamstudy.recruitment.errors import InsecureURL, InvalidHitRequest, MTurkError
+from teamstudy.recruitment.links import direct_link, platform_links, study_links
+from teamstudy.recruitment.mturk import (
+    SANDBOX_ENDPOINT,
+    HitRequest,
+    create_hit,
+    external_question,
+    hit_parameters,
+    mturk_client,
+)
 from teamstudy.study.loader import load_study
 
 STUDY = load_study(REPO_ROOT / "studies" / "tasc-nav1.yaml")
@@ -41,3 +51,77 @@ def test_links() -> None:
     assert links["direct"] == "https://study.example.org/s/tasc-nav1"
     assert links["prolific_study_url"].endswith(
         "?PROLIFIC_PID={{%PROLIFIC_PID%}}&STUDY_ID={{%STUDY_ID%}}&SESSION_ID={{%SESSION_ID%}}")
+
+
+@pytest.mark.parametrize("url", [
+    "https://study.example.org", "https://study.example.org:8443/", "http://127.0.0.1:8000",
+    "http://127.0.0.2", "http://localhost:8000", "http://[::1]:8000",
+])
+def test_platform_links_take_https_or_this_machine(url: str) -> None:
+    links = study_links(STUDY, url)
+    assert links["mturk_external_question"] == f"{url.rstrip('/')}/s/tasc-nav1"
+
+
+@pytest.mark.parametrize("url", [
+    "http://study.example.org", "http://192.168.1.20:8000", "http://localhost.example.org",
+    "http://10.0.0.1",
+])
+def test_platform_links_refuse_plain_http_elsewhere(url: str) -> None:
+    with pytest.raises(InsecureURL, match="need an https base URL") as info:
+        platform_links(STUDY, url)
+    assert "\n" not in str(info.value)
+    with pytest.raises(InsecureURL):
+        study_links(STUDY, url)
+
+
+def test_a_lab_link_may_be_http() -> None:
+    assert direct_link(STUDY, "http://192.168.1.20:8000/") == "http://192.168.1.20:8000/s/tasc-nav1"
+    for url in ("study.example.org", "ftp://study.example.org"):
+        with pytest.raises(InsecureURL, match="must look like https://"):
+            direct_link(STUDY, url)
+
+
+@pytest.mark.parametrize("reward", ["abc", "1.505", "0", "0.00", "-1", "1e3", "1,50", ""])
+def test_hit_parameters_refuse_a_reward_that_is_not_dollars_and_cents(reward: str) -> None:
+    with pytest.raises(InvalidHitRequest, match="--reward must be US dollars"):
+        hit_parameters(STUDY, HitRequest(url="https://x.org/s/a", reward=reward, assignments=1))
+
+
+@pytest.mark.parametrize("reward", ["1.50", "1", "0.5", "12.00"])
+def test_hit_parameters_pass_a_reward_as_given(reward: str) -> None:
+    assert hit_parameters(STUDY, HitRequest(url="https://x.org/s/a", reward=reward,
+                                            assignments=1))["Reward"] == reward
+
+
+def no_aws_credentials(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> None:
+    for name in ("AWS_ACCESS_KEY_ID", "AWS_SECRET_ACCESS_KEY", "AWS_SESSION_TOKEN", "AWS_PROFILE",
+                 "AWS_DEFAULT_PROFILE", "AWS_CONTAINER_CREDENTIALS_RELATIVE_URI",
+                 "AWS_CONTAINER_CREDENTIALS_FULL_URI", "AWS_WEB_IDENTITY_TOKEN_FILE"):
+        monkeypatch.delenv(name, raising=False)
+    monkeypatch.setenv("AWS_SHARED_CREDENTIALS_FILE", str(tmp_path / "none"))
+    monkeypatch.setenv("AWS_CONFIG_FILE", str(tmp_path / "none"))
+    monkeypatch.setenv("AWS_EC2_METADATA_DISABLED", "true")
+
+
+def test_mturk_client_says_when_there_are_no_credentials(monkeypatch: pytest.MonkeyPatch,
+                                                        tmp_path: Path) -> None:
+    no_aws_credentials(monkeypatch, tmp_path)
+    with pytest.raises(MTurkError, match="^no AWS credentials: set AWS_ACCESS_KEY_ID and "
+                                         "AWS_SECRET_ACCESS_KEY"):
+        mturk_client(sandbox=True)
+    monkeypatch.setenv("AWS_ACCESS_KEY_ID", "x")
+    monkeypatch.setenv("AWS_SECRET_ACCESS_KEY", "y")
+    assert mturk_client(sandbox=True).meta.endpoint_url == SANDBOX_ENDPOINT
+
+
+def test_create_hit_says_in_one_line_what_mturk_refused() -> None:
+    client = boto3.client("mturk", region_name="us-east-1", aws_access_key_id="x",
+                          aws_secret_access_key="y")
+    request = HitRequest(url="https://study.example.org/s/tasc-nav1", reward="1.50", assignments=9)
+    with Stubber(client) as stub:
+        stub.add_client_error("create_hit", "RequestError",
+                              "This Requester has insufficient funds\nin their account.")
+        with pytest.raises(MTurkError) as info:
+            create_hit(client, STUDY, request)
+    assert str(info.value) == ("MTurk refused the HIT: This Requester has insufficient funds in "
+                               "their account.")

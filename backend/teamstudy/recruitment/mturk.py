@@ -2,13 +2,19 @@
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
+from decimal import Decimal
 from typing import Any
 from xml.sax.saxutils import escape
 
+from teamstudy.recruitment.errors import InsecureURL, InvalidHitRequest, MTurkError
 from teamstudy.study.schema import StudyConfig
 
-__all__ = ["HitRequest", "SANDBOX_ENDPOINT", "create_hit", "external_question", "hit_parameters"]
+__all__ = [
+    "SANDBOX_ENDPOINT", "HitRequest", "create_hit", "external_question", "hit_parameters",
+    "mturk_client",
+]
 
 SANDBOX_ENDPOINT = "https://mturk-requester-sandbox.us-east-1.amazonaws.com"
 # The paper's eligibility: US residents with at least an 85% approval rating.
@@ -38,10 +44,22 @@ def external_question(url: str, frame_height: int) -> str:
 
 
 def hit_parameters(study: StudyConfig, request: HitRequest) -> dict[str, Any]:
+    """The CreateHIT parameters for a study.
+
+    Raises
+    ------
+    InsecureURL
+        When the URL is not https: MTurk shows only https external questions, loopback included.
+    InvalidHitRequest
+        When the reward is not an amount of dollars and cents, or there is no assignment.
+    """
     if not request.url.startswith("https://"):
-        raise ValueError("MTurk shows only https:// external questions")
+        raise InsecureURL(f"MTurk shows only https:// external questions (got {request.url})")
+    if not re.fullmatch(r"\d+(\.\d{1,2})?", request.reward) or Decimal(request.reward) <= 0:
+        raise InvalidHitRequest(f"--reward must be US dollars per assignment, such as 1.50 "
+                                f"(got {request.reward!r})")
     if request.assignments < 1:
-        raise ValueError("--assignments must be at least 1")
+        raise InvalidHitRequest("--assignments must be at least 1")
     return {
         "Title": study.title,
         "Description": " ".join(study.description.split()) or study.title,
@@ -62,17 +80,52 @@ def hit_parameters(study: StudyConfig, request: HitRequest) -> dict[str, Any]:
     }
 
 
+NO_CREDENTIALS = (
+    "no AWS credentials: set AWS_ACCESS_KEY_ID and AWS_SECRET_ACCESS_KEY (or AWS_PROFILE) to a "
+    "requester account's key"
+)
+
+
 def mturk_client(*, sandbox: bool) -> Any:
+    """A boto3 MTurk client (the requester sandbox when ``sandbox``).
+
+    Raises
+    ------
+    MTurkError
+        When boto3 finds no credentials; found before any request is sent.
+    """
     import boto3
 
+    session = boto3.Session()
+    if session.get_credentials() is None:
+        raise MTurkError(NO_CREDENTIALS)
     kwargs: dict[str, Any] = {"region_name": "us-east-1"}
     if sandbox:
         kwargs["endpoint_url"] = SANDBOX_ENDPOINT
-    return boto3.client("mturk", **kwargs)
+    return session.client("mturk", **kwargs)
 
 
 def create_hit(client: Any, study: StudyConfig, request: HitRequest) -> dict[str, str]:
-    """Create the HIT; returns its id and group id."""
-    response = client.create_hit(**hit_parameters(study, request))
+    """Create the HIT; returns its id and group id.
+
+    Raises
+    ------
+    InsecureURL, InvalidHitRequest
+        From ``hit_parameters``, before anything is sent.
+    MTurkError
+        When MTurk cannot be reached or refuses the HIT.
+    """
+    from botocore.exceptions import BotoCoreError, ClientError, NoCredentialsError
+
+    params = hit_parameters(study, request)
+    try:
+        response = client.create_hit(**params)
+    except NoCredentialsError as exc:
+        raise MTurkError(NO_CREDENTIALS) from exc
+    except ClientError as exc:
+        message = exc.response.get("Error", {}).get("Message") or str(exc)
+        raise MTurkError(f"MTurk refused the HIT: {' '.join(message.split())}") from exc
+    except BotoCoreError as exc:
+        raise MTurkError(f"MTurk could not be reached: {' '.join(str(exc).split())}") from exc
     hit = response["HIT"]
     return {"hit_id": hit["HITId"], "hit_type_id": hit.get("HITTypeId", ""), "group_id": hit.get("HITGroupId", "")}
