@@ -378,3 +378,63 @@ def test_image_cmd_refuses_a_database_not_yet_migrated(image: tuple[Path, dict[s
     assert out.returncode == 2
     assert out.stderr.strip() == ("teamstudy: refusing to start, the database is not at the newest "
                                   "schema: run `teamstudy migrate` first")
+
+
+# --- docs/deploy.md --------------------------------------------------------------------------------
+
+DOC = REPO_ROOT / "docs" / "deploy.md"
+# docker compose run/exec options that take a value (the service name follows the options).
+VALUE_OPTIONS = {"-e", "--env", "-v", "--volume", "-u", "--user", "-w", "--workdir", "--name",
+                 "--entrypoint", "-p", "--publish", "--tail"}
+
+
+def doc_command_lines() -> list[list[str]]:
+    """The shell lines of the guide's ```sh blocks, split as the shell would (without expanding)."""
+    blocks = re.findall(r"^ *```sh\n(.*?)^ *```", DOC.read_text(), flags=re.MULTILINE | re.DOTALL)
+    lines = [line.strip() for block in blocks for line in block.replace("\\\n", " ").splitlines()]
+    return [shlex.split(line, comments=True) for line in lines if line and not line.startswith("#")]
+
+
+def compose_calls(tokens: list[str]) -> Iterator[tuple[str, str | None, list[str]]]:
+    """(subcommand, service, the command after the service) of each `docker compose` in a line."""
+    for i in range(len(tokens) - 2):
+        if tokens[i:i + 2] != ["docker", "compose"]:
+            continue
+        sub, rest = tokens[i + 2], tokens[i + 3:]
+        while rest and rest[0].startswith("-"):
+            rest = rest[2:] if rest[0] in VALUE_OPTIONS else rest[1:]
+        end = next((j for j, t in enumerate(rest) if t in ("&&", "|", ">", "<", ";")), len(rest))
+        rest = rest[:end]
+        yield sub, (rest[0] if rest else None), rest[1:]
+
+
+def test_deploy_guide_walks_from_a_fresh_server_to_a_sandbox_hit() -> None:
+    text = DOC.read_text()
+    for step in ("A record", "openssl rand -hex 32", "docker compose up -d --build", "/healthz",
+                 "create-hit tasc-nav1 --sandbox", "workersandbox.mturk.com", "pg_dump", "pg_restore",
+                 "git pull", "docker compose run --rm migrate", "teamstudy export"):
+        assert step in text, step
+    for setting in REQUIRED:
+        assert f"`{setting}`" in text, setting
+    assert "(docs/deploy.md)" in (REPO_ROOT / "README.md").read_text()
+
+
+def test_deploy_guide_commands_name_real_services_and_options(compose: dict) -> None:
+    """Each `docker compose run/exec/logs/...` names a service of docker-compose.yml, and each
+    `teamstudy ...` it runs is a command line the CLI accepts."""
+    from teamstudy.cli import build_parser
+
+    checked = 0
+    for tokens in doc_command_lines():
+        for sub, service, command in compose_calls(tokens):
+            if sub in ("run", "exec", "stop", "start", "logs"):
+                assert service in compose["services"], (sub, service, tokens)
+                checked += 1
+            if sub in ("logs", "stop", "start"):
+                assert set(command) <= set(compose["services"]), tokens
+            if command[:1] == ["teamstudy"]:
+                try:
+                    build_parser().parse_args(command[1:])
+                except SystemExit:
+                    pytest.fail(f"the guide's command line is not one teamstudy accepts: {tokens}")
+    assert checked >= 10
