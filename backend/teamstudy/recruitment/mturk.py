@@ -113,7 +113,7 @@ def create_hit(client: Any, study: StudyConfig, request: HitRequest) -> dict[str
     InsecureURL, InvalidHitRequest
         From ``hit_parameters``, before anything is sent.
     MTurkError
-        When MTurk cannot be reached or refuses the HIT.
+        When the request fails (MTurk unreachable, a parameter refused) or MTurk refuses the HIT.
     """
     from botocore.exceptions import BotoCoreError, ClientError, NoCredentialsError
 
@@ -126,6 +126,6 @@ def create_hit(client: Any, study: StudyConfig, request: HitRequest) -> dict[str
         message = exc.response.get("Error", {}).get("Message") or str(exc)
         raise MTurkError(f"MTurk refused the HIT: {' '.join(message.split())}") from exc
     except BotoCoreError as exc:
-        raise MTurkError(f"MTurk could not be reached: {' '.join(str(exc).split())}") from exc
+        raise MTurkError(f"the request to MTurk failed: {' '.join(str(exc).split())}") from exc
     hit = response["HIT"]
     return {"hit_id": hit["HITId"], "hit_type_id": hit.get("HITTypeId", ""), "group_id": hit.get("HITGroupId", "")}
