@@ -115,6 +115,7 @@ def test_a_four_connected_action_set() -> None:
     v = value_iteration(task.goal_mdps["A"]).values
     # (1,1) needs two cardinal moves to reach (0,0): -1 + 0.9 * (-1 + 0.9 * 100).
     assert v[cell_index(task.spec, (1, 1))] == pytest.approx(-1 + 0.9 * 89)
-    with pytest.raises(ValueError, match="unknown actions"):
+    # An action outside ACTIONS is refused by the parameter model's enum, at its list index.
+    with pytest.raises(ValueError, match=r"actions\.0\s+Input should be 'idle', 'N', 'NE'"):
         GridworldTask.from_params({**{"width": 3, "height": 3, "start": [1, 1], "costs": {"idle": -1},
                                       "goals": [{"name": "A", "cell": [0, 0]}]}, "actions": ["UP"]})

@@ -6,13 +6,15 @@ each goal for legibility, the state as JSON) without knowing anything about TASC
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from functools import cached_property
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
 from teamstudy.mdp import DeterministicMDP
 from teamstudy.tasks.gridworld.goal_mdp import cell_index, goal_mdp
+from teamstudy.tasks.gridworld.params import GridworldParams
 from teamstudy.tasks.gridworld.rules import (
     ACTIONS,
     CARDINAL,
@@ -23,6 +25,7 @@ from teamstudy.tasks.gridworld.rules import (
     euclidean,
     legal_actions,
 )
+from teamstudy.tasks.task_size import TaskSize
 
 __all__ = ["GridworldTask", "action_kind", "expand_costs"]
 
@@ -67,35 +70,41 @@ class GridworldTask:
 
     task_id = TASK_ID
     actions = ACTIONS
+    params_model: ClassVar[type[GridworldParams]] = GridworldParams
 
     def __init__(self, spec: GridSpec) -> None:
         self.spec = spec
 
     @classmethod
-    def from_params(cls, params: dict[str, Any]) -> GridworldTask:
-        def cell(value: Any) -> Cell:
-            x, y = value
-            return (int(x), int(y))
-
-        goals = tuple((str(g["name"]), cell(g["cell"])) for g in params["goals"])
-        actions = tuple(params.get("actions", ACTIONS))
-        unknown = [a for a in actions if a not in ACTIONS]
-        if unknown:
-            raise ValueError(f"unknown actions {unknown}; choose from {', '.join(ACTIONS)}")
-        actions = tuple(a for a in ACTIONS if a in actions or a == "idle")
+    def from_params(cls, params: Mapping[str, Any]) -> GridworldTask:
+        """The task a study's ``task.params`` configure, checked by GridworldParams; raises
+        pydantic's ValidationError (a ValueError) for bad parameters."""
+        model = GridworldParams.model_validate(params)
+        actions = model.action_set
         spec = GridSpec(
-            width=int(params["width"]),
-            height=int(params["height"]),
-            start=cell(params["start"]),
-            goals=goals,
-            obstacles=frozenset(cell(c) for c in params.get("obstacles", [])),
-            costs=expand_costs(params["costs"], actions),
-            goal_reward=float(params.get("goal_reward", 100.0)),
-            first_mover=params.get("first_mover", "robot"),
-            step_cap=int(params.get("step_cap", 60)),
+            width=model.width,
+            height=model.height,
+            start=model.start,
+            goals=tuple((g.name, g.cell) for g in model.goals),
+            obstacles=frozenset(model.obstacles),
+            costs=expand_costs(model.costs, actions),
+            goal_reward=model.goal_reward,
+            first_mover=model.first_mover,
+            step_cap=model.step_cap,
             actions=actions,
         )
         return cls(spec)
+
+    @classmethod
+    def estimate_size(cls, params: Mapping[str, Any]) -> TaskSize:
+        """The size of the task ``params`` configure: a state per cell plus the terminal, every
+        action of ACTIONS (goal_mdp always builds all nine), one MDP per goal; nothing built."""
+        model = GridworldParams.model_validate(params)
+        goals = len(model.goals)
+        return TaskSize(
+            what=f"a {model.width}x{model.height} grid with {goals} goals",
+            states=model.width * model.height + 1, actions=len(ACTIONS), goals=goals, where=("width",),
+        )
 
     @property
     def goal_names(self) -> tuple[str, ...]:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from collections.abc import Mapping
 from typing import Any
 
 __all__ = ["TowerPacing", "add_exhaustion"]
@@ -28,17 +29,14 @@ class TowerPacing:
     step_cap: int = 150
 
     @classmethod
-    def from_params(cls, params: dict[str, Any]) -> TowerPacing:
-        fields = ("exhaustion_rate", "exhaustion_limit", "idle_timeout_s", "speed_cap")
-        kwargs: dict[str, Any] = {k: float(params[k]) for k in fields if k in params}
-        if "step_cap" in params:
-            kwargs["step_cap"] = int(params["step_cap"])
-        pacing = cls(**kwargs)
-        if pacing.exhaustion_rate < 0 or pacing.exhaustion_limit <= 0 or pacing.idle_timeout_s <= 0:
-            raise ValueError("exhaustion_rate must be >= 0; exhaustion_limit and idle_timeout_s > 0")
-        if pacing.speed_cap <= 0 or pacing.step_cap < 1:
-            raise ValueError("speed_cap must be > 0 and step_cap >= 1")
-        return pacing
+    def from_params(cls, params: Mapping[str, Any]) -> TowerPacing:
+        """The pacing keys of a tower's ``task.params`` (other keys are ignored here), checked by
+        TowerPacingParams; raises pydantic's ValidationError (a ValueError) for a bad value."""
+        # Imported here: the parameter model takes its defaults from this class.
+        from teamstudy.tasks.tower.params import TowerPacingParams
+
+        fields = TowerPacingParams.model_fields
+        return TowerPacingParams.model_validate({k: v for k, v in params.items() if k in fields}).pacing()
 
 
 def add_exhaustion(level: float, drag_seconds: float, rate: float) -> float:

@@ -8,6 +8,7 @@ For 7 blocks there are 37,200 states (sum over k of P(7, k) 2^(7-k)); for 8 bloc
 from __future__ import annotations
 
 import itertools
+import math
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -15,9 +16,18 @@ import numpy as np
 
 from teamstudy.tasks.tower.rules import MOVES, TowerState
 
-__all__ = ["StateSpace"]
+__all__ = ["StateSpace", "count_states"]
 
 STORAGE, PREP, TABLE = 0, 1, 2
+
+
+def count_states(n_blocks: int) -> int:
+    """How many states (terminal not counted) an n-block StateSpace has, without building it.
+
+    A state puts k of the blocks on the table in some order (P(n, k) ways) and each of the other
+    n - k in storage or prep (2 ways each): sum over k of P(n, k) 2^(n - k).
+    """
+    return sum(math.perm(n_blocks, k) * 2 ** (n_blocks - k) for k in range(n_blocks + 1))
 
 
 @dataclass(frozen=True, eq=False)

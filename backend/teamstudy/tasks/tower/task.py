@@ -7,17 +7,20 @@ the state as JSON.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from functools import cached_property
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
 from teamstudy.mdp import DeterministicMDP
+from teamstudy.tasks.task_size import TaskSize
 from teamstudy.tasks.tower import rules
 from teamstudy.tasks.tower.goal_mdp import goal_mdp, heuristics
 from teamstudy.tasks.tower.pacing import TowerPacing
+from teamstudy.tasks.tower.params import TowerParams
 from teamstudy.tasks.tower.rules import TowerSpec, TowerState
-from teamstudy.tasks.tower.state_space import StateSpace
+from teamstudy.tasks.tower.state_space import StateSpace, count_states
 
 __all__ = ["TowerTask"]
 
@@ -28,6 +31,7 @@ class TowerTask:
     """The tower assembly task of one study configuration."""
 
     task_id = TASK_ID
+    params_model: ClassVar[type[TowerParams]] = TowerParams
 
     def __init__(self, spec: TowerSpec, pacing: TowerPacing | None = None) -> None:
         self.spec = spec
@@ -36,19 +40,21 @@ class TowerTask:
         self.actions = rules.all_actions(spec.n_blocks)
 
     @classmethod
-    def from_params(cls, params: dict[str, Any]) -> TowerTask:
-        blocks = params["blocks"]
-        distances = params.get("distances", {})
-        spec = TowerSpec(
-            colors=tuple(str(b["color"]) for b in blocks),
-            sizes=tuple(str(b["size"]) for b in blocks),
-            towers=tuple((str(t["name"]), tuple(int(x) for x in t["order"])) for t in params["towers"]),
-            distance_storage_prep=float(distances.get("storage_prep", 2.0)),
-            distance_prep_table=float(distances.get("prep_table", 1.0)),
-            goal_reward=float(params.get("goal_reward", 100.0)),
-            reward_offset=float(params.get("reward_offset", 8.0)),
+    def from_params(cls, params: Mapping[str, Any]) -> TowerTask:
+        """The task a study's ``task.params`` configure, checked by TowerParams; raises pydantic's
+        ValidationError (a ValueError) for bad parameters."""
+        model = TowerParams.model_validate(params)
+        return cls(model.spec(), model.pacing())
+
+    @classmethod
+    def estimate_size(cls, params: Mapping[str, Any]) -> TaskSize:
+        """The size of the task ``params`` configure, from the block count alone (nothing built)."""
+        model = TowerParams.model_validate(params)
+        n = len(model.blocks)
+        return TaskSize(
+            what=f"a {n}-block tower", states=count_states(n) + 1, actions=len(rules.all_actions(n)),
+            goals=len(model.towers), where=("blocks",),
         )
-        return cls(spec, TowerPacing.from_params(params))
 
     @property
     def goal_names(self) -> tuple[str, ...]:

@@ -1,0 +1,91 @@
+"""How big a task's MDPs will be, estimated from its parameters before anything is built.
+
+A study file can ask for a task far too big to solve: a 10-block tower has 26.8 million states,
+and building and solving its three goal MDPs would need about 74 GiB. The study loader estimates
+every task's size first and refuses one above :class:`TaskLimits`, naming the size, so that
+``teamstudy validate`` catches it and ``teamstudy serve`` never starts allocating.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from teamstudy.tasks.params import Location
+
+__all__ = ["DEFAULT_TASK_LIMITS", "GIB", "TaskLimits", "TaskSize", "solve_memory_bytes"]
+
+GIB = 2**30
+MIB = 2**20
+
+
+def solve_memory_bytes(states: int, actions: int, goals: int) -> int:
+    """Peak memory, in bytes, of building every goal's MDP and solving them one after another.
+
+    Per state-action pair: 16 bytes per goal (an int64 successor and a float64 reward; the task
+    keeps every goal's MDP), 8 bytes for a successor table shared by the goals (the tower's), and
+    16 for the solver's working arrays (a float64 Q table and one temporary of its size).
+
+    Notes
+    -----
+    An upper estimate: the peaks tracemalloc measures are a little lower (a 7-block tower: 69.8 MiB
+    measured, 74 MiB estimated; 8 blocks: 628 MiB measured, 675 MiB estimated;
+    ``tests/unit/tasks/test_task_size.py`` checks smaller tasks).
+    """
+    return states * actions * (16 * goals + 24)
+
+
+@dataclass(frozen=True)
+class TaskSize:
+    """The size of one configured task.
+
+    Attributes
+    ----------
+    what : the task in words, for messages ("a 10-block tower with 3 towers").
+    states : MDP states, the terminal state included.
+    actions : actions per state.
+    goals : one MDP is built and solved per goal.
+    where : the parameter that drives the size, relative to ``task.params`` (for the error's line).
+    """
+
+    what: str
+    states: int
+    actions: int
+    goals: int
+    where: Location = ()
+
+    @property
+    def memory_bytes(self) -> int:
+        return solve_memory_bytes(self.states, self.actions, self.goals)
+
+
+@dataclass(frozen=True)
+class TaskLimits:
+    """The largest task a study may configure.
+
+    The defaults, 1,000,000 states and 2 GiB, let the shipped 7-block tower (37,201 states, about
+    74 MiB) and an 8-block one (297,857 states, about 0.7 GiB; on the 2-core test machine about 2 s
+    to build and 13 s to solve all three towers) through, and refuse 9 blocks (2,681,217 states,
+    about 6.6 GiB). A gridworld may have up to about a 1000 x 1000 grid, if its goals fit in memory.
+    """
+
+    max_states: int = 1_000_000
+    max_memory_bytes: int = 2 * GIB
+
+    def problem(self, size: TaskSize) -> str | None:
+        """Why ``size`` is over the limits, naming the size; None if it is within them."""
+        if size.states <= self.max_states and size.memory_bytes <= self.max_memory_bytes:
+            return None
+        return (
+            f"{size.what} has {size.states:,} states and {size.actions} actions "
+            f"(about {_amount(size.memory_bytes)} to build and solve its {size.goals} goal MDPs); "
+            f"the limit is {self.max_states:,} states and {_amount(self.max_memory_bytes)}"
+        )
+
+
+def _amount(n_bytes: int) -> str:
+    if n_bytes >= GIB:
+        return f"{n_bytes / GIB:,.1f} GiB"
+    return f"{n_bytes / MIB:,.1f} MiB"
+
+
+DEFAULT_TASK_LIMITS = TaskLimits()

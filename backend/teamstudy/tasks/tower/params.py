@@ -1,0 +1,101 @@
+"""The parameters of ``tower-v1`` as a study's ``task.params`` gives them, checked strictly.
+
+Every key the tower task reads is declared here with the default the task has always used;
+anything else is an error. The pacing keys (exhaustion meter, idle timeout, drag speed, step cap)
+sit at the same level as the blocks and towers in the YAML; :class:`TowerPacingParams` holds them so
+that :class:`~teamstudy.tasks.tower.pacing.TowerPacing` can be read on its own.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal
+
+from pydantic import Field, StrictInt, model_validator
+
+from teamstudy.tasks.params import FiniteFloat, Location, Name, TaskParams, located_problems
+from teamstudy.tasks.tower.pacing import TowerPacing
+from teamstudy.tasks.tower.rules import TowerSpec
+
+__all__ = ["MAX_IDLE_TIMEOUT_S", "BlockParams", "DistanceParams", "TowerOrderParams", "TowerPacingParams",
+           "TowerParams"]
+
+#: The longest idle timeout. The page waits with ``setTimeout``, which fires at once for a delay
+#: above 2**31 - 1 ms (24.8 days): a huge timeout would start every time step immediately. An hour
+#: is far beyond any sensible wait and far below that overflow.
+MAX_IDLE_TIMEOUT_S = 3600.0
+
+Positive = Annotated[FiniteFloat, Field(gt=0)]
+
+
+class BlockParams(TaskParams):
+    """One block: its colour on the page (any CSS colour) and its size."""
+
+    color: str = Field(min_length=1)
+    size: Literal["small", "medium", "large"]
+
+
+class TowerOrderParams(TaskParams):
+    """One goal tower: its name and its stacking order of block indices, bottom to top."""
+
+    name: Name
+    order: list[StrictInt]
+
+
+class DistanceParams(TaskParams):
+    """The two distances that price a move's effort."""
+
+    storage_prep: Positive = TowerSpec.distance_storage_prep
+    prep_table: Positive = TowerSpec.distance_prep_table
+
+
+class TowerPacingParams(TaskParams):
+    """The clock-driven parameters (see TowerPacing for what each one means)."""
+
+    exhaustion_rate: Annotated[FiniteFloat, Field(ge=0)] = TowerPacing.exhaustion_rate
+    exhaustion_limit: Positive = TowerPacing.exhaustion_limit
+    idle_timeout_s: Annotated[FiniteFloat, Field(gt=0, le=MAX_IDLE_TIMEOUT_S)] = TowerPacing.idle_timeout_s
+    speed_cap: Positive = TowerPacing.speed_cap
+    step_cap: int = Field(TowerPacing.step_cap, ge=1)
+
+    def pacing(self) -> TowerPacing:
+        return TowerPacing(
+            exhaustion_rate=self.exhaustion_rate, exhaustion_limit=self.exhaustion_limit,
+            idle_timeout_s=self.idle_timeout_s, speed_cap=self.speed_cap, step_cap=self.step_cap,
+        )
+
+
+class TowerParams(TowerPacingParams):
+    """``task.params`` of a tower study (see TowerSpec and TowerPacing for what each one means)."""
+
+    blocks: list[BlockParams] = Field(min_length=1)
+    towers: list[TowerOrderParams] = Field(min_length=1)
+    distances: DistanceParams = DistanceParams()
+    goal_reward: FiniteFloat = TowerSpec.goal_reward
+    reward_offset: FiniteFloat = TowerSpec.reward_offset
+
+    @model_validator(mode="after")
+    def _towers_stack_every_block(self) -> TowerParams:
+        n = len(self.blocks)
+        problems: list[tuple[Location, str]] = []
+        names: dict[str, int] = {}
+        for i, tower in enumerate(self.towers):
+            if tower.name in names:
+                problems.append((("towers", i, "name"), f"tower name {tower.name!r} is already used by towers[{names[tower.name]}]"))
+            names.setdefault(tower.name, i)
+            if sorted(tower.order) != list(range(n)):
+                problems.append((("towers", i, "order"),
+                                 f"must stack every block 0..{n - 1} once (got {tower.order})"))
+        if problems:
+            raise located_problems(problems)
+        return self
+
+    def spec(self) -> TowerSpec:
+        return TowerSpec(
+            colors=tuple(b.color for b in self.blocks),
+            sizes=tuple(b.size for b in self.blocks),
+            towers=tuple((t.name, tuple(t.order)) for t in self.towers),
+            distance_storage_prep=self.distances.storage_prep,
+            distance_prep_table=self.distances.prep_table,
+            goal_reward=self.goal_reward,
+            reward_offset=self.reward_offset,
+        )
