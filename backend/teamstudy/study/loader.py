@@ -1,68 +1,38 @@
-"""Load and validate study YAML, reporting each error with its file, line and YAML path."""
+"""Load and validate study YAML, reporting every error with its file, line and YAML path.
+
+``teamstudy validate`` and the server (``StudyCatalog.from_directory``, which ``teamstudy serve``
+runs before it starts) both call :func:`load_study` through :func:`load_studies` or directly, so
+they accept and refuse the same files with the same messages. The checks, in order:
+
+1. the file is UTF-8 YAML with a mapping at the top, and its aliases stay under a cap
+   (``yaml_source``); these stop the file, the rest are all reported together;
+2. no key appears twice in a mapping (``yaml_source``);
+3. the schema, with every task's parameters checked by the task's own strict model (``schema``);
+4. the task's estimated size is within :class:`~teamstudy.tasks.task_size.TaskLimits`, checked
+   before the task is built: a task too big to solve is refused, naming its size.
+
+Problems come back in line order.
+"""
 
 from __future__ import annotations
 
 import hashlib
 import json
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-import yaml
 from pydantic import ValidationError
 
-from teamstudy.study.schema import StudyConfig
-from teamstudy.tasks.gridworld.task import expand_costs
-from teamstudy.tasks.registry import build_task
+from teamstudy.study.problems import StudyError, StudyProblem, format_path
+from teamstudy.study.schema import StudyConfig, TaskConfig
+from teamstudy.study.validation_messages import located_messages
+from teamstudy.study.yaml_source import line_of, read_study_yaml
+from teamstudy.tasks.registry import build_task, estimate_size
+from teamstudy.tasks.task_size import DEFAULT_TASK_LIMITS, TaskLimits
 
-__all__ = ["StudyError", "StudyProblem", "config_hash", "load_study", "load_studies", "canonical_json"]
-
-
-@dataclass(frozen=True)
-class StudyProblem:
-    file: str
-    line: int | None
-    path: str
-    message: str
-
-    def __str__(self) -> str:
-        where = f"{self.file}:{self.line}" if self.line else self.file
-        return f"{where} {self.path}: {self.message}" if self.path else f"{where} {self.message}"
-
-
-class StudyError(ValueError):
-    """A study file is invalid; ``problems`` lists every error found."""
-
-    def __init__(self, problems: list[StudyProblem]) -> None:
-        self.problems = problems
-        super().__init__("\n".join(str(p) for p in problems))
-
-
-def _format_path(loc: tuple[Any, ...]) -> str:
-    out = ""
-    for part in loc:
-        if isinstance(part, int):
-            out += f"[{part}]"
-        else:
-            out += ("." if out else "") + str(part)
-    return out
-
-
-def _line_of(node: yaml.Node | None, loc: tuple[Any, ...]) -> int | None:
-    """1-based line of the deepest YAML node that ``loc`` reaches."""
-    line = node.start_mark.line + 1 if node is not None else None
-    for part in loc:
-        if isinstance(node, yaml.MappingNode):
-            match = next((v for k, v in node.value if k.value == str(part)), None)
-        elif isinstance(node, yaml.SequenceNode) and isinstance(part, int) and part < len(node.value):
-            match = node.value[part]
-        else:
-            match = None
-        if match is None:
-            break
-        node = match
-        line = node.start_mark.line + 1
-    return line
+__all__ = [
+    "StudyError", "StudyProblem", "canonical_json", "config_hash", "load_studies", "load_study",
+]
 
 
 def canonical_json(data: Any) -> str:
@@ -74,61 +44,58 @@ def config_hash(config: dict[str, Any]) -> str:
     return hashlib.sha256(canonical_json(config).encode()).hexdigest()[:16]
 
 
-def load_study(path: Path | str) -> StudyConfig:
-    """Parse and validate one study file; raises StudyError listing every problem."""
+def load_study(path: Path | str, *, limits: TaskLimits = DEFAULT_TASK_LIMITS) -> StudyConfig:
+    """Parse and validate one study file; raises StudyError listing every problem, in line order.
+
+    ``limits`` bounds the task's size (states and memory to build and solve it).
+    """
     path = Path(path)
     name = str(path)
+    source = read_study_yaml(path)
+
+    def problem(loc: tuple[Any, ...], message: str) -> StudyProblem:
+        return StudyProblem(name, line_of(source.node, loc), format_path(loc), message)
+
+    problems = list(source.problems)
+    study: StudyConfig | None = None
     try:
-        text = path.read_text(encoding="utf-8")
-        node = yaml.compose(text)
-        data = yaml.safe_load(text)
-    except OSError as exc:
-        raise StudyError([StudyProblem(name, None, "", f"cannot read: {exc.strerror}")]) from exc
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        line = mark.line + 1 if mark else None
-        raise StudyError([StudyProblem(name, line, "", f"not valid YAML: {exc}")]) from exc
-    if not isinstance(data, dict):
-        raise StudyError([StudyProblem(name, 1, "", "a study file must be a YAML mapping")])
-    try:
-        study = StudyConfig.model_validate(data)
+        study = StudyConfig.model_validate(source.data)
     except ValidationError as exc:
-        problems = []
-        for err in exc.errors():
-            loc = tuple(p for p in err["loc"] if p not in ("function-after",))
-            message = err["msg"].removeprefix("Value error, ")
-            problems.append(StudyProblem(name, _line_of(node, loc), _format_path(loc), message))
-        raise StudyError(problems) from exc
-    problems = []
-    try:
-        build_task(study.task.type, study.task.params)
-    except (KeyError, TypeError, ValueError) as exc:
-        loc = ("task", "params")
-        problems.append(StudyProblem(name, _line_of(node, loc), _format_path(loc), _task_message(exc)))
-    try:
-        if study.agent.effort is not None:
-            expand_costs(study.agent.effort)
-    except ValueError as exc:
-        loc = ("agent", "effort")
-        problems.append(StudyProblem(name, _line_of(node, loc), _format_path(loc), str(exc)))
+        problems += [problem(loc, message) for loc, message in located_messages(exc, StudyConfig)]
+    task = study.task if study is not None else _valid_task(source.data.get("task"))
+    if task is not None:
+        size = estimate_size(task.type, task.params)
+        too_big = limits.problem(size)
+        if too_big is not None:
+            problems.append(problem(("task", "params", *size.where), too_big))
+        elif study is not None:
+            try:  # the parameter models have checked everything the task checks; a last guard
+                build_task(task.type, task.params)
+            except ValueError as exc:
+                problems.append(problem(("task", "params"), str(exc)))
     if problems:
-        raise StudyError(problems)
+        raise StudyError(sorted(problems, key=lambda p: p.line or 0))
+    assert study is not None
     return study
 
 
-def _task_message(exc: Exception) -> str:
-    if isinstance(exc, KeyError):
-        return f"missing parameter {exc.args[0]!r}"
-    return str(exc)
+def _valid_task(data: Any) -> TaskConfig | None:
+    """The task section on its own, when it is valid although the study is not: its size is
+    checked all the same, so that every problem is reported at once."""
+    try:
+        return TaskConfig.model_validate(data)
+    except ValidationError:
+        return None
 
 
-def load_studies(directory: Path) -> dict[str, StudyConfig]:
-    """Every ``*.yaml`` study in ``directory`` by id; raises StudyError listing all problems."""
+def load_studies(directory: Path, *, limits: TaskLimits = DEFAULT_TASK_LIMITS) -> dict[str, StudyConfig]:
+    """Every ``*.yaml`` study in ``directory`` by id; raises StudyError listing all problems of
+    all files (file by file, each in line order)."""
     studies: dict[str, StudyConfig] = {}
     problems: list[StudyProblem] = []
     for path in sorted(directory.glob("*.yaml")):
         try:
-            study = load_study(path)
+            study = load_study(path, limits=limits)
         except StudyError as exc:
             problems.extend(exc.problems)
             continue

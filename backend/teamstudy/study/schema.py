@@ -2,13 +2,25 @@
 
 Only what the navigation studies need so far; the study-manager issue extends it (page sequence,
 surveys, exclusions, recruitment).
+
+Every model is strict (see StrictModel): unknown keys, non-finite numbers and values of the wrong
+type are errors. ``task.params`` stays the plain mapping the YAML gives (a session's configuration
+snapshot, and its hash, must not change), but it is checked through the task's own parameter model
+(see TaskConfig). Validators that find several problems raise them together, each at its own
+location (``located_problems``), so that the loader can report each at its line.
 """
 
 from __future__ import annotations
 
-from typing import Any, Literal
+from typing import Annotated, Any, Literal
+from urllib.parse import urlsplit
 
-from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+
+from teamstudy.study.validation_messages import located_messages
+from teamstudy.tasks.gridworld.params import cost_table_problems
+from teamstudy.tasks.params import Location, located_problems
+from teamstudy.tasks.registry import params_model
 
 __all__ = [
     "AgentConfig", "Assignment", "Condition", "Consent", "Demographics", "Exclusions", "LikertItem",
@@ -18,10 +30,32 @@ __all__ = [
 
 WEIGHT_SUM_TOLERANCE = 0.01
 SLUG = r"^[a-z0-9][a-z0-9_-]*$"
+#: The hosts a Prolific completion link may point at (https only): the participant is sent there
+#: when they finish, so a typo or a foreign host would send them, and their completion code,
+#: elsewhere. The server's ``prolific_completion_hosts`` setting has the same default.
+PROLIFIC_COMPLETION_HOSTS = ("app.prolific.com", "app.prolific.co")
+#: Longest lease: an unfinished session holds its cell this long. Seven days is far beyond any
+#: sitting; an unbounded value (``.inf``, 1e300) overflows the server's date arithmetic.
+MAX_LEASE_MINUTES = 7 * 24 * 60
+#: Longest study id, group, condition name and item id: the database keeps them in 100-character
+#: columns, which PostgreSQL enforces when the first session is stored.
+MAX_NAME_LENGTH = 100
+#: Longest cell of a within-subjects design (its condition names joined by commas): the database
+#: keeps a session's cell in a 300-character column.
+MAX_CELL_LENGTH = 300
+
+Slug = Annotated[str, Field(pattern=SLUG, max_length=MAX_NAME_LENGTH)]
+Probability = Annotated[float, Field(ge=0, le=1)]
 
 
 class StrictModel(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    """The base of every study model: no unknown keys, no type coercion, finite numbers only.
+
+    ``strict`` refuses ``width: 10.7`` or ``per_cell: "50"`` instead of converting them (an int is
+    still a valid float); ``allow_inf_nan=False`` refuses ``.inf`` and ``.nan``.
+    """
+
+    model_config = ConfigDict(extra="forbid", frozen=True, strict=True, allow_inf_nan=False)
 
 
 class WeightsConfig(StrictModel):
@@ -38,7 +72,7 @@ class WeightsConfig(StrictModel):
 
 
 class Condition(StrictModel):
-    name: str = Field(pattern=SLUG)
+    name: Slug
     label: str = ""
     weights: WeightsConfig
 
@@ -53,15 +87,27 @@ class SolverConfig(StrictModel):
 class AgentConfig(StrictModel):
     type: Literal["tasc"] = "tasc"
     # Pr[E|a] per action or per kind (gridworld); the tower computes it from sizes and distances.
-    effort: dict[str, float] | None = None
+    effort: dict[str, Probability] | None = None
     solver: SolverConfig = SolverConfig()
     robot_knows_goal: bool = False
 
 
 class TaskConfig(StrictModel):
     type: Literal["gridworld-v1", "tower-v1"]
+    # Kept as the YAML gives it (the snapshot holds exactly this); checked by the task's model.
     params: dict[str, Any]
     participant_knows_goal: bool = True
+
+    @model_validator(mode="after")
+    def _params_fit_the_task(self) -> TaskConfig:
+        model = params_model(self.type)
+        try:
+            model.model_validate(self.params)
+        except ValidationError as exc:
+            raise located_problems(
+                [(("params", *loc), message) for loc, message in located_messages(exc, model)]
+            ) from None
+        return self
 
 
 class TrialsConfig(StrictModel):
@@ -80,12 +126,12 @@ class LikertScale(StrictModel):
     @model_validator(mode="after")
     def _labels_fit(self) -> LikertScale:
         if len(self.labels) != self.points:
-            raise ValueError(f"{len(self.labels)} labels for a {self.points}-point scale")
+            raise located_problems([(("labels",), f"{len(self.labels)} labels for a {self.points}-point scale")])
         return self
 
 
 class LikertItem(StrictModel):
-    id: str = Field(pattern=SLUG)
+    id: Slug
     text: str
     subscale: str | None = None
     reverse: bool = False
@@ -103,12 +149,14 @@ class Questionnaire(StrictModel):
 
     @model_validator(mode="after")
     def _check_items(self) -> Questionnaire:
-        ids = [i.id for i in self.items]
-        if len(set(ids)) != len(ids):
-            raise ValueError("item ids must be unique")
-        for item in self.items:
+        problems: list[tuple[Location, str]] = _repeats(
+            "item id", [i.id for i in self.items], "items", prefix=("items",), suffix=("id",))
+        for i, item in enumerate(self.items):
             if item.attention_answer is not None and item.attention_answer > self.scale.points:
-                raise ValueError(f"item {item.id}: attention_answer {item.attention_answer} is off the scale")
+                problems.append((("items", i, "attention_answer"),
+                                 f"item {item.id}: attention_answer {item.attention_answer} is off the scale"))
+        if problems:
+            raise located_problems(problems)
         return self
 
 
@@ -133,7 +181,8 @@ class Consent(StrictModel):
 
 class Assignment(StrictModel):
     per_cell: int = Field(50, ge=1, description="target sample per cell")
-    lease_minutes: float = Field(30, gt=0, description="an unfinished session holds its cell this long")
+    lease_minutes: float = Field(30, gt=0, le=MAX_LEASE_MINUTES,
+                                 description="an unfinished session holds its cell this long")
     counterbalance: Literal["permutations", "latin_square"] = "permutations"
 
 
@@ -143,7 +192,28 @@ class Recruitment(StrictModel):
     prolific_completion_url: str | None = None
     # Studies sharing a group count a worker once (a pilot and its main run, an MTurk and a
     # Prolific run of one study); default: the study's own id.
-    group: str | None = None
+    group: str | None = Field(None, max_length=MAX_NAME_LENGTH)
+
+    @field_validator("prolific_completion_url")
+    @classmethod
+    def _prolific_host(cls, url: str | None) -> str | None:
+        if url is None:
+            return url
+        hosts = " or ".join(PROLIFIC_COMPLETION_HOSTS)
+        if any(c.isspace() or ord(c) < 32 for c in url):
+            raise ValueError(f"must be an https:// link on {hosts} without spaces or control characters")
+        try:
+            parts = urlsplit(url)
+            port = parts.port
+        except ValueError as exc:
+            raise ValueError(f"must be an https:// link on {hosts} ({exc})") from None
+        if parts.scheme != "https":
+            raise ValueError(f"must be an https:// link on {hosts} (got {parts.scheme or 'no'} scheme)")
+        if parts.username is not None or parts.password is not None or port not in (None, 443):
+            raise ValueError(f"must be a plain https:// link on {hosts}, without user name or port")
+        if parts.hostname not in PROLIFIC_COMPLETION_HOSTS:
+            raise ValueError(f"must be an https:// link on {hosts} (got host {parts.hostname!r})")
+        return url
 
 
 class Exclusions(StrictModel):
@@ -156,7 +226,7 @@ class Exclusions(StrictModel):
 
 
 class StudyConfig(StrictModel):
-    id: str = Field(pattern=SLUG)
+    id: Slug
     title: str
     description: str = ""
     instructions: list[str] = []
@@ -186,44 +256,63 @@ class StudyConfig(StrictModel):
     @field_validator("conditions")
     @classmethod
     def _unique_names(cls, conditions: list[Condition]) -> list[Condition]:
-        names = [c.name for c in conditions]
-        dupes = sorted({n for n in names if names.count(n) > 1})
-        if dupes:
-            raise ValueError(f"condition names must be unique (repeated: {', '.join(dupes)})")
+        repeats = _repeats("condition name", [c.name for c in conditions], "conditions", suffix=("name",))
+        if repeats:
+            raise located_problems(repeats)
         return conditions
 
     @model_validator(mode="after")
-    def _design_fits(self) -> StudyConfig:
+    def _parts_fit_together(self) -> StudyConfig:
+        """Rules across sections, all checked at once, each reported at the key to change."""
+        problems: list[tuple[Location, str]] = []
         if self.design == "within" and len(self.conditions) < 2:
-            raise ValueError("a within-subjects design needs at least two conditions")
+            problems.append((("design",), "a within-subjects design needs at least two conditions"))
+        if self.design == "within":
+            cell = ",".join(c.name for c in self.conditions)
+            if len(cell) > MAX_CELL_LENGTH:
+                problems.append((("conditions",), f"the condition names joined by commas are {len(cell)} "
+                                 f"characters; a within-subjects cell may have at most {MAX_CELL_LENGTH}"))
         if self.predict_robot_goal and self.task.type != "gridworld-v1":
-            raise ValueError("predict_robot_goal applies to the navigation task only")
+            problems.append((("predict_robot_goal",), "predict_robot_goal applies to the navigation task only"))
         if self.recruitment.platform == "prolific" and not self.recruitment.prolific_completion_url:
-            raise ValueError("recruitment.prolific_completion_url is required for Prolific")
-        return self
-
-    @model_validator(mode="after")
-    def _pages_fit(self) -> StudyConfig:
-        if len(set(self.pages)) != len(self.pages):
-            raise ValueError("pages: each page may appear once")
+            problems.append((("recruitment", "platform"),
+                             "recruitment.prolific_completion_url is required for Prolific"))
+        problems += _repeats("page", list(self.pages), "pages", prefix=("pages",))
         if "conditions" not in self.pages:
-            raise ValueError("pages: 'conditions' (the trials) is required")
+            problems.append((("pages",), "pages: 'conditions' (the trials) is required"))
+        if self.task.type == "gridworld-v1":
+            if self.agent.effort is None:
+                problems.append((("agent",), "agent.effort is required for gridworld-v1 (Pr[E|a] per action kind)"))
+            else:
+                problems += [(("agent", "effort", *loc), message)
+                             for loc, message in cost_table_problems(self.agent.effort)]
+        if self.task.type == "tower-v1" and self.agent.effort is not None:
+            problems.append((("agent", "effort"),
+                             "agent.effort is not used by tower-v1: effort comes from block sizes and distances"))
+        if problems:
+            raise located_problems(problems)
         return self
 
     @property
     def group(self) -> str:
         return self.recruitment.group or self.id
 
-    @model_validator(mode="after")
-    def _effort_where_needed(self) -> StudyConfig:
-        if self.task.type == "gridworld-v1" and self.agent.effort is None:
-            raise ValueError("agent.effort is required for gridworld-v1 (Pr[E|a] per action kind)")
-        if self.task.type == "tower-v1" and self.agent.effort is not None:
-            raise ValueError("agent.effort is not used by tower-v1: effort comes from block sizes and distances")
-        return self
-
     def condition(self, name: str) -> Condition:
         for c in self.conditions:
             if c.name == name:
                 return c
         raise KeyError(name)
+
+
+def _repeats(what: str, values: list[str], list_name: str, *, prefix: Location = (),
+             suffix: Location = ()) -> list[tuple[Location, str]]:
+    """A problem at every repeat of a value in ``values`` (the list ``list_name``), located at the
+    repeating item, ``(*prefix, index, *suffix)``, naming where the value first appears."""
+    first: dict[str, int] = {}
+    problems: list[tuple[Location, str]] = []
+    for i, value in enumerate(values):
+        if value in first:
+            problems.append(((*prefix, i, *suffix),
+                             f"{what} {value!r} is used twice (first at {list_name}[{first[value]}])"))
+        first.setdefault(value, i)
+    return problems

@@ -46,13 +46,18 @@ def test_weights_error_names_line_and_path(tmp_path: Path) -> None:
 
 
 def test_every_error_is_reported(tmp_path: Path) -> None:
+    # Issue 7 point 14: schema and task-parameter problems come back together, in line order, each
+    # at its own line (before, only the schema error was reported, and a task error at "params:").
     bad = GOOD.replace("design: between", "design: sideways").replace("start: [4, 1]", "start: [40, 1]")
+    lines = bad.splitlines()
     with pytest.raises(StudyError) as exc:
         load_study(write(tmp_path, bad))
-    assert len(exc.value.problems) == 1  # schema errors first; task checks run on a valid schema
-    assert exc.value.problems[0].path == "design"
-    with pytest.raises(StudyError, match=r"task.params: start \(40, 1\) is outside the 10x10 grid"):
-        load_study(write(tmp_path, GOOD.replace("start: [4, 1]", "start: [40, 1]")))
+    found = [(p.line, p.path, p.message) for p in exc.value.problems]
+    assert found == [
+        (lines.index("design: sideways") + 1, "design", "Input should be 'between' or 'within' (got 'sideways')"),
+        (lines.index("    start: [40, 1]") + 1, "task.params.start",
+         "(40, 1) is outside the 10x10 grid (x from 0 to 9, y from 0 to 9)"),
+    ]
 
 
 def test_equal_weights_within_tolerance_are_accepted() -> None:
