@@ -95,7 +95,10 @@ def read_study_yaml(path: Path) -> StudyYaml:
         line = raw[: exc.start].count(b"\n") + 1
         raise fail(line, f"not UTF-8: byte 0x{raw[exc.start]:02x} at offset {exc.start} cannot be "
                          "decoded; save the file as UTF-8") from exc
-    loader = _AliasRecordingLoader(text)
+    try:
+        loader = _AliasRecordingLoader(text)  # the reader refuses control characters right away
+    except yaml.YAMLError as exc:
+        raise fail(_error_line(exc, text), f"not valid YAML: {exc}") from exc
     try:
         try:
             node = loader.get_single_node()
@@ -110,7 +113,7 @@ def read_study_yaml(path: Path) -> StudyYaml:
             line, message = alias_problem
             raise fail(line, message)
         problems = [StudyProblem(name, line, format_path(loc), message)
-                    for line, loc, message in _scan(node)]
+                    for line, loc, message in sorted(_scan(node), key=lambda found: found[0])]
         try:
             data = loader.construct_document(node)
         except yaml.YAMLError as exc:

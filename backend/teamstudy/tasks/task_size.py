@@ -65,7 +65,7 @@ class TaskLimits:
     The defaults, 1,000,000 states and 2 GiB, let the shipped 7-block tower (37,201 states, about
     74 MiB) and an 8-block one (297,857 states, about 0.7 GiB; on the 2-core test machine about 2 s
     to build and 13 s to solve all three towers) through, and refuse 9 blocks (2,681,217 states,
-    about 6.6 GiB). A gridworld may have up to about a 1000 x 1000 grid, if its goals fit in memory.
+    about 6.7 GiB). A gridworld may have up to about a 1000 x 1000 grid, if its goals fit in memory.
     """
 
     max_states: int = 1_000_000
@@ -85,7 +85,9 @@ class TaskLimits:
 def _amount(n_bytes: int) -> str:
     if n_bytes >= GIB:
         return f"{n_bytes / GIB:,.1f} GiB"
-    return f"{n_bytes / MIB:,.1f} MiB"
+    if n_bytes >= MIB:
+        return f"{n_bytes / MIB:,.1f} MiB"
+    return f"{n_bytes / 1024:,.1f} KiB"
 
 
 DEFAULT_TASK_LIMITS = TaskLimits()

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import pytest
@@ -67,3 +68,99 @@ def test_equal_weights_within_tolerance_are_accepted() -> None:
 def test_config_hash_is_stable_and_content_based() -> None:
     assert config_hash({"a": 1, "b": [1, 2]}) == config_hash({"b": [1, 2], "a": 1})
     assert config_hash({"a": 1}) != config_hash({"a": 2})
+
+
+SHIPPED_HASHES = {"tasc-nav1": "2eee983a9d6a3b1b", "tasc-nav2": "aae0311c20c49fd3", "tasc-tower": "7e1316f645f27846"}
+
+
+def test_shipped_snapshots_keep_their_hashes() -> None:
+    # Stricter validation must not change a session's configuration snapshot: task.params stays
+    # the YAML's own mapping and no model gained a field, so exports stay byte-identical.
+    from teamstudy.services.catalog import snapshot_of
+    from teamstudy.study.schema import StudyConfig
+
+    studies = load_studies(REPO_ROOT / "studies")
+    assert {sid: config_hash(snapshot_of(s)) for sid, s in studies.items()} == SHIPPED_HASHES
+    for study in studies.values():
+        # A stored snapshot (JSON) validates again to the same configuration (the server does this
+        # for every session that started with an earlier configuration).
+        again = StudyConfig.model_validate(json.loads(json.dumps(snapshot_of(study))))
+        assert snapshot_of(again) == snapshot_of(study)
+    tower = studies["tasc-tower"].task.params
+    assert tower["distances"] == {"storage_prep": 2, "prep_table": 1}  # as written, not as floats
+
+
+def test_prolific_hosts_match_the_servers_default() -> None:
+    from teamstudy.core.settings import Settings
+    from teamstudy.study.schema import PROLIFIC_COMPLETION_HOSTS
+
+    assert list(PROLIFIC_COMPLETION_HOSTS) == Settings.model_fields["prolific_completion_hosts"].default
+    assert PROLIFIC_COMPLETION_HOSTS == ("app.prolific.com", "app.prolific.co")
+
+
+@pytest.mark.parametrize("url", [
+    "https://app.prolific.com/submissions/complete?cc=ABC",
+    "https://app.prolific.co/submissions/complete?cc=ABC",
+    "https://APP.PROLIFIC.COM:443/submissions/complete?cc=ABC",
+])
+def test_prolific_completion_links_on_the_allowed_hosts_pass(tmp_path: Path, url: str) -> None:
+    study = load_study(write(tmp_path, GOOD.replace(
+        "https://app.prolific.com/submissions/complete?cc=TEAMSTUDY", url)))
+    assert study.recruitment.prolific_completion_url == url
+
+
+@pytest.mark.parametrize(("url", "fragment"), [
+    ("http://app.prolific.com/submissions/complete?cc=A", "(got http scheme)"),
+    ("https://prolific.com/submissions/complete?cc=A", "(got host 'prolific.com')"),
+    ("https://app.prolific.com.evil.example/x", "(got host 'app.prolific.com.evil.example')"),
+    ("https://app.prolific.com@evil.example/x", "without user name or port"),
+    ("https://app.prolific.com:8443/x", "without user name or port"),
+    ("javascript:alert(1)", "(got javascript scheme)"),
+    ("'https://app.prolific.com/ x'", "without spaces or control characters"),
+])
+def test_prolific_completion_links_elsewhere_are_refused(tmp_path: Path, url: str, fragment: str) -> None:
+    bad = GOOD.replace("https://app.prolific.com/submissions/complete?cc=TEAMSTUDY", url)
+    line = next(i for i, l in enumerate(bad.splitlines(), 1) if "prolific_completion_url:" in l)
+    with pytest.raises(StudyError) as exc:
+        load_study(write(tmp_path, bad))
+    [problem] = exc.value.problems
+    assert (problem.line, problem.path) == (line, "recruitment.prolific_completion_url")
+    assert problem.message.startswith("must be ") and fragment in problem.message
+
+
+def test_anchors_within_the_cap_are_expanded(tmp_path: Path) -> None:
+    # A reasonable alias (one weights block used twice) and a merge key are fine, and a merge key
+    # overriding a merged value is not a duplicate key.
+    text = GOOD.replace("weights: {value: 1.0, effort: 0.0, legibility: 0.0}",
+                        "weights: &pure {value: 1.0, effort: 0.0, legibility: 0.0}")
+    text = text.replace("weights: {value: 0.1, effort: 0.1, legibility: 0.8}", "weights: *pure")
+    text = text.replace("solver: {method: value_iteration, discount: 0.9, epsilon: 0.01, max_iter: 1000}",
+                        "solver: {<<: {method: policy_iteration, discount: 0.5}, discount: 0.9}")
+    study = load_study(write(tmp_path, text))
+    assert study.condition("legibility").weights == study.condition("value").weights
+    assert (study.agent.solver.method, study.agent.solver.discount) == ("policy_iteration", 0.9)
+
+
+def test_a_study_id_repeated_across_files(tmp_path: Path) -> None:
+    (tmp_path / "a.yaml").write_text(GOOD)
+    (tmp_path / "b.yaml").write_text(GOOD)
+    with pytest.raises(StudyError) as exc:
+        load_studies(tmp_path)
+    assert [str(p) for p in exc.value.problems] == [f"{tmp_path / 'b.yaml'} id: study id 'tasc-nav1' is used twice"]
+
+
+def test_the_task_size_limit_is_a_loader_parameter(tmp_path: Path) -> None:
+    from teamstudy.tasks.task_size import TaskLimits
+
+    path = write(tmp_path, GOOD)
+    assert load_study(path).id == "tasc-nav1"  # 101 states
+    line = next(i for i, l in enumerate(GOOD.splitlines(), 1) if l.strip() == "width: 10")
+    with pytest.raises(StudyError) as exc:
+        load_study(path, limits=TaskLimits(max_states=100))
+    # 101 states x 9 actions x (16 x 4 goals + 24) bytes = 79,992 bytes, 78.1 KiB.
+    assert [str(p) for p in exc.value.problems] == [
+        f"{path}:{line} task.params.width: a 10x10 grid with 4 goals has 101 states and 9 actions "
+        "(about 78.1 KiB to build and solve its 4 goal MDPs); the limit is 100 states and 2.0 GiB"
+    ]
+    with pytest.raises(StudyError, match=r"\(about 78.1 KiB .*\); the limit is 1,000 states and 48.8 KiB"):
+        load_studies(tmp_path, limits=TaskLimits(max_states=1000, max_memory_bytes=50_000))

@@ -1,0 +1,42 @@
+# Anchors under task.params that expand to a billion nodes took serve past 3.6 GB.
+# One rule per file; the lines below say what validate must report (line path: message fragment).
+# expect: 28 -: aliases expand this file by 1,234,567,880 YAML nodes (*h alone stands for 111,111,111); at most 100,000 nodes may come from aliases
+id: bad-study
+title: A study with one mistake
+design: between
+task:
+  type: gridworld-v1
+  params:
+    width: 3
+    height: 3
+    start: [0, 0]
+    goals:
+      - {name: A, cell: [2, 2]}
+      - {name: B, cell: [2, 0]}
+    obstacles: [[1, 1]]
+    costs: {idle: -1, cardinal: -1, diagonal: -1}
+    goal_reward: 100
+    bomb:
+      a: &a [x, x, x, x, x, x, x, x, x, x]
+      b: &b [*a, *a, *a, *a, *a, *a, *a, *a, *a, *a]
+      c: &c [*b, *b, *b, *b, *b, *b, *b, *b, *b, *b]
+      d: &d [*c, *c, *c, *c, *c, *c, *c, *c, *c, *c]
+      e: &e [*d, *d, *d, *d, *d, *d, *d, *d, *d, *d]
+      f: &f [*e, *e, *e, *e, *e, *e, *e, *e, *e, *e]
+      g: &g [*f, *f, *f, *f, *f, *f, *f, *f, *f, *f]
+      h: &h [*g, *g, *g, *g, *g, *g, *g, *g, *g, *g]
+      i: [*h, *h, *h, *h, *h, *h, *h, *h, *h, *h]
+    first_mover: robot
+    step_cap: 20
+agent:
+  effort: {idle: 0.0, cardinal: 0.5, diagonal: 0.9}
+  solver: {method: value_iteration, discount: 0.9, epsilon: 0.01, max_iter: 1000}
+conditions:
+  - {name: value, weights: {value: 1.0, effort: 0.0, legibility: 0.0}}
+  - {name: legibility, weights: {value: 0.5, effort: 0.0, legibility: 0.5}}
+recruitment:
+  platform: prolific
+  prolific_completion_url: https://app.prolific.com/submissions/complete?cc=TEAMSTUDY
+assignment:
+  per_cell: 10
+  lease_minutes: 30

@@ -1,0 +1,20 @@
+# A missing key points at its parent's line.
+# One rule per file; the lines below say what validate must report (line path: message fragment).
+# expect: 7 task.params: Field required
+id: bad-study
+title: A study with one mistake
+design: between
+task:
+  type: gridworld-v1
+agent:
+  effort: {idle: 0.0, cardinal: 0.5, diagonal: 0.9}
+  solver: {method: value_iteration, discount: 0.9, epsilon: 0.01, max_iter: 1000}
+conditions:
+  - {name: value, weights: {value: 1.0, effort: 0.0, legibility: 0.0}}
+  - {name: legibility, weights: {value: 0.5, effort: 0.0, legibility: 0.5}}
+recruitment:
+  platform: prolific
+  prolific_completion_url: https://app.prolific.com/submissions/complete?cc=TEAMSTUDY
+assignment:
+  per_cell: 10
+  lease_minutes: 30
