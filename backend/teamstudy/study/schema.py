@@ -270,8 +270,9 @@ class StudyConfig(StrictModel):
         if self.design == "within":
             cell = ",".join(c.name for c in self.conditions)
             if len(cell) > MAX_CELL_LENGTH:
-                problems.append((("conditions",), f"the condition names joined by commas are {len(cell)} "
-                                 f"characters; a within-subjects cell may have at most {MAX_CELL_LENGTH}"))
+                message = (f"the condition names joined by commas are {len(cell)} characters; "
+                           f"a within-subjects cell may have at most {MAX_CELL_LENGTH}")
+                problems.append((("conditions",), message))
         if self.predict_robot_goal and self.task.type != "gridworld-v1":
             problems.append((("predict_robot_goal",), "predict_robot_goal applies to the navigation task only"))
         if self.recruitment.platform == "prolific" and not self.recruitment.prolific_completion_url:

@@ -198,9 +198,9 @@ def _scan(root: yaml.Node) -> list[tuple[int, tuple[Any, ...], str]]:
                     here = key.start_mark.line + 1
                     ident = (key.tag, key.value)
                     if ident in first:
-                        found.append((here, (*loc, key.value),
-                                      f"duplicate key {key.value!r} (first at line {first[ident]}); "
-                                      "YAML would keep only the last value"))
+                        message = (f"duplicate key {key.value!r} (first at line {first[ident]}); "
+                                   "YAML would keep only the last value")
+                        found.append((here, (*loc, key.value), message))
                     first.setdefault(ident, here)
                 name = key.value if isinstance(key, yaml.ScalarNode) else "?"
                 stack.append((value, (*loc, name)))

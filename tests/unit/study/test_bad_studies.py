@@ -79,12 +79,12 @@ def test_validate_and_the_server_report_the_same_problems(tmp_path: Path) -> Non
     assert "Traceback" not in validate.stderr + validate.stdout
     assert validate.stdout == ""  # no file is valid
     reported: list[str] = []
-    for path, copy in zip(FILES, copies):
+    for path, copy in zip(FILES, copies, strict=True):
         problems = catalog_problems(copy)
         found = [(p.line, p.path, p.message) for p in problems]
         wanted = expectations(path)
         assert len(found) == len(wanted), (path.name, found)
-        for (line, where, message), expected in zip(found, wanted):
+        for (line, where, message), expected in zip(found, wanted, strict=True):
             assert (line, where) == (expected.line, expected.path), (path.name, found)
             assert expected.fragment in message, (path.name, found)
         assert all(p.file == str(copy) for p in problems)

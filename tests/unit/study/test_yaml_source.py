@@ -83,8 +83,8 @@ def test_aliases_are_capped_before_any_data_is_built(tmp_path: Path, monkeypatch
     with pytest.raises(StudyError) as exc:
         read_study_yaml(write(tmp_path, text))
     assert [(p.line, p.message) for p in exc.value.problems] == [
-        (3, "aliases expand this file by 47 YAML nodes (*b alone stands for 16); at most 46 nodes may "
-            "come from aliases"),
+        (3, ("aliases expand this file by 47 YAML nodes (*b alone stands for 16); at most 46 nodes "
+             "may come from aliases")),
     ]
 
 

@@ -64,7 +64,8 @@ class GridworldParams(TaskParams):
     def _fits_together(self) -> GridworldParams:
         problems: list[tuple[Location, str]] = []
         obstacles = set(self.obstacles)
-        grid = f"the {self.width}x{self.height} grid (x from 0 to {self.width - 1}, y from 0 to {self.height - 1})"
+        grid = (f"the {self.width}x{self.height} grid "
+                f"(x from 0 to {self.width - 1}, y from 0 to {self.height - 1})")
 
         def check_cell(loc: Location, cell: Cell, *, free: bool) -> None:
             x, y = cell
@@ -78,21 +79,26 @@ class GridworldParams(TaskParams):
         cells: dict[Cell, int] = {}
         for i, goal in enumerate(self.goals):
             if goal.name in names:
-                problems.append((("goals", i, "name"), f"goal name {goal.name!r} is already used by goals[{names[goal.name]}]"))
+                problems.append((("goals", i, "name"),
+                                 f"goal name {goal.name!r} is already used by goals[{names[goal.name]}]"))
             names.setdefault(goal.name, i)
             check_cell(("goals", i, "cell"), goal.cell, free=True)
             if goal.cell in cells:
-                problems.append((("goals", i, "cell"), f"{goal.cell} is already the cell of goals[{cells[goal.cell]}]"))
+                problems.append((("goals", i, "cell"),
+                                 f"{goal.cell} is already the cell of goals[{cells[goal.cell]}]"))
             cells.setdefault(goal.cell, i)
         for i, cell in enumerate(self.obstacles):
             check_cell(("obstacles", i), cell, free=False)
-        problems += [(("costs", *loc), message) for loc, message in cost_table_problems(self.costs, self.action_set)]
+        problems += [(("costs", *loc), message)
+                     for loc, message in cost_table_problems(self.costs, self.action_set)]
         if problems:
             raise located_problems(problems)
         return self
 
 
-def cost_table_problems(table: Mapping[str, Any], actions: tuple[str, ...] = ACTIONS) -> list[tuple[Location, str]]:
+def cost_table_problems(
+    table: Mapping[str, Any], actions: tuple[str, ...] = ACTIONS
+) -> list[tuple[Location, str]]:
     """What is wrong with a table keyed by action name or kind (a cost table, an effort table).
 
     Returns ``(location in the table, message)`` pairs: each unknown key at that key, with the

@@ -16,8 +16,10 @@ from teamstudy.tasks.params import FiniteFloat, Location, Name, TaskParams, loca
 from teamstudy.tasks.tower.pacing import TowerPacing
 from teamstudy.tasks.tower.rules import TowerSpec
 
-__all__ = ["MAX_IDLE_TIMEOUT_S", "BlockParams", "DistanceParams", "TowerOrderParams", "TowerPacingParams",
-           "TowerParams"]
+__all__ = [
+    "MAX_IDLE_TIMEOUT_S", "BlockParams", "DistanceParams", "TowerOrderParams", "TowerPacingParams",
+    "TowerParams",
+]
 
 #: The longest idle timeout. The page waits with ``setTimeout``, which fires at once for a delay
 #: above 2**31 - 1 ms (24.8 days): a huge timeout would start every time step immediately. An hour
@@ -53,7 +55,9 @@ class TowerPacingParams(TaskParams):
 
     exhaustion_rate: Annotated[FiniteFloat, Field(ge=0)] = TowerPacing.exhaustion_rate
     exhaustion_limit: Positive = TowerPacing.exhaustion_limit
-    idle_timeout_s: Annotated[FiniteFloat, Field(gt=0, le=MAX_IDLE_TIMEOUT_S)] = TowerPacing.idle_timeout_s
+    idle_timeout_s: Annotated[FiniteFloat, Field(gt=0, le=MAX_IDLE_TIMEOUT_S)] = (
+        TowerPacing.idle_timeout_s
+    )
     speed_cap: Positive = TowerPacing.speed_cap
     step_cap: int = Field(TowerPacing.step_cap, ge=1)
 
@@ -80,7 +84,8 @@ class TowerParams(TowerPacingParams):
         names: dict[str, int] = {}
         for i, tower in enumerate(self.towers):
             if tower.name in names:
-                problems.append((("towers", i, "name"), f"tower name {tower.name!r} is already used by towers[{names[tower.name]}]"))
+                problems.append((("towers", i, "name"),
+                                 f"tower name {tower.name!r} is already used by towers[{names[tower.name]}]"))
             names.setdefault(tower.name, i)
             if sorted(tower.order) != list(range(n)):
                 problems.append((("towers", i, "order"),
