@@ -7,7 +7,10 @@ from fastapi.exceptions import RequestValidationError
 from fastapi.responses import HTMLResponse, JSONResponse, Response
 from fastapi.staticfiles import StaticFiles
 
+from teamstudy.api.access_log import install_access_log_scrubber
+from teamstudy.api.login_throttle import LoginThrottle
 from teamstudy.api.routes import pages, researcher, sessions
+from teamstudy.api.security_headers import SecurityHeadersMiddleware
 from teamstudy.api.templating import FRONTEND, templates
 from teamstudy.core.settings import Settings, get_settings
 from teamstudy.services.catalog import StudyCatalog
@@ -32,6 +35,12 @@ def create_app(settings: Settings | None = None, catalog: StudyCatalog | None = 
     app.include_router(sessions.router)
     app.include_router(pages.router)
     app.include_router(researcher.router)
+
+    # Security headers on every response, a lockout on researcher logins, and pseudonyms for the
+    # recruitment and session ids in the access log.
+    app.add_middleware(SecurityHeadersMiddleware, mturk_origins=settings.mturk_submit_origins)
+    app.state.login_throttle = LoginThrottle(settings.login_max_failures, settings.login_window_seconds)
+    install_access_log_scrubber(settings.pseudonym_key_bytes())
 
     @app.get("/healthz")
     def healthz() -> dict[str, object]:

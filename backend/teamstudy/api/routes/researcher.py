@@ -1,15 +1,23 @@
 """The researcher side: progress pages and API, and the data download, behind a login.
 
 The token comes from settings (RESEARCHER_TOKEN); without one the researcher side is closed. A
-browser logs in with a form and keeps a cookie holding a keyed hash of the token; an API client
-sends ``Authorization: Bearer <token>``.
+browser logs in with a form and keeps a cookie; an API client sends ``Authorization: Bearer
+<token>``. Wrong tokens count against the client address (``api/login_throttle.py``): too many
+within the window and the address is locked out with 429.
+
+The cookie is ``<issued_at>.<HMAC-SHA256 keyed by the token over issued_at>``: it expires after
+``login_cookie_hours`` even if the browser keeps it, and changing the token revokes every cookie.
+It is ``HttpOnly``, ``SameSite=Strict``, and ``Secure`` when the site is served over https.
 """
 
 from __future__ import annotations
 
 import hashlib
 import hmac
+import math
+import re
 import tempfile
+import time
 from pathlib import Path
 from typing import Annotated, Any
 
@@ -17,6 +25,7 @@ from fastapi import APIRouter, Depends, Form, HTTPException, Request
 from fastapi.responses import HTMLResponse, RedirectResponse, Response
 
 from teamstudy.api.deps import CatalogDep, DbDep, SettingsDep
+from teamstudy.api.login_throttle import LoginThrottle
 from teamstudy.api.templating import templates
 from teamstudy.core.settings import Settings
 from teamstudy.services.export import export_zip
@@ -24,21 +33,77 @@ from teamstudy.services.progress import study_progress
 
 router = APIRouter(tags=["researcher"])
 COOKIE = "ts_researcher"
+# ASCII digits only ([0-9], not \d, which int() would also take in other scripts).
+_COOKIE_SHAPE = re.compile(r"([0-9]{1,12})\.([0-9a-f]{64})")
+# A cookie issued this far in the future (seconds) is taken as clock skew between workers.
+_CLOCK_SKEW = 60
+CLOSED = "The researcher side is closed: set RESEARCHER_TOKEN to open it."
 
 
-def _cookie_value(token: str) -> str:
-    return hmac.new(token.encode(), b"teamstudy-researcher", hashlib.sha256).hexdigest()
+def login_cookie_value(token: str, issued_at: int) -> str:
+    """The login cookie issued at ``issued_at`` (Unix seconds) for ``token``."""
+    mac = hmac.new(token.encode(), b"teamstudy-researcher-login:%d" % issued_at, hashlib.sha256)
+    return f"{issued_at}.{mac.hexdigest()}"
+
+
+def _cookie_valid(value: str, token: str, lifetime_seconds: int, now: float) -> bool:
+    shape = _COOKIE_SHAPE.fullmatch(value)
+    if shape is None:
+        return False
+    issued_at = int(shape[1])
+    if not now - lifetime_seconds < issued_at <= now + _CLOCK_SKEW:
+        return False
+    return hmac.compare_digest(value.encode(), login_cookie_value(token, issued_at).encode())
+
+
+def _token_matches(given: bytes, token: str) -> bool:
+    # Bytes, not str: compare_digest raises TypeError on a str with non-ASCII characters.
+    return hmac.compare_digest(given, token.encode())
+
+
+def _open_token(settings: Settings) -> str:
+    if not settings.researcher_token:
+        raise HTTPException(403, CLOSED)
+    return settings.researcher_token
+
+
+def _address(request: Request) -> str:
+    # Set from X-Forwarded-For by uvicorn's proxy headers for the trusted proxy only: never read
+    # that header here, or any client could name the address it is counted against.
+    return request.client.host if request.client else "unknown"
+
+
+def _throttle(request: Request) -> LoginThrottle:
+    throttle: LoginThrottle = request.app.state.login_throttle
+    return throttle
+
+
+def _locked_message(seconds: int) -> str:
+    minutes = math.ceil(seconds / 60)
+    return (f"Too many wrong tokens from your address: logging in is locked for "
+            f"{minutes} minute{'s' if minutes != 1 else ''}.")
+
+
+def _refuse_if_locked(request: Request) -> None:
+    wait = _throttle(request).retry_after(_address(request))
+    if wait is not None:
+        raise HTTPException(429, _locked_message(wait), headers={"Retry-After": str(wait)})
 
 
 def _authorized(request: Request, settings: Settings) -> bool:
-    token = settings.researcher_token
-    if not token:
-        raise HTTPException(403, "The researcher side is closed: set RESEARCHER_TOKEN to open it.")
-    header = request.headers.get("authorization", "")
-    if header.startswith("Bearer ") and hmac.compare_digest(header[7:], token):
-        return True
-    cookie = request.cookies.get(COOKIE, "")
-    return hmac.compare_digest(cookie, _cookie_value(token))
+    token = _open_token(settings)
+    header = request.headers.get("authorization")
+    if header is not None and header[:7].lower() == "bearer ":
+        _refuse_if_locked(request)
+        # Starlette decodes header values as latin-1: encoding back gives the bytes sent.
+        if _token_matches(header[7:].encode("latin-1"), token):
+            _throttle(request).succeeded(_address(request))
+            return True
+        _throttle(request).failed(_address(request))
+        return False
+    # A cookie is not counted: it cannot be forged without the token, so it is no way to guess one.
+    cookie = request.cookies.get(COOKIE)
+    return cookie is not None and _cookie_valid(cookie, token, settings.login_cookie_hours * 3600, time.time())
 
 
 def require_api(request: Request, settings: SettingsDep) -> None:
@@ -56,23 +121,43 @@ ApiAuth = Annotated[None, Depends(require_api)]
 PageAuth = Annotated[None, Depends(require_page)]
 
 
+def _login_page(request: Request, error: str = "", status_code: int = 200,
+                headers: dict[str, str] | None = None) -> Response:
+    return templates.TemplateResponse(request, "researcher_login.html", {"error": error},
+                                      status_code=status_code, headers=headers)
+
+
 @router.get("/researcher/login", response_class=HTMLResponse)
 def login_form(request: Request, settings: SettingsDep) -> Response:
-    if not settings.researcher_token:
-        raise HTTPException(403, "The researcher side is closed: set RESEARCHER_TOKEN to open it.")
-    return templates.TemplateResponse(request, "researcher_login.html", {"error": ""})
+    _open_token(settings)
+    return _login_page(request)
 
 
 @router.post("/researcher/login")
 def login(request: Request, settings: SettingsDep, token: Annotated[str, Form()] = "") -> Response:
-    expected = settings.researcher_token
-    if not expected:
-        raise HTTPException(403, "The researcher side is closed: set RESEARCHER_TOKEN to open it.")
-    if not hmac.compare_digest(token, expected):
-        return templates.TemplateResponse(request, "researcher_login.html",
-                                          {"error": "That token is not right."}, status_code=401)
+    expected = _open_token(settings)
+    throttle, address = _throttle(request), _address(request)
+    wait = throttle.retry_after(address)
+    if wait is not None:
+        return _login_page(request, _locked_message(wait), 429, {"Retry-After": str(wait)})
+    if not _token_matches(token.encode(), expected):
+        throttle.failed(address)
+        wait = throttle.retry_after(address)
+        error = "That token is not right." + (f" {_locked_message(wait)}" if wait is not None else "")
+        return _login_page(request, error, 401)
+    throttle.succeeded(address)
     response = RedirectResponse("/researcher/", status_code=303)
-    response.set_cookie(COOKIE, _cookie_value(expected), httponly=True, samesite="strict", max_age=12 * 3600)
+    response.set_cookie(COOKIE, login_cookie_value(expected, int(time.time())), httponly=True,
+                        samesite="strict", max_age=settings.login_cookie_hours * 3600,
+                        secure=request.url.scheme == "https")
+    return response
+
+
+@router.post("/researcher/logout")
+def logout(request: Request) -> Response:
+    """Forget the login cookie in this browser. POST only: a link or image cannot log one out."""
+    response = RedirectResponse("/researcher/login", status_code=303)
+    response.delete_cookie(COOKIE, httponly=True, samesite="strict", secure=request.url.scheme == "https")
     return response
 
 

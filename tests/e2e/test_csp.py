@@ -1,0 +1,163 @@
+"""The real pages run under the Content-Security-Policy with no violation in Chromium: a study
+link, Start, the task pages (a nav 1 trial played, the tower laid out), the completion form's
+target, framing by MTurk, and the researcher login, dashboard and logout."""
+
+from __future__ import annotations
+
+import sys
+import time
+from collections.abc import Iterator
+from pathlib import Path
+
+import httpx
+import pytest
+from playwright.sync_api import BrowserContext, Page, expect
+
+from tests.conftest import free_port, start_server, stop_server
+from tests.e2e.test_nav1_browser import SETTLED, shortest_path_step, through_consent
+
+TOKEN = "csp-token"
+SANDBOX = "https://workersandbox.mturk.com"
+# Reported from every frame of every page, including documents loaded after the listener is added.
+LISTEN = """document.addEventListener('securitypolicyviolation', e =>
+  window.reportCspViolation(`${e.violatedDirective} blocked ${e.blockedURI} on ${location.pathname}`));"""
+
+
+@pytest.fixture(scope="session")
+def browser_context_args(browser_context_args: dict) -> dict:
+    """The policy enforced, as a participant's browser does (the other e2e tests bypass it)."""
+    return {**browser_context_args, "bypass_csp": False}
+
+
+def until(page: Page, expression: str, timeout: float = 15.0) -> None:
+    """Wait until ``expression`` is true in the page. Playwright's wait_for_function would poll
+    with eval(), which the policy refuses; page.evaluate goes through the debugger instead."""
+    deadline = time.monotonic() + timeout
+    while not page.evaluate(expression):
+        if time.monotonic() > deadline:
+            raise AssertionError(f"timed out waiting for {expression}")
+        time.sleep(0.05)
+
+
+def play_a_nav_trial(page: Page, base: str, sid: str) -> int:
+    """Click the shortest path's next cell until the trial ends; returns the number of moves."""
+    for moves in range(60):
+        until(page, SETTLED)
+        if page.evaluate("document.body.dataset.phase") != "your-turn":
+            return moves
+        view = httpx.get(f"{base}/api/sessions/{sid}").json()
+        move = shortest_path_step(view)
+        box = page.locator("#grid").bounding_box()
+        cell = box["width"] / view["task"]["width"]
+        step = page.evaluate("document.body.dataset.step")
+        page.mouse.click(box["x"] + (move["x"] + 0.5) * cell, box["y"] + (move["y"] + 0.5) * cell)
+        until(page, f"({SETTLED}) && document.body.dataset.step !== '{step}'"
+                    " || document.body.dataset.phase !== 'your-turn'")
+    raise AssertionError("the trial did not end")
+
+
+@pytest.fixture(scope="module")
+def csp_server(tmp_path_factory: pytest.TempPathFactory, cache_dir: Path) -> Iterator[str]:
+    """`teamstudy serve` with the researcher side open."""
+    db = tmp_path_factory.mktemp("csp") / "csp.db"
+    port = free_port()
+    proc = start_server([sys.executable, "-m", "teamstudy.cli", "serve", "--log-level", "warning"],
+                        {"DATABASE_URL": f"sqlite:///{db}", "PORT": str(port), "CACHE_DIR": str(cache_dir),
+                         "RESEARCHER_TOKEN": TOKEN}, port)
+    yield f"http://127.0.0.1:{port}"
+    stop_server(proc)
+
+
+@pytest.fixture
+def violations(context: BrowserContext, page: Page) -> list[str]:
+    """Every CSP violation the pages report, as events and as console errors."""
+    seen: list[str] = []
+    context.expose_binding("reportCspViolation", lambda _source, text: seen.append(text))
+    context.add_init_script(LISTEN)
+    page.on("console", lambda m: seen.append(m.text) if "Content Security Policy" in m.text else None)
+    return seen
+
+
+def test_the_listener_sees_a_violation(page: Page, violations: list[str], csp_server: str) -> None:
+    """The control: an inline script is refused and reported, so silence below means something."""
+    page.goto(f"{csp_server}/")
+    page.evaluate("""() => { const s = document.createElement('script');
+                             s.textContent = 'window.inlineRan = true'; document.head.appendChild(s); }""")
+    until(page, "document.readyState === 'complete'")
+    page.wait_for_timeout(200)  # let the event arrive
+    assert page.evaluate("window.inlineRan") is None
+    assert any(v.startswith("script-src") for v in violations), violations
+
+
+def test_a_participant_plays_with_no_csp_violation(page: Page, violations: list[str], csp_server: str) -> None:
+    page.set_viewport_size({"width": 1280, "height": 800})
+    posted: list[str] = []
+
+    def mturk(route) -> None:  # stands in for MTurk: there is no network here
+        posted.append(route.request.post_data or "")
+        route.fulfill(status=200, body="<p>HIT submitted</p>", content_type="text/html")
+
+    page.route(f"{SANDBOX}/mturk/externalSubmit", mturk)
+    page.goto(f"{csp_server}/")
+    page.goto(f"{csp_server}/s/tasc-nav1?workerId=CSPW1&assignmentId=CSPA1&hitId=CSPH1&turkSubmitTo={SANDBOX}")
+    expect(page.get_by_role("heading", name="Drive the car together")).to_be_visible()
+    through_consent(page)
+    sid = page.url.rsplit("/", 1)[1]
+    expect(page.locator("#overlay-button")).to_have_text("Start trial 1 of 5")
+    page.click("#overlay-button")
+    assert play_a_nav_trial(page, csp_server, sid) > 0
+    expect(page.locator("#overlay-text")).to_contain_text("The car reached the goal.")
+    # The completion form posts to MTurk (form-action): submit one like it from this page.
+    with page.expect_navigation(url=f"{SANDBOX}/mturk/externalSubmit"):
+        page.evaluate(f"""() => {{ const f = document.createElement('form'); f.method = 'post';
+            f.action = '{SANDBOX}/mturk/externalSubmit'; const i = document.createElement('input');
+            i.name = 'assignmentId'; i.value = 'CSPA1'; f.append(i); document.body.append(f); f.submit(); }}""")
+    expect(page.locator("p")).to_have_text("HIT submitted")
+    assert posted == ["assignmentId=CSPA1"]
+
+    page.goto(f"{csp_server}/s/tasc-tower")
+    through_consent(page)
+    page.click("#overlay-button")
+    until(page, "document.body.dataset.phase === 'your-turn'")
+    # The page module lays the blocks out through element.style (the CSSOM, which the policy allows).
+    lefts = page.evaluate("[...document.querySelectorAll('#stage > .block')].map((b) => b.style.left)")
+    assert lefts and all(left.endswith("px") for left in lefts)
+    assert page.locator("#meter-fill").evaluate("(m) => m.style.width").endswith("%")
+    assert violations == []
+
+
+def test_mturk_may_frame_a_study_page_but_no_one_else_and_no_one_the_researcher_side(
+    page: Page, violations: list[str], csp_server: str
+) -> None:
+    def hit(route) -> None:  # a HIT page holding our page in an iframe, as MTurk shows it
+        src = route.request.url.split("?src=", 1)[1]
+        route.fulfill(status=200, content_type="text/html",
+                      body=f'<h1>HIT</h1><iframe id="task" src="{csp_server}{src}"></iframe>')
+
+    other = "https://framer.example"
+    for origin in (SANDBOX, other):
+        page.route(f"{origin}/hit**", hit)
+        # Chromium asks before a public site loads a loopback one (our test server) in a frame.
+        page.context.grant_permissions(["local-network-access"], origin=origin)
+    page.goto(f"{SANDBOX}/hit?src=/s/tasc-nav1")
+    expect(page.frame_locator("#task").get_by_role("heading", name="Drive the car together")).to_be_visible()
+    assert violations == []
+    for origin, src in ((SANDBOX, "/researcher/login"), (other, "/s/tasc-nav1")):
+        page.goto(f"{origin}/hit?src={src}")
+        page.wait_for_timeout(500)
+        assert not [f for f in page.frames if f.url.startswith(csp_server)], (origin, src)  # an error page
+        assert any("frame-ancestors" in v for v in violations), violations
+        violations.clear()
+
+
+def test_the_researcher_pages_work_with_no_csp_violation(page: Page, violations: list[str], csp_server: str) -> None:
+    page.goto(f"{csp_server}/researcher/")
+    expect(page.get_by_role("heading", name="Researcher login")).to_be_visible()
+    page.fill("#token", TOKEN)
+    page.click("button[type=submit]")
+    expect(page.get_by_role("heading", name="Studies")).to_be_visible()
+    page.click("#logout")
+    expect(page.get_by_role("heading", name="Researcher login")).to_be_visible()
+    page.goto(f"{csp_server}/researcher/")
+    expect(page.get_by_role("heading", name="Researcher login")).to_be_visible()  # logged out
+    assert violations == []
