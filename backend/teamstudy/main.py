@@ -6,6 +6,7 @@ from fastapi import FastAPI, Request
 from fastapi.exceptions import RequestValidationError
 from fastapi.responses import JSONResponse, Response
 from fastapi.staticfiles import StaticFiles
+from starlette.exceptions import HTTPException as StarletteHTTPException
 
 from teamstudy.api.access_log import install_access_log_scrubber
 from teamstudy.api.login_throttle import LoginThrottle
@@ -31,7 +32,9 @@ def create_app(settings: Settings | None = None, catalog: StudyCatalog | None = 
     settings = settings or get_settings()
     catalog = catalog or StudyCatalog.from_directory(settings.studies_dir, settings.cache_dir)
     catalog.warm()
-    app = FastAPI(title="teamstudy", version="0.1.0")
+    # No /docs or /redoc: they load script from a CDN, which the Content-Security-Policy refuses;
+    # the document itself is /openapi.json.
+    app = FastAPI(title="teamstudy", version="0.1.0", docs_url=None, redoc_url=None)
     app.state.catalog = catalog
     app.dependency_overrides[get_settings] = lambda: settings
     app.mount("/static", StaticFiles(directory=str(FRONTEND / "static")), name="static")
@@ -67,6 +70,18 @@ def create_app(settings: Settings | None = None, catalog: StudyCatalog | None = 
         if exc.state is not None:
             body["state"] = exc.state
         return JSONResponse(body, status_code=exc.status_code)
+
+    @app.exception_handler(StarletteHTTPException)
+    def http_error(request: Request, exc: StarletteHTTPException) -> Response:
+        """A redirect stays a redirect; a page route's error is a page that says what is wrong; the
+        API's is ``{"detail": "..."}`` like every other error."""
+        headers = dict(exc.headers or {})
+        if 300 <= exc.status_code < 400:
+            return Response(status_code=exc.status_code, headers=headers)
+        if _wants_html(request):
+            return templates.TemplateResponse(request, "error.html", {"message": exc.detail},
+                                              status_code=exc.status_code, headers=headers)
+        return JSONResponse({"detail": exc.detail}, status_code=exc.status_code, headers=headers)
 
     @app.exception_handler(RequestValidationError)
     def invalid_body(request: Request, exc: RequestValidationError) -> Response:

@@ -21,11 +21,12 @@ import time
 from pathlib import Path
 from typing import Annotated, Any
 
-from fastapi import APIRouter, Depends, Form, HTTPException, Request
+from fastapi import APIRouter, Depends, Form, HTTPException, Query, Request
 from fastapi.responses import HTMLResponse, RedirectResponse, Response
 
 from teamstudy.api.deps import CatalogDep, DbDep, SettingsDep
 from teamstudy.api.login_throttle import LoginThrottle
+from teamstudy.api.responses import api_errors, html_page, page_errors, redirect, zip_file
 from teamstudy.api.templating import templates
 from teamstudy.core.settings import Settings
 from teamstudy.services.export import export_zip
@@ -127,13 +128,21 @@ def _login_page(request: Request, error: str = "", status_code: int = 200,
                                       status_code=status_code, headers=headers)
 
 
-@router.get("/researcher/login", response_class=HTMLResponse)
+PAGE = {**page_errors(403, 429)}
+API = {**api_errors(401, 403, 429)}
+StudyFilter = Annotated[str | None, Query(pattern=r"^[a-z0-9][a-z0-9_-]*$", max_length=100,
+                                          description="only this study's data")]
+
+
+@router.get("/researcher/login", response_class=HTMLResponse,
+            responses={**html_page("the login form"), **page_errors(403)})
 def login_form(request: Request, settings: SettingsDep) -> Response:
     _open_token(settings)
     return _login_page(request)
 
 
-@router.post("/researcher/login")
+@router.post("/researcher/login", response_class=RedirectResponse, status_code=303,
+             responses={**redirect("logged in: the dashboard"), **page_errors(401, 403, 429)})
 def login(request: Request, settings: SettingsDep, token: Annotated[str, Form()] = "") -> Response:
     expected = _open_token(settings)
     throttle, address = _throttle(request), _address(request)
@@ -153,7 +162,8 @@ def login(request: Request, settings: SettingsDep, token: Annotated[str, Form()]
     return response
 
 
-@router.post("/researcher/logout")
+@router.post("/researcher/logout", response_class=RedirectResponse, status_code=303,
+             responses={**redirect("logged out: the login form"), **page_errors()})
 def logout(request: Request) -> Response:
     """Forget the login cookie in this browser. POST only: a link or image cannot log one out."""
     response = RedirectResponse("/researcher/login", status_code=303)
@@ -161,7 +171,8 @@ def logout(request: Request) -> Response:
     return response
 
 
-@router.get("/researcher/", response_class=HTMLResponse)
+@router.get("/researcher/", response_class=HTMLResponse,
+            responses={**html_page("each study's progress"), **redirect("not logged in: the login form"), **PAGE})
 def dashboard(request: Request, _: PageAuth, db: DbDep, catalog: CatalogDep) -> Response:
     return templates.TemplateResponse(request, "researcher.html", {"studies": study_progress(db, catalog)})
 
@@ -175,16 +186,18 @@ def _zip(db: Any, settings: Settings, study: str | None) -> Response:
                     headers={"Content-Disposition": f'attachment; filename="{name}"'})
 
 
-@router.get("/researcher/export.zip")
-def download(_: PageAuth, db: DbDep, settings: SettingsDep, study: str | None = None) -> Response:
+@router.get("/researcher/export.zip", response_class=Response,
+            responses={**zip_file("the export (docs/data-dictionary.md)"), **redirect("not logged in: the login form"), **PAGE})
+def download(_: PageAuth, db: DbDep, settings: SettingsDep, study: StudyFilter = None) -> Response:
     return _zip(db, settings, study)
 
 
-@router.get("/api/researcher/studies")
+@router.get("/api/researcher/studies", responses=API)
 def api_studies(_: ApiAuth, db: DbDep, catalog: CatalogDep, simulated: bool = False) -> list[dict[str, Any]]:
     return study_progress(db, catalog, include_simulated=simulated)
 
 
-@router.get("/api/researcher/export.zip")
-def api_download(_: ApiAuth, db: DbDep, settings: SettingsDep, study: str | None = None) -> Response:
+@router.get("/api/researcher/export.zip", response_class=Response,
+            responses={**zip_file("the export (docs/data-dictionary.md)"), **API})
+def api_download(_: ApiAuth, db: DbDep, settings: SettingsDep, study: StudyFilter = None) -> Response:
     return _zip(db, settings, study)
