@@ -59,4 +59,4 @@ class StudyCatalog:
         snapshot = db.get(ConfigSnapshot, digest)
         if snapshot is None:
             raise LookupError(f"configuration {digest} is not stored")
-        return self._runtime(digest, StudyConfig.model_validate(snapshot.config))
+        return self._runtime(digest, StudyConfig.from_snapshot(snapshot.config))

@@ -30,7 +30,7 @@ class SessionRecords:
 
     @cached_property
     def configs(self) -> dict[str, StudyConfig]:
-        return {h: StudyConfig.model_validate(s.config) for h, s in self.snapshots.items()}
+        return {h: StudyConfig.from_snapshot(s.config) for h, s in self.snapshots.items()}
 
     @cached_property
     def reasons(self) -> dict[str, list[str]]:

@@ -91,7 +91,7 @@ class StudyRuntime:
 
     @classmethod
     def from_snapshot(cls, data: dict[str, Any], cache_dir: Path | None = None) -> StudyRuntime:
-        return cls(StudyConfig.model_validate(data), cache_dir)
+        return cls(StudyConfig.from_snapshot(data), cache_dir)
 
     @property
     def is_tower(self) -> bool:

@@ -304,6 +304,25 @@ class StudyConfig(StrictModel):
                 return c
         raise KeyError(name)
 
+    @classmethod
+    def from_snapshot(cls, data: dict[str, Any]) -> StudyConfig:
+        """The configuration a stored session ran with, read back from its snapshot.
+
+        A snapshot stored before a rule was tightened must still load, or its sessions could not
+        go on and no export could be written. So when the strict reading fails, the snapshot is
+        read as the rules then did: ``task.params`` keys the task does not know are dropped (they
+        had no effect), and types are coerced instead of refused. Raises ValidationError only for
+        a snapshot that is wrong even so.
+        """
+        try:
+            return cls.model_validate(data)
+        except ValidationError:
+            task = dict(data.get("task") or {})
+            model = params_model(str(task.get("type")))
+            known = set(model.model_fields)
+            task["params"] = {k: v for k, v in dict(task.get("params") or {}).items() if k in known}
+            return cls.model_validate({**data, "task": task}, strict=False)
+
 
 def _repeats(what: str, values: list[str], list_name: str, *, prefix: Location = (),
              suffix: Location = ()) -> list[tuple[Location, str]]:
