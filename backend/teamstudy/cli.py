@@ -247,9 +247,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--pilot", action="store_true",
                    help="let ?condition=NAME pick a participant's condition (never for a real "
                         "study)")
-    p.add_argument("--proxy-headers", action=argparse.BooleanOptionalAction, default=True,
-                   help="take the client address and scheme from X-Forwarded-* headers, from the "
-                        "--forwarded-allow-ips addresses only (default: on)")
+    # Off by default: a server reached directly must not let a local client name its address
+    # (the researcher login's lockout counts per address). Behind a proxy, turn it on.
+    p.add_argument("--proxy-headers", action=argparse.BooleanOptionalAction, default=False,
+                   help="behind a reverse proxy: take the client address and scheme from "
+                        "X-Forwarded-* headers, from the --forwarded-allow-ips addresses only "
+                        "(default: off)")
     p.add_argument("--forwarded-allow-ips", default=None,
                    help="the reverse proxy's addresses (default: FORWARDED_ALLOW_IPS or "
                         "127.0.0.1,::1)")

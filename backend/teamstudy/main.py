@@ -14,6 +14,7 @@ from teamstudy.api.openapi import install_openapi
 from teamstudy.api.request_limits import RequestLimits
 from teamstudy.api.responses import api_errors
 from teamstudy.api.routes import pages, researcher, sessions
+from teamstudy.api.same_origin import SameOriginPosts
 from teamstudy.api.security_headers import SecurityHeadersMiddleware
 from teamstudy.api.templating import FRONTEND, templates
 from teamstudy.core.settings import Settings, get_settings
@@ -42,12 +43,17 @@ def create_app(settings: Settings | None = None, catalog: StudyCatalog | None = 
     app.include_router(pages.router)
     app.include_router(researcher.router)
     app.add_middleware(RequestLimits, max_body_bytes=settings.max_body_bytes)
+    app.add_middleware(SameOriginPosts)
     install_openapi(app, catalog)
 
     # Security headers on every response (outermost, so that the limits' refusals carry them too),
     # a lockout on researcher logins, and pseudonyms for the recruitment and session ids in the
     # access log.
-    app.add_middleware(SecurityHeadersMiddleware, mturk_origins=settings.mturk_submit_origins)
+    app.add_middleware(
+        SecurityHeadersMiddleware, frame_origins=settings.mturk_frame_origins,
+        form_origins=[*settings.mturk_submit_origins, *settings.mturk_frame_origins,
+                      *(f"https://{host}" for host in settings.prolific_completion_hosts)],
+    )
     app.state.login_throttle = LoginThrottle(settings.login_max_failures, settings.login_window_seconds)
     install_access_log_scrubber(settings.pseudonym_key_bytes())
 

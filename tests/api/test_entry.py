@@ -46,9 +46,9 @@ def test_a_known_worker_id_alone_takes_over_nothing(client, db_url) -> None:
     stolen = client.post("/api/studies/tasc-nav1/sessions", json={"worker_id": "A1B2C3", "platform": "mturk"})
     assert stolen.status_code == 403
     assert sid not in stolen.text and token not in stolen.text and "resume_token" not in stolen.json()
-    assert "already under way" in stolen.json()["detail"]
+    assert "already started this study" in stolen.json()["detail"]
     page = start(fresh_browser(client), {"workerId": "A1B2C3"})
-    assert page.status_code == 403 and "already under way" in page.text
+    assert page.status_code == 403 and "already started this study" in page.text
     assert sid not in page.text and token not in page.text and "set-cookie" not in page.headers
     # Another assignment of the same worker is not the same entry either.
     other = start(fresh_browser(client), {**MTURK, "assignmentId": "ASSIGN2"})
@@ -102,7 +102,7 @@ def test_a_finished_worker_is_turned_away_even_with_another_hit(client, db_url) 
         db.get(StudySession, sid).status = "completed"
         db.commit()
     r = start(fresh_browser(client), {**MTURK, "assignmentId": "ASSIGN7", "hitId": "HIT7"})
-    assert r.status_code == 403 and "already taken part" in r.text and sid not in r.text
+    assert r.status_code == 403 and "already started this study" in r.text and sid not in r.text
     assert outcomes(db_url) == ["turned_away"]
 
 
@@ -159,3 +159,59 @@ def test_a_prolific_completion_url_off_the_allowed_hosts_is_never_followed(setti
         assert final.status_code == 303 and final.headers["location"] == f"/play/{sid}"
         page = c.get(f"/play/{sid}").text
         assert "app.prolific.com" not in page and "completion-code" in page
+
+
+def test_a_worker_id_has_one_spelling(client, db_url) -> None:
+    sid = start(client, MTURK).headers["location"].removeprefix("/play/")
+    # Lower case is the same MTurk worker (and resumes with the same ids); a space is no id at all.
+    again = start(fresh_browser(client), {**MTURK, "workerId": "a1b2c3", "assignmentId": "assign1"})
+    assert again.status_code == 303 and again.headers["location"] == f"/play/{sid}"
+    for odd in ("A1B2C3 ", " A1B2C3", "A1B2\u00a0C3", "A1B2C3\ufffd", "A1B2.C3"):
+        r = start(fresh_browser(client), {**MTURK, "workerId": odd, "assignmentId": "OTHER"})
+        assert r.status_code == 422 and "damaged" in r.text, odd
+    api = client.post("/api/studies/tasc-nav1/sessions", json={"worker_id": "a1b2c3", "platform": "mturk"})
+    assert api.status_code == 403  # the same worker, without their ids
+    with session_factory(db_url)() as db:
+        assert [s.worker_id for s in db.scalars(select(StudySession))] == ["A1B2C3"]
+
+
+def test_an_assignment_belongs_to_one_worker(client, db_url) -> None:
+    start(client, MTURK)
+    r = start(fresh_browser(client), {**MTURK, "workerId": "SOMEONEELSE"})
+    assert r.status_code == 403 and "already used by another worker" in r.text
+    with session_factory(db_url)() as db:
+        assert len(db.scalars(select(StudySession)).all()) == 1
+    assert outcomes(db_url) == ["ids_of_another_worker"]
+
+
+def test_exclusions_and_participant_ids_keep_the_platforms_apart(client, db_url, tmp_path) -> None:
+    """The same string on a lab link, on Prolific and on MTurk: three people, none a repeat."""
+    import csv
+
+    from teamstudy.services.export import export_all
+
+    client.post("/api/studies/tasc-nav2/sessions", json={"worker_id": "afuture9", "platform": "link"})
+    start(fresh_browser(client), {"PROLIFIC_PID": "afuture9", "STUDY_ID": "s", "SESSION_ID": "t"}, "tasc-nav2")
+    start(fresh_browser(client), {"workerId": "AFUTURE9", "assignmentId": "AS9", "hitId": "H9"}, "tasc-nav2")
+    with session_factory(db_url)() as db:
+        export_all(db, tmp_path, key=b"k")
+    with open(tmp_path / "participants.csv", newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    assert sorted(r["platform"] for r in rows) == ["link", "mturk", "prolific"]
+    assert len({r["participant_id"] for r in rows}) == 3
+    assert not any("repeat_session" in r["exclusion_reasons"] for r in rows)
+
+
+def test_another_site_cannot_post_our_forms(client, db_url) -> None:
+    """CSRF: a page elsewhere that posts the start form would plant its session's resume cookie."""
+    for headers in ({"Origin": "https://evil.example"}, {"Origin": "null"},
+                    {"Sec-Fetch-Site": "cross-site"}, {"Origin": "http://testserver.evil.example"}):
+        r = client.post("/s/tasc-nav1/start", data=MTURK, headers=headers, follow_redirects=False)
+        assert r.status_code == 403 and "another website" in r.text and "set-cookie" not in r.headers
+        assert client.post("/researcher/logout", headers=headers).status_code == 403
+    with session_factory(db_url)() as db:
+        assert db.scalars(select(StudySession)).all() == []
+    # The participant's own page (same origin) and clients that are not browsers are served.
+    own = client.post("/s/tasc-nav1/start", data=MTURK, follow_redirects=False,
+                      headers={"Origin": "http://testserver", "Sec-Fetch-Site": "same-origin"})
+    assert own.status_code == 303

@@ -33,7 +33,7 @@ def test_a_finished_worker_is_turned_away_and_logged(client, db_url) -> None:
         s.status = "completed"
         db.commit()
     r = client.post("/s/tasc-nav1/start", data={"workerId": "WK9", "assignmentId": "A2"})
-    assert r.status_code == 403 and "already taken part" in r.text
+    assert r.status_code == 403 and "already started this study" in r.text
     with session_factory(db_url)() as db:
         outcomes = [e.outcome for e in db.scalars(select(EntryLog).order_by(EntryLog.id))]
     assert outcomes == ["resumed_by_token", "turned_away"]

@@ -12,11 +12,13 @@ from teamstudy.core.settings import REPO_ROOT
 from teamstudy.main import create_app
 from tests.utils import to_trials
 
-MTURK = "https://www.mturk.com https://workersandbox.mturk.com"
+FRAMES = "https://worker.mturk.com https://workersandbox.mturk.com https://www.mturk.com"
+FORMS = ("https://www.mturk.com https://workersandbox.mturk.com https://worker.mturk.com "
+         "https://app.prolific.com https://app.prolific.co")
 # Written out by hand, not built from the code under test.
 PARTICIPANT_CSP = (
     "default-src 'self'; script-src 'self'; style-src 'self'; img-src 'self' data:; connect-src 'self'; "
-    f"object-src 'none'; base-uri 'none'; frame-ancestors 'self' {MTURK}; form-action 'self' {MTURK}"
+    f"object-src 'none'; base-uri 'none'; frame-ancestors 'self' {FRAMES}; form-action 'self' {FORMS}"
 )
 RESEARCHER_CSP = (
     "default-src 'self'; script-src 'self'; style-src 'self'; img-src 'self' data:; connect-src 'self'; "
@@ -117,18 +119,20 @@ def test_a_closed_researcher_side_still_sends_the_headers(client) -> None:
         assert_researcher_headers(r, path)
 
 
-def test_frame_ancestors_and_form_action_follow_the_mturk_origins_setting(settings, catalog) -> None:
-    app = create_app(settings.model_copy(update={"mturk_submit_origins": ["https://mturk.example:8443"]}), catalog)
+def test_frame_ancestors_and_form_action_follow_the_settings(settings, catalog) -> None:
+    app = create_app(settings.model_copy(update={
+        "mturk_submit_origins": ["https://mturk.example:8443"], "mturk_frame_origins": ["https://w.example"],
+        "prolific_completion_hosts": ["p.example"]}), catalog)
     with TestClient(app) as c:
         csp = c.get("/").headers["content-security-policy"]
-    assert "frame-ancestors 'self' https://mturk.example:8443;" in csp
-    assert csp.endswith("form-action 'self' https://mturk.example:8443")
+    assert "frame-ancestors 'self' https://w.example;" in csp
+    assert csp.endswith("form-action 'self' https://mturk.example:8443 https://w.example https://p.example")
 
 
 @pytest.mark.parametrize("origin", ["https://x.example; script-src *", "https://x.example/path", "*", "x.example"])
 def test_an_mturk_origin_that_is_not_an_origin_is_refused(origin: str) -> None:
     with pytest.raises(ValueError, match="must be origins"):
-        SecurityHeadersMiddleware(lambda *a: None, mturk_origins=[origin])  # type: ignore[arg-type]
+        SecurityHeadersMiddleware(lambda *a: None, frame_origins=[origin], form_origins=[])  # type: ignore[arg-type]
 
 
 @pytest.mark.parametrize("path", sorted(TEMPLATES.glob("*.html")), ids=lambda p: p.name)

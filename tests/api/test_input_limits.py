@@ -44,7 +44,7 @@ def test_a_body_over_the_limit_gets_413(client, db_url) -> None:
     sid = client.post("/api/studies/tasc-nav1/sessions", json={}).json()["session_id"]
     big = {"answers": {"agree": "yes", "x": "a" * 70_000}}
     r = client.post(f"/api/sessions/{sid}/pages/0", json=big)
-    assert r.status_code == 413 and "65,536 bytes" in r.json()["detail"]
+    assert r.status_code == 413 and "at most 64 KB" in r.json()["detail"]
 
     def chunks():  # no Content-Length: the body arrives in chunks
         yield b'{"answers": {"agree": "yes", "x": "'
@@ -131,7 +131,7 @@ def test_demographics_free_text_with_nul(client, db_url) -> None:
 def test_control_characters_in_the_path_get_422(client, path) -> None:
     r = client.post(path, json={"step_index": 0, "action": "idle"}) if path.endswith(("actions", "sessions", "/0")) \
         else client.get(path)
-    assert r.status_code == 422 and "control character" in r.text
+    assert r.status_code == 422 and "character that is not allowed" in r.text
 
 
 def test_step_indices_and_names_are_bounded(client) -> None:

@@ -18,6 +18,7 @@ from tests.e2e.test_nav1_browser import SETTLED, shortest_path_step, through_con
 
 TOKEN = "csp-token"
 SANDBOX = "https://workersandbox.mturk.com"
+PRODUCTION = "https://worker.mturk.com"  # where production workers see a HIT
 # Reported from every frame of every page, including documents loaded after the listener is added.
 LISTEN = """document.addEventListener('securitypolicyviolation', e =>
   window.reportCspViolation(`${e.violatedDirective} blocked ${e.blockedURI} on ${location.pathname}`));"""
@@ -56,6 +57,20 @@ def play_a_nav_trial(page: Page, base: str, sid: str) -> int:
     raise AssertionError("the trial did not end")
 
 
+def _skip_to_last_form(base: str, sid: str) -> None:
+    """Move a session to its demographics page, as if every earlier page had been answered."""
+    from teamstudy.db.engine import session_factory
+    from teamstudy.db.models import StudySession
+
+    with session_factory(_DB_URLS[base])() as db:
+        s = db.get(StudySession, sid)
+        s.page_index = next(i for i, p in enumerate(s.pages) if p["kind"] == "demographics")
+        db.commit()
+
+
+_DB_URLS: dict[str, str] = {}
+
+
 @pytest.fixture(scope="module")
 def csp_server(tmp_path_factory: pytest.TempPathFactory, cache_dir: Path) -> Iterator[str]:
     """`teamstudy serve` with the researcher side open."""
@@ -64,6 +79,7 @@ def csp_server(tmp_path_factory: pytest.TempPathFactory, cache_dir: Path) -> Ite
     proc = start_server([sys.executable, "-m", "teamstudy.cli", "serve", "--log-level", "warning"],
                         {"DATABASE_URL": f"sqlite:///{db}", "PORT": str(port), "CACHE_DIR": str(cache_dir),
                          "RESEARCHER_TOKEN": TOKEN}, port)
+    _DB_URLS[f"http://127.0.0.1:{port}"] = f"sqlite:///{db}"
     yield f"http://127.0.0.1:{port}"
     stop_server(proc)
 
@@ -135,19 +151,50 @@ def test_mturk_may_frame_a_study_page_but_no_one_else_and_no_one_the_researcher_
                       body=f'<h1>HIT</h1><iframe id="task" src="{csp_server}{src}"></iframe>')
 
     other = "https://framer.example"
-    for origin in (SANDBOX, other):
+    for origin in (SANDBOX, PRODUCTION, other):
         page.route(f"{origin}/hit**", hit)
         # Chromium asks before a public site loads a loopback one (our test server) in a frame.
         page.context.grant_permissions(["local-network-access"], origin=origin)
-    page.goto(f"{SANDBOX}/hit?src=/s/tasc-nav1")
-    expect(page.frame_locator("#task").get_by_role("heading", name="Drive the car together")).to_be_visible()
-    assert violations == []
+    for origin in (SANDBOX, PRODUCTION):
+        page.goto(f"{origin}/hit?src=/s/tasc-nav1")
+        expect(page.frame_locator("#task").get_by_role("heading", name="Drive the car together")).to_be_visible()
+        assert violations == [], origin
     for origin, src in ((SANDBOX, "/researcher/login"), (other, "/s/tasc-nav1")):
         page.goto(f"{origin}/hit?src={src}")
-        page.wait_for_timeout(500)
+        deadline = time.monotonic() + 30
+        while not any("frame-ancestors" in v for v in violations):  # the refusal is an event
+            assert time.monotonic() < deadline, (origin, src, violations)
+            page.wait_for_timeout(50)
         assert not [f for f in page.frames if f.url.startswith(csp_server)], (origin, src)  # an error page
-        assert any("frame-ancestors" in v for v in violations), violations
         violations.clear()
+
+
+def test_the_last_prolific_form_returns_the_participant_to_prolific(
+    page: Page, violations: list[str], csp_server: str
+) -> None:
+    """The final form is answered by a redirect to Prolific: form-action must allow it."""
+    arrived: list[str] = []
+
+    def prolific(route) -> None:
+        arrived.append(route.request.url)
+        route.fulfill(status=200, content_type="text/html", body="<h1>Prolific: submission complete</h1>")
+
+    page.route("https://app.prolific.com/**", prolific)
+    page.goto(f"{csp_server}/s/tasc-nav2?PROLIFIC_PID=CSP1&STUDY_ID=S1&SESSION_ID=PS1")
+    page.click("#start")
+    page.wait_for_url("**/play/*")
+    sid = page.url.rsplit("/", 1)[1]
+    with httpx.Client(base_url=csp_server) as api:
+        view = api.get(f"/api/sessions/{sid}").json()
+        assert view["page"]["kind"] == "consent"
+    _skip_to_last_form(csp_server, sid)
+    page.reload()
+    expect(page.get_by_role("heading", name="About you")).to_be_visible()
+    page.fill("#age", "30")
+    page.click("#finish")
+    expect(page.get_by_role("heading", name="Prolific: submission complete")).to_be_visible()
+    assert arrived and arrived[0].startswith("https://app.prolific.com/submissions/complete")
+    assert not [v for v in violations if "form-action" in v], violations
 
 
 def test_the_researcher_pages_work_with_no_csp_violation(page: Page, violations: list[str], csp_server: str) -> None:

@@ -66,7 +66,7 @@ def test_mturk_participant_from_link_to_external_submit(page: Page, live_server)
     page.context.clear_cookies()
     page.goto(link.replace("ASG42", "ASG43"))
     page.click("#start")
-    expect(page.get_by_role("heading", name="You have already taken part")).to_be_visible()
+    expect(page.get_by_role("heading", name="You cannot start this study again")).to_be_visible()
 
 
 def test_a_hostile_turk_submit_to_never_reaches_a_form(page: Page, live_server) -> None:

@@ -26,7 +26,7 @@ def drag_block(page: Page, block: int, area: str) -> None:
     # A big block lags behind the pointer (its speed is capped); hold on until it arrives.
     page.wait_for_function(
         f"document.querySelector('#stage > .block[data-block=\"{block}\"]').dataset.lag === '0'",
-        timeout=15_000,
+        timeout=90_000,  # a state, not a duration: frames come slowly on a busy machine
     )
     page.mouse.up()
 

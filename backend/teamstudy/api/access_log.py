@@ -14,6 +14,7 @@ import logging
 import re
 from urllib.parse import unquote, unquote_plus
 
+from teamstudy.core.worker_identity import PLATFORM_OF_PARAM, normalized_id, worker_key
 from teamstudy.services.export import pseudonym
 
 __all__ = ["RECRUITMENT_PARAMS", "AccessLogScrubber", "install_access_log_scrubber", "scrub_target"]
@@ -28,6 +29,18 @@ _UUID = re.compile(r"[0-9a-f]{8}-[0-9a-f]{4}-[0-9a-f]{4}-[0-9a-f]{4}-[0-9a-f]{12
 
 def _alias(key: bytes, value: str) -> str:
     return "p:" + pseudonym(key, value)
+
+
+def _as_exported(name: str, value: str) -> str:
+    """A worker id as the export pseudonymizes it (its platform's spelling and namespace), so a
+    worker's log pseudonym is their participant_id; other values as they are."""
+    platform = next((p for n, p in PLATFORM_OF_PARAM.items() if n.lower() == name.lower()), None)
+    if platform is None:
+        return value
+    try:
+        return worker_key(platform, normalized_id(platform, value))
+    except ValueError:
+        return value
 
 
 def scrub_target(target: str, key: bytes) -> str:
@@ -45,7 +58,7 @@ def scrub_target(target: str, key: bytes) -> str:
     for item in query.split("&") if sep else []:
         name, eq, value = item.partition("=")
         if eq and unquote_plus(name).lower() in RECRUITMENT_PARAMS:
-            item = f"{name}={_alias(key, unquote_plus(value))}"
+            item = f"{name}={_alias(key, _as_exported(unquote_plus(name), unquote_plus(value)))}"
         params.append(item)
     scrubbed = "/".join(segments) + sep + "&".join(params)
     return _UUID.sub(lambda m: _alias(key, m[0].lower()), scrubbed)

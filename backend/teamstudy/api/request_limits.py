@@ -16,7 +16,7 @@ from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
 from teamstudy.api.templating import templates
 
-__all__ = ["RequestLimits"]
+__all__ = ["RequestLimits", "refuse"]
 
 
 def _has_control(text: str) -> bool:
@@ -37,11 +37,12 @@ class RequestLimits:
         query = unquote_plus(scope.get("query_string", b"").decode("latin-1"), encoding="utf-8",
                              errors="surrogateescape")
         if _has_control(scope.get("path", "")) or _has_control(query):
-            await _refuse(scope, send, 422, "The address holds a control character, which is not allowed.")
+            await refuse(scope, send, 422, "This link is damaged: it holds a character that is not "
+                                           "allowed. Please open it again from the page that gave it to you.")
             return
         declared = dict(scope.get("headers", [])).get(b"content-length")
         if declared is not None and declared.isdigit() and int(declared) > self.max_body_bytes:
-            await _refuse(scope, send, 413, self._too_large())
+            await refuse(scope, send, 413, self._too_large())
             return
         chunks: list[bytes] = []
         size = 0
@@ -53,7 +54,7 @@ class RequestLimits:
             chunk = message.get("body", b"")
             size += len(chunk)
             if size > self.max_body_bytes:
-                await _refuse(scope, send, 413, self._too_large())
+                await refuse(scope, send, 413, self._too_large())
                 return
             chunks.append(chunk)
             if not message.get("more_body", False):
@@ -62,7 +63,8 @@ class RequestLimits:
         await self.app(scope, _replay([body], receive), send)
 
     def _too_large(self) -> str:
-        return f"The request is too large: the most this server accepts is {self.max_body_bytes:,} bytes."
+        return (f"What was sent is too large (this server accepts at most {self.max_body_bytes // 1024} KB). "
+                "Please shorten your answers and send the page again.")
 
 
 def _replay(messages: list[Message], receive: Receive) -> Receive:
@@ -77,7 +79,7 @@ def _replay(messages: list[Message], receive: Receive) -> Receive:
     return replayed
 
 
-async def _refuse(scope: Scope, send: Send, status: int, message: str) -> None:
+async def refuse(scope: Scope, send: Send, status: int, message: str) -> None:
     if scope.get("path", "").startswith("/api/"):
         body = json.dumps({"detail": message}).encode()
         content_type = b"application/json"

@@ -4,8 +4,9 @@ from __future__ import annotations
 
 from typing import Literal
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, model_validator
 
+from teamstudy.core.worker_identity import normalized_id
 from teamstudy.core.text_fields import ANSWERS_MAX, FreeText, ItemId, Name, RecruitmentId, Token
 
 STEP_INDEX_MAX = 1_000_000
@@ -37,6 +38,18 @@ class NewSession(BaseModel):
     participant_id: Name | None = Field(None, description="simulation clients only")
     simulated: bool = Field(False, description="simulation clients only")
     seed: int | None = Field(None, ge=0, lt=2**48, description="simulation clients only")
+
+    @model_validator(mode="after")
+    def _platform_spelling(self) -> NewSession:
+        """MTurk and Prolific ids in their one spelling (core/worker_identity.py)."""
+        try:
+            for name in ("worker_id", "assignment_id", "hit_id", "prolific_study_id", "prolific_session_id"):
+                value = getattr(self, name)
+                if value is not None:
+                    object.__setattr__(self, name, normalized_id(self.platform, value))
+        except ValueError as exc:
+            raise ValueError(f"{name} {exc}") from None
+        return self
 
     def entry_params(self) -> dict[str, str]:
         """The platform ids under the names the platforms give them in a study link."""

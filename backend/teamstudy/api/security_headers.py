@@ -1,9 +1,12 @@
 """Security headers on every response: a strict Content-Security-Policy, no sniffing, no referrers
 to other sites, and no caching of the researcher side.
 
-Participant pages are shown inside an iframe on MTurk and their completion form posts to MTurk's
-``externalSubmit``, so their ``frame-ancestors`` and ``form-action`` name the MTurk origins
-(``settings.mturk_submit_origins``) and they carry no ``X-Frame-Options`` (it cannot name other
+Participant pages are shown inside an iframe on MTurk (production workers see HITs on
+``worker.mturk.com``, sandbox workers on ``workersandbox.mturk.com``: ``settings.mturk_frame_origins``),
+their completion form posts to MTurk's ``externalSubmit`` (``settings.mturk_submit_origins``), which
+then redirects to the worker site, and the last form of a Prolific session is answered by a redirect
+to the Prolific completion URL. Chromium checks ``form-action`` on redirects too, so it names all
+of these; ``frame-ancestors`` names the framing sites. The pages carry no ``X-Frame-Options`` (it cannot name other
 origins, and a browser that honoured ``SAMEORIGIN`` over the CSP would blank the HIT). The
 researcher pages, API and exports may be framed by no one and are never stored by a cache.
 
@@ -50,9 +53,10 @@ class SecurityHeadersMiddleware:
     ----------
     app : ASGI app
         The app to wrap.
-    mturk_origins : sequence of str
-        Origins that may frame participant pages and receive their completion form, e.g.
-        ``https://www.mturk.com``.
+    frame_origins : sequence of str
+        Origins that may frame participant pages, e.g. ``https://worker.mturk.com``.
+    form_origins : sequence of str
+        Origins participant forms may post or be redirected to (MTurk, Prolific).
 
     Raises
     ------
@@ -60,14 +64,14 @@ class SecurityHeadersMiddleware:
         If an origin is not ``scheme://host[:port]`` (anything else could inject a directive).
     """
 
-    def __init__(self, app: ASGIApp, *, mturk_origins: Sequence[str]) -> None:
-        bad = [o for o in mturk_origins if not _ORIGIN.fullmatch(o)]
+    def __init__(self, app: ASGIApp, *, frame_origins: Sequence[str], form_origins: Sequence[str]) -> None:
+        bad = [o for o in (*frame_origins, *form_origins) if not _ORIGIN.fullmatch(o)]
         if bad:
-            raise ValueError(f"mturk_submit_origins must be origins (https://host[:port]), not {bad}")
+            raise ValueError(f"the MTurk and Prolific settings must be origins (https://host[:port]), not {bad}")
         self.app = app
         common = [(b"x-content-type-options", b"nosniff"), (b"referrer-policy", b"same-origin")]
-        participant = content_security_policy(frame_ancestors=["'self'", *mturk_origins],
-                                              form_action=["'self'", *mturk_origins])
+        participant = content_security_policy(frame_ancestors=["'self'", *dict.fromkeys(frame_origins)],
+                                              form_action=["'self'", *dict.fromkeys(form_origins)])
         researcher = content_security_policy(frame_ancestors=["'none'"], form_action=["'self'"])
         self._participant = [*common, (b"content-security-policy", participant.encode())]
         self._researcher = [*common, (b"content-security-policy", researcher.encode()),

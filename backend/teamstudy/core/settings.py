@@ -40,6 +40,10 @@ class Settings(BaseSettings):
     simulation_key: str | None = None
     # The only origins an MTurk ``turkSubmitTo`` may name (the completion form posts there).
     mturk_submit_origins: list[str] = ["https://www.mturk.com", "https://workersandbox.mturk.com"]
+    # The sites that show a HIT's page in their frame: production workers use worker.mturk.com,
+    # sandbox workers workersandbox.mturk.com (and www.mturk.com, the older worker site).
+    mturk_frame_origins: list[str] = ["https://worker.mturk.com", "https://workersandbox.mturk.com",
+                                      "https://www.mturk.com"]
     # The only hosts a Prolific completion URL may name (always https).
     prolific_completion_hosts: list[str] = ["app.prolific.com", "app.prolific.co"]
     # Participant routes refuse larger bodies with 413.

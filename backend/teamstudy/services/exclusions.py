@@ -17,6 +17,7 @@ from __future__ import annotations
 from collections import defaultdict
 from collections.abc import Iterable
 
+from teamstudy.core.worker_identity import worker_key
 from teamstudy.db.models import Prediction, Response, StudySession, Trial
 from teamstudy.study.schema import StudyConfig
 
@@ -40,17 +41,19 @@ def exclusion_reasons(
     last_prediction: dict[tuple[str, int], Prediction] = {}
     for p in sorted(predictions, key=lambda p: (p.session_id, p.trial_index, p.step_index)):
         last_prediction[(p.session_id, p.trial_index)] = p
+    # Keyed by platform too: an MTurk and a Prolific id with the same letters are two people.
     first_of_worker: dict[tuple[str, str], str] = {}
     for s in sorted(sessions, key=lambda s: (s.created_at, s.id)):
         if s.worker_id:
-            first_of_worker.setdefault((s.study_group, s.worker_id), s.id)
+            first_of_worker.setdefault((s.study_group, worker_key(s.platform, s.worker_id)), s.id)
 
     out: dict[str, list[str]] = {}
     for s in sessions:
         config = configs[s.config_hash]
         rules = config.exclusions
         reasons: list[str] = []
-        if rules.first_session_only and s.worker_id and first_of_worker[(s.study_group, s.worker_id)] != s.id:
+        if (rules.first_session_only and s.worker_id
+                and first_of_worker[(s.study_group, worker_key(s.platform, s.worker_id))] != s.id):
             reasons.append("repeat_session")
         if s.status != "completed":
             reasons.append("not_completed")

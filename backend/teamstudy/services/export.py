@@ -24,6 +24,7 @@ from typing import Any
 from sqlalchemy import select
 from sqlalchemy.orm import Session
 
+from teamstudy.core.worker_identity import worker_key
 from teamstudy.db.models import Prediction, Response, Step, StudySession
 from teamstudy.services.records import load_records
 
@@ -153,7 +154,8 @@ def export_all(
         return (value or "") if raw_ids else pseudonym(key, value)
 
     def who(s: StudySession) -> str:
-        return ident(s.worker_id) if s.worker_id else s.participant_id
+        # The platform's namespace is part of who a worker is (core/worker_identity.py).
+        return ident(worker_key(s.platform, s.worker_id)) if s.worker_id else s.participant_id
 
     trial_of = {(t.session_id, t.trial_index): t for t in trials}
     preds_of: dict[tuple[str, int], list[Prediction]] = defaultdict(list)

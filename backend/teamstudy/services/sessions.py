@@ -43,14 +43,19 @@ RESUME_KEYS: dict[str, tuple[str, ...]] = {
     "mturk": ("assignmentId", "hitId"),
     "prolific": ("STUDY_ID", "SESSION_ID"),
 }
-ALREADY_TAKEN_PART = (
-    "Our records show that you have already taken part in this study, and it can be taken only "
-    "once. Thank you for your interest; please return the task."
+# One answer whether the worker's session is under way or finished: a stranger who knows a
+# worker id learns nothing about that worker's session (the entry log keeps which it was).
+ALREADY_STARTED = (
+    "Our records show that this worker ID has already started this study, and it can be taken "
+    "only once. If you started it and want to go on, open the study again from the same task "
+    "link, in the browser you started it in. Otherwise, thank you for your interest: please "
+    "return the task. If you believe this is a mistake, contact the researcher."
 )
-UNDER_WAY_ELSEWHERE = (
-    "This study is already under way for your worker ID, in another browser or from another "
-    "task link. To go on, open the study again from the same task link, in the browser you started "
-    "it in. If you did not start this study, please contact the researcher."
+ALREADY_STARTED_HEADING = "You cannot start this study again"
+NOT_YOUR_LINK = (
+    "This task link was already used by another worker, so it cannot start the study for you. "
+    "Please open the task again from your own Mechanical Turk or Prolific page; if you believe "
+    "this is a mistake, contact the researcher."
 )
 
 
@@ -62,6 +67,24 @@ def _existing_sessions(db: Session, study: StudyConfig, platform: str, worker_id
                StudySession.worker_id == worker_id)
         .order_by(StudySession.created_at)
     ))
+
+
+def _ids_of_another_worker(
+    db: Session, study: StudyConfig, platform: str, worker_id: str, params: dict[str, str]
+) -> bool:
+    """True when the entry's assignment (MTurk) or Prolific session already belongs to another
+    worker's session in the group: the platform gives each of those ids to one worker only."""
+    names = RESUME_KEYS.get(platform)
+    if not names or not params.get(names[0]):
+        return False
+    other = db.scalar(
+        select(StudySession.id).where(
+            StudySession.study_group == study.group, StudySession.platform == platform,
+            StudySession.worker_id != worker_id,
+            StudySession.entry_params[names[0]].as_string() == params[names[0]],
+        ).limit(1)
+    )
+    return other is not None
 
 
 def _holds_resume_key(session: StudySession, platform: str, params: dict[str, str]) -> bool:
@@ -94,6 +117,11 @@ def _enter_as_known_worker(
     lock_study(db, study.group)
     earlier = _existing_sessions(db, study, platform, worker_id)
     if not earlier:
+        if _ids_of_another_worker(db, study, platform, worker_id, params):
+            db.add(EntryLog(study_id=study.id, worker_id=worker_id, outcome="ids_of_another_worker",
+                            session_id=None, params=params))
+            db.commit()
+            raise TurnedAway(NOT_YOUR_LINK, heading="This task link is not yours")
         return None
     mine, how = _resumable(earlier, study.id, platform, params, resume_token)
     if mine is not None:
@@ -108,9 +136,7 @@ def _enter_as_known_worker(
     db.add(EntryLog(study_id=study.id, worker_id=worker_id, outcome=outcome, session_id=first.id,
                     params=params))
     db.commit()
-    if under_way:
-        raise TurnedAway(UNDER_WAY_ELSEWHERE, heading="This study is already under way")
-    raise TurnedAway(ALREADY_TAKEN_PART)
+    raise TurnedAway(ALREADY_STARTED, heading=ALREADY_STARTED_HEADING)
 
 
 def create_session(

@@ -19,6 +19,7 @@ from teamstudy.core.settings import Settings
 from teamstudy.core.text_fields import (
     ANSWERS_MAX, NAME_MAX, RECRUITMENT_ID_MAX, SUBMIT_URL_MAX, TOKEN_MAX, TextRefused, check_text,
 )
+from teamstudy.core.worker_identity import PLATFORM_PARAMS, normalized_id
 from teamstudy.db.models import StudySession, utcnow
 from teamstudy.services import sessions
 from teamstudy.services.errors import Conflict, InvalidRequest, NotFound, TurnedAway
@@ -49,6 +50,14 @@ def _entry_params(source: Any, settings: Settings) -> dict[str, str]:
         except TextRefused as exc:
             raise InvalidRequest(f"This study link is damaged ({exc}). Please open it again from "
                                  "the page that gave it to you.") from None
+    for platform, names in PLATFORM_PARAMS.items():
+        for name in names:
+            if name in params:
+                try:
+                    params[name] = normalized_id(platform, params[name])
+                except ValueError as exc:
+                    raise InvalidRequest(f"This study link is damaged (its {name} {exc}). Please "
+                                         "open it again from the page that gave it to you.") from None
     if "turkSubmitTo" in params:
         origin = allowed_submit_origin(params["turkSubmitTo"], settings.mturk_submit_origins)
         if origin is None:

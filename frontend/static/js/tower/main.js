@@ -233,13 +233,15 @@ function follow(d) {
   let last = performance.now();
   const tick = (now) => {
     if (d.done) return;
-    const dt = Math.min(0.05, (now - last) / 1000);
-    last = now;
+    // A frame's timestamp can precede the performance.now() taken before it: never a negative
+    // step (which would move the block away, and at zero distance divide 0 by 0 into NaN).
+    const dt = Math.max(0, Math.min(0.05, (now - last) / 1000));
+    last = Math.max(last, now);
     const p = d.el._pos;
     const dx = d.target.x - p.x, dy = d.target.y - p.y;
     const dist = Math.hypot(dx, dy);
     const step = d.speed * dt;
-    if (dist <= step) place(d.el, d.target);
+    if (dist <= step || dist === 0) place(d.el, d.target);
     else place(d.el, { x: p.x + (dx / dist) * step, y: p.y + (dy / dist) * step });
     d.el.dataset.lag = String(Math.round(Math.max(0, dist - step)));
     requestAnimationFrame(tick);
