@@ -157,3 +157,11 @@ def test_page_modules_need_no_eval_or_inline_style(path) -> None:
     assert not re.search(r"setAttribute\(\s*['\"]style['\"]", js), "a style attribute (CSSOM is fine)"
     # Markup with a style attribute (``el.style = ...`` and ``el.style.x = ...`` are the CSSOM: fine).
     assert not re.search(r"(?<![.\w])style\s*=\s*\\?['\"]", js), "style= in markup"
+
+
+def test_a_sessions_pages_and_state_are_never_cached(client) -> None:
+    created = client.post("/api/studies/tasc-nav1/sessions", json={})
+    sid = created.json()["session_id"]
+    for r in (created, client.get(f"/api/sessions/{sid}"), client.get(f"/play/{sid}")):
+        assert r.headers["cache-control"] == "no-store", r.url
+    assert "cache-control" not in client.get("/static/css/site.css").headers

@@ -142,3 +142,49 @@ def test_step_indices_and_names_are_bounded(client) -> None:
         assert client.post(f"/api/sessions/{sid}/actions", json=body).status_code == 422
     r = client.post(f"/api/sessions/{sid}/pages/0", json={"answers": {str(i): "1" for i in range(201)}})
     assert r.status_code == 422
+
+
+def test_what_the_browser_allows_the_server_allows_and_a_refused_page_keeps_its_answers(client, db_url) -> None:
+    sid, index = post_study_page(client, db_url)
+    # maxlength counts a line break as one character; the browser sends it as CR LF.
+    typed = ("x" * 249 + "\n") * 20
+    assert len(typed) == FREE_TEXT_MAX
+    too_long = "é" * (FREE_TEXT_MAX + 1)
+    refused = client.post(f"/play/{sid}/pages/{index}", data={"choice": "2", "why": too_long})
+    assert refused.status_code == 422 and "Your answer to “Why?” is 5,001 characters long" in refused.text
+    assert f">{too_long}</textarea>" in refused.text and 'value="2" checked' in refused.text
+    ok = client.post(f"/play/{sid}/pages/{index}", data={"choice": "2", "why": typed.replace("\n", "\r\n")},
+                     follow_redirects=False)
+    assert ok.status_code == 303
+    with session_factory(db_url)() as db:
+        why = db.scalars(select(Response).where(Response.session_id == sid, Response.item_id == "why")).one()
+        assert why.text == typed
+
+
+def test_form_field_names_and_numbers_are_checked_too(client, db_url) -> None:
+    assert client.post("/s/tasc-nav1/start", data={"work\x00erId": "AB"}).status_code == 422
+    assert client.post("/s/tasc-nav1/start", data={"assignmentId": "ASSIGNMENT_ID_NOT_AVAILABLE"}).status_code == 422
+    assert sessions_in(db_url) == 0
+    created = client.post("/api/studies/tasc-nav1/sessions", json={}).json()
+    sid = created["session_id"]
+    assert client.post(f"/play/{sid}/pages/0", data={"agree": "yes", "x\x00": "1"}).status_code == 422
+    with session_factory(db_url)() as db:
+        s = db.get(StudySession, sid)
+        s.page_index = next(i for i, p in enumerate(s.pages) if p["kind"] == "demographics")
+        db.commit()
+        index = s.page_index
+    for age in ("٣٠", "３０", "30.0", " "):
+        r = client.post(f"/api/sessions/{sid}/pages/{index}", json={"answers": {"age": age}})
+        assert r.status_code == 422, age
+
+
+@pytest.mark.parametrize("block", ["1", 1.0, True])
+def test_wrong_types_are_refused_not_coerced(client, block) -> None:
+    created = client.post("/api/studies/tasc-tower/sessions", json={}).json()
+    sid = to_trials(client, created)["session_id"]
+    client.post(f"/api/sessions/{sid}/trials/0/start")
+    r = client.post(f"/api/sessions/{sid}/press", json={"step_index": 0, "block": block})
+    assert r.status_code == 422
+    for seed in ("7", True):
+        assert client.post("/api/studies/tasc-nav1/sessions", json={"seed": seed}, headers=SIM).status_code == 422
+    assert client.get(f"/api/sessions/{sid}").json()["trial"]["pending"] is None  # nothing pressed

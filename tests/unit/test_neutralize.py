@@ -10,7 +10,7 @@ from teamstudy.services.export import neutralize
 SIGNS = "=+-@|;"
 FULL_WIDTH = "＝＋－＠｜；"
 LEADS = [" ", "  ", "\n", "\r\n", "\t", "\u00a0", "\u3000", "\ufeff", "\u200b", "\u200d", "\u2060",
-         "\u200e", "\u200f", "\u202e", "\u2066", "\u061c", " \ufeff\u202e "]
+         "\u200e", "\u200f", "\u202e", "\u2066", "\u061c", " \ufeff\u202e ", "\ufe0f", "\u3164", "\u2800"]
 
 
 @pytest.mark.parametrize("sign", list(SIGNS + FULL_WIDTH + "\u2212"))

@@ -25,7 +25,7 @@ class NewSession(BaseModel):
     or the platform ids of the entry that created it (MTurk: ``assignment_id`` and ``hit_id``;
     Prolific: ``prolific_study_id`` and ``prolific_session_id``)."""
 
-    model_config = ConfigDict(extra="forbid")
+    model_config = ConfigDict(extra="forbid", strict=True)  # "1", 1.0 and true are not 1
 
     condition: Name | None = Field(None, description="pilot servers only: the condition to assign")
     worker_id: RecruitmentId | None = None
@@ -59,7 +59,7 @@ class NewSession(BaseModel):
 
 
 class ActionRequest(BaseModel):
-    model_config = ConfigDict(extra="forbid")
+    model_config = ConfigDict(extra="forbid", strict=True)  # "1", 1.0 and true are not 1
 
     step_index: int = Field(ge=0, le=STEP_INDEX_MAX, description="the step index this move is expected to take")
     action: Name
@@ -68,7 +68,7 @@ class ActionRequest(BaseModel):
 class PressRequest(BaseModel):
     """A press on a block begins a tower time step; ``block: null`` is the idle timeout."""
 
-    model_config = ConfigDict(extra="forbid")
+    model_config = ConfigDict(extra="forbid", strict=True)  # "1", 1.0 and true are not 1
 
     step_index: int = Field(ge=0, le=STEP_INDEX_MAX)
     block: int | None = Field(None, ge=0, le=BLOCK_MAX)
@@ -77,7 +77,7 @@ class PressRequest(BaseModel):
 class DropRequest(BaseModel):
     """The drop ends the time step: the pressed block and the area under it (null: no move)."""
 
-    model_config = ConfigDict(extra="forbid")
+    model_config = ConfigDict(extra="forbid", strict=True)  # "1", 1.0 and true are not 1
 
     step_index: int = Field(ge=0, le=STEP_INDEX_MAX)
     block: int | None = Field(None, ge=0, le=BLOCK_MAX)
@@ -91,13 +91,13 @@ class DropRequest(BaseModel):
 class PageAnswers(BaseModel):
     """A form page's answers by item id (Likert items 1..points; ``choice``/``why``; ``age``/``gender``)."""
 
-    model_config = ConfigDict(extra="forbid")
+    model_config = ConfigDict(extra="forbid", strict=True)  # "1", 1.0 and true are not 1
 
     answers: dict[ItemId, FreeText] = Field({}, max_length=ANSWERS_MAX)
 
 
 class PredictionRequest(BaseModel):
-    model_config = ConfigDict(extra="forbid")
+    model_config = ConfigDict(extra="forbid", strict=True)  # "1", 1.0 and true are not 1
 
     step_index: int = Field(ge=0, le=STEP_INDEX_MAX, description="the robot move this prediction follows")
     goal: Name

@@ -81,7 +81,14 @@ class SecurityHeadersMiddleware:
         if scope["type"] != "http":
             await self.app(scope, receive, send)
             return
-        extra = self._researcher if is_researcher_path(scope["path"]) else self._participant
+        path = scope["path"]
+        if is_researcher_path(path):
+            extra = self._researcher
+        elif path.startswith(("/api/", "/play/")):
+            # A session's pages and state (its completion code, too) are never kept by a cache.
+            extra = [*self._participant, (b"cache-control", b"no-store")]
+        else:
+            extra = self._participant
         names = {name for name, _ in extra}
 
         async def send_with_headers(message: Message) -> None:

@@ -63,7 +63,9 @@ FORMULA_SIGNS = frozenset("=+-@|;" "\uff1d\uff0b\uff0d\uff20\uff5c\uff1b" "\ufe6
 # What a spreadsheet may skip before such a sign: whitespace and line breaks, the byte-order mark,
 # zero-width characters and the bidirectional controls.
 INVISIBLE_LEAD = frozenset("\ufeff\u200b\u200c\u200d\u2060\u180e" "\u200e\u200f\u061c"
-                           "\u202a\u202b\u202c\u202d\u202e\u2066\u2067\u2068\u2069")
+                           "\u202a\u202b\u202c\u202d\u202e\u2066\u2067\u2068\u2069"
+                           "\u115f\u1160\u3164\uffa0\u2800"  # the Hangul fillers, the blank braille cell
+                           + "".join(chr(c) for c in range(0xFE00, 0xFE10)))  # variation selectors
 
 
 @dataclass(frozen=True)

@@ -31,6 +31,8 @@ def advance(session: StudySession) -> None:
 
 
 def _int_in(raw: str, low: int, high: int, what: str) -> int:
+    if not (raw.isascii() and raw.strip().lstrip("-").isdigit()):  # int() also reads "٣٠" and "１"
+        raise InvalidRequest(f"{what}: expected a whole number, got {raw!r}")
     try:
         value = int(raw)
     except (TypeError, ValueError):
@@ -38,6 +40,10 @@ def _int_in(raw: str, low: int, high: int, what: str) -> int:
     if not low <= value <= high:
         raise InvalidRequest(f"{what}: {value} is not between {low} and {high}")
     return value
+
+
+# How the error names an answer to the participant.
+ANSWER_NAMES = {"why": "to “Why?”", "gender_text": "in the self-description"}
 
 
 def _check_sizes(answers: dict[str, str]) -> None:
@@ -48,7 +54,8 @@ def _check_sizes(answers: dict[str, str]) -> None:
     try:
         for key, value in answers.items():
             check_text(key, max_length=ITEM_ID_MAX, what="an answer's name")
-            check_text(value, max_length=FREE_TEXT_MAX, multiline=True, what=f"the answer {key!r}")
+            check_text(value, max_length=FREE_TEXT_MAX, multiline=True,
+                       what=f"Your answer {ANSWER_NAMES.get(key, repr(key))}")
     except TextRefused as exc:
         raise InvalidRequest(str(exc)) from None
 
@@ -106,6 +113,9 @@ def record_answers(
     page = current_page(session)
     if page["kind"] in ("trials", "complete"):
         raise conflict("this page is finished by its task, not by a form")
+    # A browser sends a textarea's line breaks as CR LF but counts them (for maxlength) as one
+    # character: store and count them as LF, so that what the page allowed is allowed.
+    answers = {k: v.replace("\r\n", "\n") for k, v in answers.items()}
     for item_id, value, text in _answers_for(config, page, answers):
         db.add(Response(session_id=session.id, page_index=page_index, page=page["kind"],
                         condition=page.get("condition"), item_id=item_id, value=value, text=text))

@@ -17,7 +17,8 @@ from teamstudy.api.templating import templates
 from teamstudy.core.allowed_urls import allowed_completion_url, allowed_submit_origin
 from teamstudy.core.settings import Settings
 from teamstudy.core.text_fields import (
-    ANSWERS_MAX, NAME_MAX, RECRUITMENT_ID_MAX, SUBMIT_URL_MAX, TOKEN_MAX, TextRefused, check_text,
+    ANSWERS_MAX, ITEM_ID_MAX, NAME_MAX, RECRUITMENT_ID_MAX, SUBMIT_URL_MAX, TOKEN_MAX, TextRefused,
+    check_text,
 )
 from teamstudy.core.worker_identity import PLATFORM_PARAMS, normalized_id
 from teamstudy.db.models import StudySession, utcnow
@@ -134,6 +135,15 @@ async def start(request: Request, study_id: str, db: DbDep, catalog: CatalogDep,
 
 
 def _start(request: Request, study_id: str, form: Any, db: Any, catalog: Any, settings: Settings) -> Response:
+    for name in form:
+        try:
+            check_text(str(name), max_length=ITEM_ID_MAX, what="a form field's name")
+        except TextRefused as exc:
+            raise InvalidRequest(f"This study link is damaged ({exc}). Please open it again from "
+                                 "the page that gave it to you.") from None
+    if form.get("assignmentId") == PREVIEW:
+        raise InvalidRequest("This is a preview of the task: accept the task on Mechanical Turk "
+                             "first, then press Start.")
     params = _entry_params(form, settings)
     platform, worker = _worker(params)
     try:
@@ -171,11 +181,12 @@ def _prolific_url(session: StudySession, runtime: Any, settings: Settings) -> st
 
 
 def _render_page(request: Request, session: StudySession, runtime: Any, settings: Settings,
-                 error: str = "", status_code: int = 200) -> Response:
+                 error: str = "", status_code: int = 200, answers: dict[str, str] | None = None) -> Response:
     study = runtime.config
     page = session.pages[session.page_index]
     context: dict[str, Any] = {"study": study, "session_id": session.id, "page_index": session.page_index,
-                               "error": error, "title": study.title, "instructions": study.instructions}
+                               "error": error, "title": study.title, "instructions": study.instructions,
+                               "answers": answers or {}}
     kind = page["kind"]
     if kind == "trials":
         name = "play_tower.html" if runtime.is_tower else "play.html"
@@ -202,7 +213,7 @@ def _render_page(request: Request, session: StudySession, runtime: Any, settings
 
 
 def _page_of(request: Request, db: Any, catalog: Any, settings: Settings, session_id: str,
-             error: str = "", status_code: int = 200) -> Response:
+             error: str = "", status_code: int = 200, answers: dict[str, str] | None = None) -> Response:
     session = db.get(StudySession, session_id)
     if session is None:
         raise NotFound("This session does not exist. Please open the study link again.")
@@ -211,7 +222,7 @@ def _page_of(request: Request, db: Any, catalog: Any, settings: Settings, sessio
         db.commit()
     try:
         return _render_page(request, session, catalog.runtime_for(db, session.config_hash), settings,
-                            error, status_code)
+                            error, status_code, answers)
     finally:
         db.rollback()  # end the read transaction before the reply
 
@@ -236,12 +247,20 @@ def _submit(request: Request, session_id: str, page_index: int, form: Any, db: A
             settings: Settings) -> Response:
     answers = {str(k): str(v) for k, v in form.items()}
     try:
+        for name in answers:  # a field name is text the participant's browser sent, too
+            check_text(name, max_length=ITEM_ID_MAX, what="a form field's name")
+    except TextRefused as exc:
+        db.rollback()
+        return _page_of(request, db, catalog, settings, session_id, error=str(exc), status_code=422)
+    try:
         sessions.submit_page(db, catalog, session_id, page_index, answers)
     except Conflict:
         db.rollback()  # a repeated or stale form: show the page the session is really on
     except InvalidRequest as exc:
         db.rollback()
-        return _page_of(request, db, catalog, settings, session_id, error=exc.message, status_code=422)
+        # The page comes back with the error and with what the participant had entered.
+        return _page_of(request, db, catalog, settings, session_id, error=exc.message, status_code=422,
+                        answers=answers)
     session = db.get(StudySession, session_id)
     assert session is not None
     runtime = catalog.runtime_for(db, session.config_hash)
