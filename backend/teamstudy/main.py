@@ -24,6 +24,15 @@ from teamstudy.services.errors import ServiceError, TurnedAway
 __all__ = ["create_app"]
 
 
+# Starlette's own words for an unknown address or method, and what a participant reads instead.
+GENERIC = {"Not Found", "Method Not Allowed"}
+PAGE_MESSAGES = {
+    404: "There is no page at this address. Please check the link you were given, or open the "
+         "study link again.",
+    405: "This page cannot be opened that way. Please open the study link again.",
+}
+
+
 def _wants_html(request: Request) -> bool:
     return not request.url.path.startswith("/api/")
 
@@ -85,7 +94,8 @@ def create_app(settings: Settings | None = None, catalog: StudyCatalog | None = 
         if 300 <= exc.status_code < 400:
             return Response(status_code=exc.status_code, headers=headers)
         if _wants_html(request):
-            return templates.TemplateResponse(request, "error.html", {"message": exc.detail},
+            message = PAGE_MESSAGES.get(exc.status_code, exc.detail) if exc.detail in GENERIC else exc.detail
+            return templates.TemplateResponse(request, "error.html", {"message": message},
                                               status_code=exc.status_code, headers=headers)
         return JSONResponse({"detail": exc.detail}, status_code=exc.status_code, headers=headers)
 

@@ -62,3 +62,12 @@ def test_condition_override_can_be_turned_off(settings, catalog) -> None:
         assert page.status_code == 303  # started, with the condition the server assigned
         index = c.get("/").text
         assert "condition=" not in index and "legibility" not in index  # no condition names shown
+
+
+def test_an_unknown_address_gets_a_page_that_says_what_to_do(client) -> None:
+    r = client.get("/no/such/page")
+    assert r.status_code == 404 and "There is no page at this address" in r.text and "<h1>" in r.text
+    r = client.delete("/s/tasc-nav1")
+    assert r.status_code == 405 and "cannot be opened that way" in r.text
+    api = client.get("/api/no/such")
+    assert api.status_code == 404 and api.json() == {"detail": "Not Found"}

@@ -265,7 +265,8 @@ def test_logging_out_forgets_the_cookie_and_get_does_not_log_out(open_client) ->
     assert open_client.get("/researcher/logout", follow_redirects=False).status_code == 405
     assert open_client.get("/researcher/").status_code == 200  # still logged in
     r = open_client.post("/researcher/logout", follow_redirects=False)
-    assert r.status_code == 303 and r.headers["location"] == "/researcher/login"
+    assert r.status_code == 303 and r.headers["location"] == "/researcher/login?logged_out=1"
+    assert "You are logged out." in open_client.get(r.headers["location"]).text
     attributes = [a.lower() for a in r.headers["set-cookie"].split("; ")]
     assert attributes[0] == 'ts_researcher=""' and "max-age=0" in attributes
     assert "ts_researcher" not in open_client.cookies

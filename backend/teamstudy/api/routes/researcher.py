@@ -82,7 +82,7 @@ def _throttle(request: Request) -> LoginThrottle:
 def _locked_message(seconds: int) -> str:
     minutes = math.ceil(seconds / 60)
     return (f"Too many wrong tokens from your address: logging in is locked for "
-            f"{minutes} minute{'s' if minutes != 1 else ''}.")
+            f"{minutes} minute{'s' if minutes != 1 else ''}, even with the right token. Try again then.")
 
 
 def _refuse_if_locked(request: Request) -> None:
@@ -123,8 +123,8 @@ PageAuth = Annotated[None, Depends(require_page)]
 
 
 def _login_page(request: Request, error: str = "", status_code: int = 200,
-                headers: dict[str, str] | None = None) -> Response:
-    return templates.TemplateResponse(request, "researcher_login.html", {"error": error},
+                headers: dict[str, str] | None = None, notice: str = "") -> Response:
+    return templates.TemplateResponse(request, "researcher_login.html", {"error": error, "notice": notice},
                                       status_code=status_code, headers=headers)
 
 
@@ -138,7 +138,11 @@ StudyFilter = Annotated[str | None, Query(pattern=r"^[a-z0-9][a-z0-9_-]*$", max_
             responses={**html_page("the login form"), **page_errors(403)})
 def login_form(request: Request, settings: SettingsDep) -> Response:
     _open_token(settings)
-    return _login_page(request)
+    wait = _throttle(request).retry_after(_address(request))
+    if wait is not None:  # say so before the researcher types a token that will be refused
+        return _login_page(request, _locked_message(wait))
+    notice = "You are logged out." if request.query_params.get("logged_out") == "1" else ""
+    return _login_page(request, notice=notice)
 
 
 @router.post("/researcher/login", response_class=RedirectResponse, status_code=303,
@@ -166,7 +170,7 @@ def login(request: Request, settings: SettingsDep, token: Annotated[str, Form()]
              responses={**redirect("logged out: the login form"), **page_errors()})
 def logout(request: Request) -> Response:
     """Forget the login cookie in this browser. POST only: a link or image cannot log one out."""
-    response = RedirectResponse("/researcher/login", status_code=303)
+    response = RedirectResponse("/researcher/login?logged_out=1", status_code=303)
     response.delete_cookie(COOKIE, httponly=True, samesite="strict", secure=request.url.scheme == "https")
     return response
 
