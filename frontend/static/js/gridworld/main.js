@@ -140,8 +140,13 @@ function askPrediction(v) {
   const box = document.getElementById("prediction-goals");
   if (!box.childElementCount) {
     for (const g of v.task.goals) {
+      // Built as nodes, not HTML: a goal's name is text, whatever the study file holds.
       const label = document.createElement("label");
-      label.innerHTML = `<input type="radio" name="goal" value="${g.name}"> ${g.name} `;
+      const input = document.createElement("input");
+      input.type = "radio";
+      input.name = "goal";
+      input.value = g.name;
+      label.append(input, ` ${g.name} `);
       box.appendChild(label);
     }
   }
