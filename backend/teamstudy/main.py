@@ -65,6 +65,9 @@ def create_app(settings: Settings | None = None, catalog: StudyCatalog | None = 
     )
     app.state.login_throttle = LoginThrottle(settings.login_max_failures, settings.login_window_seconds)
     install_access_log_scrubber(settings.pseudonym_key_bytes())
+    # Unset, the simulation key is generated now and kept under data/, where a local simulate
+    # finds it (core/settings.py).
+    settings.simulation_key_value()
 
     @app.get("/healthz", responses=api_errors())
     def healthz() -> dict[str, object]:

@@ -70,3 +70,10 @@ def test_the_condition_override_is_off_by_default(settings, catalog) -> None:
         assert r.status_code == 422 and "pilot" in r.json()["detail"]
         landing = c.get("/s/tasc-nav1?condition=value")
         assert 'name="condition"' not in landing.text
+
+
+def test_serve_generates_the_key_at_start_up(tmp_path, catalog) -> None:
+    settings = Settings(database_url=f"sqlite:///{tmp_path / 'k.db'}", cache_dir=tmp_path / "data" / "cache")
+    assert not (tmp_path / "data" / "simulation.key").exists()
+    create_app(settings, catalog)
+    assert len((tmp_path / "data" / "simulation.key").read_text()) == 64
