@@ -29,15 +29,19 @@ def sessions_in(db_url: str) -> int:
         return len(db.scalars(select(StudySession)).all())
 
 
-def post_study_page(client, db_url: str) -> tuple[str, int]:
-    """A nav 2 session moved to its post-study page (choice and free text)."""
-    created = client.post("/api/studies/tasc-nav2/sessions", json={}).json()
-    sid = created["session_id"]
+def session_on(client, db_url: str, study: str, kind: str) -> tuple[str, int]:
+    """A new session of ``study`` moved to its first page of ``kind``; (session id, page index)."""
+    sid = client.post(f"/api/studies/{study}/sessions", json={}).json()["session_id"]
     with session_factory(db_url)() as db:
         s = db.get(StudySession, sid)
-        s.page_index = next(i for i, p in enumerate(s.pages) if p["kind"] == "post_study")
+        s.page_index = next(i for i, p in enumerate(s.pages) if p["kind"] == kind)
         db.commit()
         return sid, s.page_index
+
+
+def post_study_page(client, db_url: str) -> tuple[str, int]:
+    """A nav 2 session moved to its post-study page (choice and free text)."""
+    return session_on(client, db_url, "tasc-nav2", "post_study")
 
 
 def test_a_body_over_the_limit_gets_413(client, db_url) -> None:
@@ -113,13 +117,7 @@ def test_control_characters_get_422_and_the_page_can_still_be_sent(client, db_ur
 
 
 def test_demographics_free_text_with_nul(client, db_url) -> None:
-    created = client.post("/api/studies/tasc-nav1/sessions", json={}).json()
-    sid = created["session_id"]
-    with session_factory(db_url)() as db:
-        s = db.get(StudySession, sid)
-        s.page_index = next(i for i, p in enumerate(s.pages) if p["kind"] == "demographics")
-        db.commit()
-        index = s.page_index
+    sid, index = session_on(client, db_url, "tasc-nav1", "demographics")
     r = client.post(f"/api/sessions/{sid}/pages/{index}", json={"answers": {"gender": "4", "gender_text": "a\x00"}})
     assert r.status_code == 422 and "U+0000" in r.json()["detail"]
     form = client.post(f"/play/{sid}/pages/{index}", data={"gender": "4", "gender_text": "a\x00"})
@@ -165,14 +163,9 @@ def test_form_field_names_and_numbers_are_checked_too(client, db_url) -> None:
     assert client.post("/s/tasc-nav1/start", data={"work\x00erId": "AB"}).status_code == 422
     assert client.post("/s/tasc-nav1/start", data={"assignmentId": "ASSIGNMENT_ID_NOT_AVAILABLE"}).status_code == 422
     assert sessions_in(db_url) == 0
-    created = client.post("/api/studies/tasc-nav1/sessions", json={}).json()
-    sid = created["session_id"]
+    sid, _ = session_on(client, db_url, "tasc-nav1", "consent")
     assert client.post(f"/play/{sid}/pages/0", data={"agree": "yes", "x\x00": "1"}).status_code == 422
-    with session_factory(db_url)() as db:
-        s = db.get(StudySession, sid)
-        s.page_index = next(i for i, p in enumerate(s.pages) if p["kind"] == "demographics")
-        db.commit()
-        index = s.page_index
+    sid, index = session_on(client, db_url, "tasc-nav1", "demographics")
     for age in ("٣٠", "３０", "30.0", " "):
         r = client.post(f"/api/sessions/{sid}/pages/{index}", json={"answers": {"age": age}})
         assert r.status_code == 422, age
