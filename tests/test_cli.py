@@ -205,3 +205,22 @@ def test_create_hit_reports_an_invalid_study_file(tmp_path: Path) -> None:
                      "--assignments", "3", "--base-url", "https://study.example.org")
     assert out.returncode == 2 and "Traceback" not in out.stderr
     assert f"{tmp_path / 'broken.yaml'}:1 task: Field required" in out.stderr.splitlines()
+
+
+def test_validate_agrees_with_serve_on_ids_suffixes_and_limits(tmp_path: Path) -> None:
+    nav1 = (REPO_ROOT / "studies/tasc-nav1.yaml").read_text()
+    (tmp_path / "a.yaml").write_text(nav1)
+    (tmp_path / "b.yml").write_text(nav1)  # serve reads .yml too
+    out = run("validate", str(tmp_path / "a.yaml"), str(tmp_path / "b.yml"))
+    assert out.returncode == 1
+    assert f"{tmp_path / 'b.yml'} id: study id 'tasc-nav1' is used twice (also in {tmp_path / 'a.yaml'})" in out.stderr
+    served = run("serve", env={"STUDIES_DIR": str(tmp_path), "DATABASE_URL": f"sqlite:///{tmp_path / 'x.db'}"})
+    assert served.returncode == 2 and "is used twice" in served.stderr
+    small = run("validate", "studies/tasc-nav1.yaml", "studies/tasc-tower.yaml", env={"MAX_TASK_STATES": "10000"})
+    assert small.returncode == 1 and "studies/tasc-nav1.yaml: ok" in small.stdout
+    assert "a 7-block tower has 37,201 states" in small.stderr and "10,000 states" in small.stderr
+    huge = tmp_path / "huge.yaml"
+    tower = (REPO_ROOT / "studies/tasc-tower.yaml").read_text()
+    huge.write_text(tower.replace("    blocks:\n", "    blocks:\n" + "      - {color: red, size: small}\n" * 4000, 1))
+    out = run("validate", str(huge))
+    assert out.returncode == 1 and "at most 16 items" in out.stderr and "Traceback" not in out.stderr

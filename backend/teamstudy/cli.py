@@ -130,14 +130,20 @@ def cmd_validate(args: argparse.Namespace) -> int:
     from teamstudy.study.loader import StudyError, load_study
 
     failed = 0
+    seen: dict[str, str] = {}
     for path in args.files:
         try:
             study = load_study(path)
         except StudyError as exc:
             failed += 1
             print(str(exc), file=sys.stderr)
-        else:
-            print(f"{path}: ok ({study.id}, {len(study.conditions)} conditions, {study.design}-subjects)")
+            continue
+        if study.id in seen:  # serve loads a folder of studies: one id, one study
+            failed += 1
+            print(f"{path} id: study id {study.id!r} is used twice (also in {seen[study.id]})", file=sys.stderr)
+            continue
+        seen[study.id] = path
+        print(f"{path}: ok ({study.id}, {len(study.conditions)} conditions, {study.design}-subjects)")
     return 1 if failed else 0
 
 

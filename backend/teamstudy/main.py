@@ -6,6 +6,7 @@ from fastapi import FastAPI, Request
 from fastapi.exceptions import RequestValidationError
 from fastapi.responses import JSONResponse, Response
 from fastapi.staticfiles import StaticFiles
+from sqlalchemy.exc import OperationalError
 from starlette.exceptions import HTTPException as StarletteHTTPException
 
 from teamstudy.api.access_log import install_access_log_scrubber
@@ -69,8 +70,10 @@ def create_app(settings: Settings | None = None, catalog: StudyCatalog | None = 
     # finds it (core/settings.py).
     settings.simulation_key_value()
 
+    # On the event loop, not in the thread pool: requests waiting there on a database lock must
+    # not make the health check (and so the container) look dead.
     @app.get("/healthz", responses=api_errors())
-    def healthz() -> dict[str, object]:
+    async def healthz() -> dict[str, object]:
         return {"ok": True, "studies": sorted(catalog.studies)}
 
     @app.exception_handler(ServiceError)
@@ -88,6 +91,17 @@ def create_app(settings: Settings | None = None, catalog: StudyCatalog | None = 
         if exc.state is not None:
             body["state"] = exc.state
         return JSONResponse(body, status_code=exc.status_code)
+
+    @app.exception_handler(OperationalError)
+    def database_busy(request: Request, exc: OperationalError) -> Response:
+        """A lock not granted in time (SQLite's busy timeout) or a database gone away: nothing
+        was stored, so the participant can simply try again."""
+        message = "The server is busy and could not save this just now. Please try again in a moment."
+        headers = {"Retry-After": "5"}
+        if _wants_html(request):
+            return templates.TemplateResponse(request, "error.html", {"message": message},
+                                              status_code=503, headers=headers)
+        return JSONResponse({"detail": message}, status_code=503, headers=headers)
 
     @app.exception_handler(StarletteHTTPException)
     def http_error(request: Request, exc: StarletteHTTPException) -> Response:

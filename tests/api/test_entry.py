@@ -211,7 +211,25 @@ def test_another_site_cannot_post_our_forms(client, db_url) -> None:
         assert client.post("/researcher/logout", headers=headers).status_code == 403
     with session_factory(db_url)() as db:
         assert db.scalars(select(StudySession)).all() == []
+    # A privacy mode's "null" origin is trusted only with the browser's own same-origin label.
+    null_ok = client.post("/s/tasc-nav1/start", data={"workerId": "NULLOK", "assignmentId": "N1", "hitId": "H"},
+                          headers={"Origin": "null", "Sec-Fetch-Site": "same-origin"}, follow_redirects=False)
+    assert null_ok.status_code == 303
     # The participant's own page (same origin) and clients that are not browsers are served.
     own = client.post("/s/tasc-nav1/start", data=MTURK, follow_redirects=False,
                       headers={"Origin": "http://testserver", "Sec-Fetch-Site": "same-origin"})
     assert own.status_code == 303
+
+
+def test_many_prolific_participants_share_one_study_id(client, db_url) -> None:
+    """A Prolific STUDY_ID is every participant's; only the SESSION_ID is one worker's."""
+    sids = set()
+    for i in range(3):
+        r = start(fresh_browser(client), {"PROLIFIC_PID": f"5f00000000000000000000{i:02d}",
+                                          "STUDY_ID": "6a1b", "SESSION_ID": f"se{i}"}, "tasc-nav2")
+        assert r.status_code == 303, r.text
+        sids.add(r.headers["location"])
+    assert len(sids) == 3
+    taken = start(fresh_browser(client), {"PROLIFIC_PID": "5fother", "STUDY_ID": "6a1b", "SESSION_ID": "se1"},
+                  "tasc-nav2")
+    assert taken.status_code == 403  # that Prolific session is another participant's

@@ -84,3 +84,18 @@ def test_a_held_write_lock_does_not_delay_other_requests(server, monkeypatch, ro
         lock.close()
         worker.join(timeout=60)
     assert result["r"].status_code == 303
+
+
+def test_a_lock_not_granted_in_time_is_a_503_that_stores_nothing(client, monkeypatch) -> None:
+    """SQLite's busy timeout (or a database gone away) is the server being busy: 503 with
+    Retry-After, and a page that says to try again, never a 500."""
+    from sqlalchemy.exc import OperationalError
+
+    def locked(*args, **kwargs):  # type: ignore[no-untyped-def]
+        raise OperationalError("BEGIN IMMEDIATE", {}, Exception("database is locked"))
+
+    monkeypatch.setattr(sessions, "create_session", locked)
+    api = client.post("/api/studies/tasc-nav1/sessions", json={})
+    assert api.status_code == 503 and api.headers["retry-after"] == "5" and "try again" in api.json()["detail"]
+    page = client.post("/s/tasc-nav1/start", data={})
+    assert page.status_code == 503 and "try again in a moment" in page.text

@@ -272,3 +272,17 @@ def test_logging_out_forgets_the_cookie_and_get_does_not_log_out(open_client) ->
     assert "ts_researcher" not in open_client.cookies
     r = open_client.get("/researcher/", follow_redirects=False)
     assert r.status_code == 303 and r.headers["location"] == "/researcher/login"
+
+
+def test_an_ipv6_client_cannot_rotate_through_its_64() -> None:
+    from types import SimpleNamespace
+
+    from teamstudy.api.routes.researcher import _address
+
+    def addr(host: str) -> str:
+        return _address(SimpleNamespace(client=SimpleNamespace(host=host)))  # type: ignore[arg-type]
+
+    assert addr("2001:db8:1:2::1") == addr("2001:db8:1:2:ffff::9") == "2001:db8:1:2::/64"
+    assert addr("2001:db8:1:3::1") != addr("2001:db8:1:2::1")
+    assert addr("::ffff:10.0.0.7") == addr("10.0.0.7") == "10.0.0.7"
+    assert addr("testclient") == "testclient"

@@ -37,3 +37,19 @@ def test_an_old_snapshot_with_a_typo_still_runs_and_exports(client, db_url, cata
         export_all(db, tmp_path, key=b"k")
     stored = json.loads((tmp_path / "configs" / f"{OLD}.json").read_text())
     assert stored["config"]["task"]["params"]["goal_rewrad"] == 5  # the export keeps it as stored
+
+
+def test_an_old_snapshot_read_as_the_rules_then_did() -> None:
+    """A float grid size (cut to an int then) and a completion link on a host now refused."""
+    from teamstudy.study.loader import load_study
+    from teamstudy.core.settings import REPO_ROOT
+
+    snapshot = snapshot_of(load_study(REPO_ROOT / "studies" / "tasc-nav2.yaml"))
+    snapshot["task"]["params"] = {**snapshot["task"]["params"], "width": 10.0}
+    snapshot["recruitment"]["prolific_completion_url"] = "https://prolific.example/done"
+    config = StudyConfig.from_snapshot(snapshot)
+    assert config.task.params["width"] == 10 and isinstance(config.task.params["width"], int)
+    assert config.recruitment.prolific_completion_url == "https://prolific.example/done"
+    from teamstudy.study.runtime import StudyRuntime
+
+    assert StudyRuntime(config).task.spec.width == 10

@@ -8,9 +8,10 @@ import pytest
 from teamstudy.services.export import neutralize
 
 SIGNS = "=+-@|;"
-FULL_WIDTH = "＝＋－＠｜；"
+FULL_WIDTH = "＝＋－＠｜；\ufe62\ufe63\ufe66\ufe6b\ufe54"  # and the small forms
 LEADS = [" ", "  ", "\n", "\r\n", "\t", "\u00a0", "\u3000", "\ufeff", "\u200b", "\u200d", "\u2060",
-         "\u200e", "\u200f", "\u202e", "\u2066", "\u061c", " \ufeff\u202e ", "\ufe0f", "\u3164", "\u2800"]
+         "\u200e", "\u200f", "\u202e", "\u2066", "\u061c", " \ufeff\u202e ", "\ufe0f", "\u3164", "\u2800", "\u00ad",
+         "\u2061", "\u2064"]
 
 
 @pytest.mark.parametrize("sign", list(SIGNS + FULL_WIDTH + "\u2212"))

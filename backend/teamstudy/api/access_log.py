@@ -14,15 +14,14 @@ import logging
 import re
 from urllib.parse import unquote, unquote_plus
 
-from teamstudy.core.worker_identity import PLATFORM_OF_PARAM, normalized_id, worker_key
+from teamstudy.core.worker_identity import PLATFORMS, normalized_id, platform_of_worker_param, worker_key
 from teamstudy.services.export import pseudonym
 
 __all__ = ["RECRUITMENT_PARAMS", "AccessLogScrubber", "install_access_log_scrubber", "scrub_target"]
 
 # Matched without regard to case: a variant spelling is dropped too, not logged in clear.
 RECRUITMENT_PARAMS = frozenset(
-    name.lower()
-    for name in ("workerId", "assignmentId", "hitId", "turkSubmitTo", "PROLIFIC_PID", "STUDY_ID", "SESSION_ID")
+    name.lower() for name in (*(n for p in PLATFORMS.values() for n in p.id_params), "turkSubmitTo")
 )
 _UUID = re.compile(r"[0-9a-f]{8}-[0-9a-f]{4}-[0-9a-f]{4}-[0-9a-f]{4}-[0-9a-f]{12}", re.IGNORECASE)
 
@@ -34,7 +33,7 @@ def _alias(key: bytes, value: str) -> str:
 def _as_exported(name: str, value: str) -> str:
     """A worker id as the export pseudonymizes it (its platform's spelling and namespace), so a
     worker's log pseudonym is their participant_id; other values as they are."""
-    platform = next((p for n, p in PLATFORM_OF_PARAM.items() if n.lower() == name.lower()), None)
+    platform = platform_of_worker_param(name)
     if platform is None:
         return value
     try:

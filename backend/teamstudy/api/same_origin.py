@@ -28,14 +28,17 @@ def _header(scope: Scope, name: bytes) -> str | None:
 
 
 def _from_elsewhere(scope: Scope) -> bool:
-    if _header(scope, b"sec-fetch-site") == "cross-site":
+    site = _header(scope, b"sec-fetch-site")
+    if site in ("cross-site", "same-site"):
         return True
     origin = _header(scope, b"origin")
     if origin is None:
         return False
+    if origin == "null":  # a privacy mode or a sandboxed frame: trust the browser's own label
+        return site != "same-origin"
     host = (_header(scope, b"host") or "").lower()
     # Behind the proxy the scheme differs (https outside, http here): compare host and port.
-    return origin == "null" or urlsplit(origin).netloc.lower() != host
+    return urlsplit(origin).netloc.lower() != host
 
 
 class SameOriginPosts:

@@ -52,6 +52,10 @@ class Settings(BaseSettings):
     # address is locked out for the window. The address comes from the trusted proxy header.
     login_max_failures: int = 5
     login_window_seconds: int = 900
+    # The largest task a study may configure (estimated before anything is built): the defaults
+    # let an 8-block tower through and refuse 9 blocks (tasks/task_size.py).
+    max_task_states: int = 1_000_000
+    max_task_memory_gib: float = 2.0
     # How long a researcher login cookie lasts.
     login_cookie_hours: int = 12
     # Key of the keyed hash that pseudonymizes recruitment ids in exports; unset, one is generated

@@ -18,7 +18,7 @@ from typing import Annotated, Any
 from pydantic import AfterValidator, Field
 
 __all__ = [
-    "ANSWER_MAX", "ANSWERS_MAX", "FREE_TEXT_MAX", "ITEM_ID_MAX", "NAME_MAX", "RECRUITMENT_ID_MAX",
+    "ANSWERS_MAX", "FREE_TEXT_MAX", "ITEM_ID_MAX", "NAME_MAX", "RECRUITMENT_ID_MAX",
     "TOKEN_MAX", "FreeText", "ItemId", "Name", "RecruitmentId", "Token", "TextRefused",
     "check_text",
 ]
@@ -33,7 +33,6 @@ NAME_MAX = 100
 ITEM_ID_MAX = 100
 # One answer: free text ("why", "gender_text"); the responses.text column holds 5,000.
 FREE_TEXT_MAX = 5000
-ANSWER_MAX = FREE_TEXT_MAX
 # Answers on one page (a questionnaire has tens of items).
 ANSWERS_MAX = 200
 # A resume token (secrets.token_urlsafe(24) is 32 characters).
@@ -71,6 +70,8 @@ def _limited(max_length: int, *, min_length: int = 0, multiline: bool = False) -
     the limits in its JSON schema."""
 
     def check(value: str) -> str:
+        if multiline:  # CR LF counts (and is kept) as one line break, as the forms count it
+            value = value.replace("\r\n", "\n")
         if len(value) < min_length:
             raise TextRefused("the value is empty")
         return check_text(value, max_length=max_length, multiline=multiline, what="the value")

@@ -59,12 +59,14 @@ SURVEY_COLUMNS = [
 ]
 # What a spreadsheet may take for the start of a formula (or of a DDE command): the ASCII signs,
 # their full-width and small forms (some spreadsheets fold them to ASCII), and the minus sign.
-FORMULA_SIGNS = frozenset("=+-@|;" "\uff1d\uff0b\uff0d\uff20\uff5c\uff1b" "\ufe62\ufe63\ufe66\u2212")
+FORMULA_SIGNS = frozenset("=+-@|;" "\uff1d\uff0b\uff0d\uff20\uff5c\uff1b"
+                          "\ufe62\ufe63\ufe66\ufe6b\ufe54\u2212")
 # What a spreadsheet may skip before such a sign: whitespace and line breaks, the byte-order mark,
 # zero-width characters and the bidirectional controls.
 INVISIBLE_LEAD = frozenset("\ufeff\u200b\u200c\u200d\u2060\u180e" "\u200e\u200f\u061c"
                            "\u202a\u202b\u202c\u202d\u202e\u2066\u2067\u2068\u2069"
                            "\u115f\u1160\u3164\uffa0\u2800"  # the Hangul fillers, the blank braille cell
+                           "\u00ad\u2061\u2062\u2063\u2064"  # the soft hyphen, invisible operators
                            + "".join(chr(c) for c in range(0xFE00, 0xFE10)))  # variation selectors
 
 

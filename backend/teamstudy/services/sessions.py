@@ -18,6 +18,7 @@ from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session
 
 from teamstudy.agents.tasc.goal_inference import uniform_belief
+from teamstudy.core.worker_identity import PLATFORMS
 from teamstudy.db.models import ConfigSnapshot, EntryLog, StudySession, Trial, utcnow
 from teamstudy.services import flow, gridworld_play, tower_play
 from teamstudy.services.assignment import assign_cell, lock_study
@@ -37,12 +38,9 @@ __all__ = [
 
 
 # Without the resume cookie, a worker resumes only with the ids the platform gave the entry that
-# created the session: psiTurk's (workerId, assignmentId, hitId) on MTurk, (PROLIFIC_PID, STUDY_ID,
-# SESSION_ID) on Prolific. A worker id alone is no credential: it shows in URLs and screenshots.
-RESUME_KEYS: dict[str, tuple[str, ...]] = {
-    "mturk": ("assignmentId", "hitId"),
-    "prolific": ("STUDY_ID", "SESSION_ID"),
-}
+# created the session (core/worker_identity.py: psiTurk's (workerId, assignmentId, hitId) on MTurk,
+# (PROLIFIC_PID, STUDY_ID, SESSION_ID) on Prolific). A worker id alone is no credential: it shows
+# in URLs and screenshots.
 # One answer whether the worker's session is under way or finished: a stranger who knows a
 # worker id learns nothing about that worker's session (the entry log keeps which it was).
 ALREADY_STARTED = (
@@ -74,23 +72,23 @@ def _ids_of_another_worker(
 ) -> bool:
     """True when the entry's assignment (MTurk) or Prolific session already belongs to another
     worker's session in the group: the platform gives each of those ids to one worker only."""
-    names = RESUME_KEYS.get(platform)
-    if not names or not params.get(names[0]):
+    known = PLATFORMS.get(platform)
+    if known is None or not params.get(known.per_worker):
         return False
     other = db.scalar(
         select(StudySession.id).where(
             StudySession.study_group == study.group, StudySession.platform == platform,
             StudySession.worker_id != worker_id,
-            StudySession.entry_params[names[0]].as_string() == params[names[0]],
+            StudySession.entry_params[known.per_worker].as_string() == params[known.per_worker],
         ).limit(1)
     )
     return other is not None
 
 
 def _holds_resume_key(session: StudySession, platform: str, params: dict[str, str]) -> bool:
-    names = RESUME_KEYS.get(platform)
+    known = PLATFORMS.get(platform)
     stored = session.entry_params or {}
-    return bool(names) and all(params.get(n) and stored.get(n) == params[n] for n in names)  # type: ignore[union-attr]
+    return known is not None and all(params.get(n) and stored.get(n) == params[n] for n in known.resume_key)
 
 
 def _resumable(
@@ -114,7 +112,7 @@ def _enter_as_known_worker(
 ) -> dict[str, Any] | None:
     """Resume the worker's session if this entry proves it is theirs; refuse (and log) an entry
     that cannot; None for a worker id not seen in this study's group."""
-    lock_study(db, study.group)
+    lock_study(db, f"group:{study.group}")  # not a study's own lock: a group may share a study's id
     earlier = _existing_sessions(db, study, platform, worker_id)
     if not earlier:
         if _ids_of_another_worker(db, study, platform, worker_id, params):
@@ -160,7 +158,7 @@ def create_session(
 
     A worker id already seen in the study's group (on the same platform) resumes its session
     only with that session's ``resume_token`` (the cookie) or the platform ids of the entry that
-    created it (``RESUME_KEYS``); any other entry with that worker id is refused with TurnedAway
+    created it (``Platform.resume_key``); any other entry with that worker id is refused with TurnedAway
     and logged, and the existing session is left as it was.
     """
     study = catalog.studies.get(study_id)

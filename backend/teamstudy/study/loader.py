@@ -28,7 +28,8 @@ from teamstudy.study.schema import StudyConfig, TaskConfig
 from teamstudy.study.validation_messages import located_messages
 from teamstudy.study.yaml_source import line_of, read_study_yaml
 from teamstudy.tasks.registry import build_task, estimate_size
-from teamstudy.tasks.task_size import DEFAULT_TASK_LIMITS, TaskLimits
+from teamstudy.core.settings import get_settings
+from teamstudy.tasks.task_size import GIB, TaskLimits
 
 __all__ = [
     "StudyError", "StudyProblem", "canonical_json", "config_hash", "load_studies", "load_study",
@@ -44,10 +45,19 @@ def config_hash(config: dict[str, Any]) -> str:
     return hashlib.sha256(canonical_json(config).encode()).hexdigest()[:16]
 
 
-def load_study(path: Path | str, *, limits: TaskLimits = DEFAULT_TASK_LIMITS) -> StudyConfig:
+def settings_task_limits() -> TaskLimits:
+    """The task size limit of the settings (MAX_TASK_STATES, MAX_TASK_MEMORY_GIB), which
+    ``validate`` and ``serve`` both read."""
+    settings = get_settings()
+    return TaskLimits(max_states=settings.max_task_states,
+                      max_memory_bytes=int(settings.max_task_memory_gib * GIB))
+
+
+def load_study(path: Path | str, *, limits: TaskLimits | None = None) -> StudyConfig:
     """Parse and validate one study file; raises StudyError listing every problem, in line order.
 
-    ``limits`` bounds the task's size (states and memory to build and solve it).
+    ``limits`` bounds the task's size (states and memory to build and solve it); by default the
+    settings' limit (``settings_task_limits``).
     """
     path = Path(path)
     name = str(path)
@@ -65,7 +75,7 @@ def load_study(path: Path | str, *, limits: TaskLimits = DEFAULT_TASK_LIMITS) ->
     task = study.task if study is not None else _valid_task(source.data.get("task"))
     if task is not None:
         size = estimate_size(task.type, task.params)
-        too_big = limits.problem(size)
+        too_big = (limits or settings_task_limits()).problem(size)
         if too_big is not None:
             problems.append(problem(("task", "params", *size.where), too_big))
         elif study is not None:
@@ -88,19 +98,31 @@ def _valid_task(data: Any) -> TaskConfig | None:
         return None
 
 
-def load_studies(directory: Path, *, limits: TaskLimits = DEFAULT_TASK_LIMITS) -> dict[str, StudyConfig]:
-    """Every ``*.yaml`` study in ``directory`` by id; raises StudyError listing all problems of
-    all files (file by file, each in line order)."""
+STUDY_SUFFIXES = (".yaml", ".yml")
+
+
+def load_studies(directory: Path, *, limits: TaskLimits | None = None) -> dict[str, StudyConfig]:
+    """Every ``*.yaml`` (or ``*.yml``) study in ``directory`` by id; raises StudyError listing all
+    problems of all files (file by file, each in line order)."""
+    return load_study_files(sorted(p for p in directory.iterdir() if p.suffix in STUDY_SUFFIXES),
+                            limits=limits)
+
+
+def load_study_files(paths: list[Path], *, limits: TaskLimits | None = None) -> dict[str, StudyConfig]:
+    """The given study files by id, as the server loads them: a study id used twice is an error."""
     studies: dict[str, StudyConfig] = {}
+    first_file: dict[str, Path] = {}
     problems: list[StudyProblem] = []
-    for path in sorted(directory.glob("*.yaml")):
+    for path in paths:
         try:
             study = load_study(path, limits=limits)
         except StudyError as exc:
             problems.extend(exc.problems)
             continue
         if study.id in studies:
-            problems.append(StudyProblem(str(path), None, "id", f"study id {study.id!r} is used twice"))
+            problems.append(StudyProblem(str(path), None, "id",
+                                         f"study id {study.id!r} is used twice (also in {first_file[study.id]})"))
+        first_file.setdefault(study.id, path)
         studies[study.id] = study
     if problems:
         raise StudyError(problems)

@@ -15,7 +15,11 @@ from __future__ import annotations
 from typing import Annotated, Any, Literal
 from urllib.parse import urlsplit
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+from pydantic import (
+    BaseModel, ConfigDict, Field, ValidationError, ValidationInfo, field_validator, model_validator,
+)
+
+from teamstudy.core.settings import get_settings
 
 from teamstudy.study.validation_messages import located_messages
 from teamstudy.tasks.gridworld.params import cost_table_problems
@@ -33,7 +37,10 @@ SLUG = r"^[a-z0-9][a-z0-9_-]*$"
 #: The hosts a Prolific completion link may point at (https only): the participant is sent there
 #: when they finish, so a typo or a foreign host would send them, and their completion code,
 #: elsewhere. The server's ``prolific_completion_hosts`` setting has the same default.
-PROLIFIC_COMPLETION_HOSTS = ("app.prolific.com", "app.prolific.co")
+def prolific_completion_hosts() -> tuple[str, ...]:
+    """The hosts a Prolific completion URL may name: the server's setting (default
+    app.prolific.com and app.prolific.co), so that validate and serve agree."""
+    return tuple(get_settings().prolific_completion_hosts)
 #: Longest lease: an unfinished session holds its cell this long. Seven days is far beyond any
 #: sitting; an unbounded value (``.inf``, 1e300) overflows the server's date arithmetic.
 MAX_LEASE_MINUTES = 7 * 24 * 60
@@ -92,6 +99,11 @@ class AgentConfig(StrictModel):
     robot_knows_goal: bool = False
 
 
+def _stored(info: ValidationInfo) -> bool:
+    """True while a stored session's snapshot is read back (StudyConfig.from_snapshot)."""
+    return bool(info.context and info.context.get("stored_snapshot"))
+
+
 class TaskConfig(StrictModel):
     type: Literal["gridworld-v1", "tower-v1"]
     # Kept as the YAML gives it (the snapshot holds exactly this); checked by the task's model.
@@ -99,7 +111,9 @@ class TaskConfig(StrictModel):
     participant_knows_goal: bool = True
 
     @model_validator(mode="after")
-    def _params_fit_the_task(self) -> TaskConfig:
+    def _params_fit_the_task(self, info: ValidationInfo) -> TaskConfig:
+        if _stored(info):  # read back as the rules then did: see StudyConfig.from_snapshot
+            return self
         model = params_model(self.type)
         try:
             model.model_validate(self.params)
@@ -196,10 +210,11 @@ class Recruitment(StrictModel):
 
     @field_validator("prolific_completion_url")
     @classmethod
-    def _prolific_host(cls, url: str | None) -> str | None:
-        if url is None:
+    def _prolific_host(cls, url: str | None, info: ValidationInfo) -> str | None:
+        if url is None or _stored(info):  # a stored session keeps the link it was given
             return url
-        hosts = " or ".join(PROLIFIC_COMPLETION_HOSTS)
+        allowed = prolific_completion_hosts()
+        hosts = " or ".join(allowed)
         if any(c.isspace() or ord(c) < 32 for c in url):
             raise ValueError(f"must be an https:// link on {hosts} without spaces or control characters")
         try:
@@ -211,7 +226,7 @@ class Recruitment(StrictModel):
             raise ValueError(f"must be an https:// link on {hosts} (got {parts.scheme or 'no'} scheme)")
         if parts.username is not None or parts.password is not None or port not in (None, 443):
             raise ValueError(f"must be a plain https:// link on {hosts}, without user name or port")
-        if parts.hostname not in PROLIFIC_COMPLETION_HOSTS:
+        if parts.hostname not in allowed:
             raise ValueError(f"must be an https:// link on {hosts} (got host {parts.hostname!r})")
         return url
 
@@ -319,9 +334,14 @@ class StudyConfig(StrictModel):
         except ValidationError:
             task = dict(data.get("task") or {})
             model = params_model(str(task.get("type")))
-            known = set(model.model_fields)
-            task["params"] = {k: v for k, v in dict(task.get("params") or {}).items() if k in known}
-            return cls.model_validate({**data, "task": task}, strict=False)
+            known = {k: v for k, v in dict(task.get("params") or {}).items() if k in model.model_fields}
+            try:  # a width of 10.0 becomes 10, as the task's own reading made it then
+                known = model.model_validate(known, strict=False).model_dump()
+            except ValidationError:
+                pass
+            task["params"] = known
+            return cls.model_validate({**data, "task": task}, strict=False,
+                                      context={"stored_snapshot": True})
 
 
 def _repeats(what: str, values: list[str], list_name: str, *, prefix: Location = (),

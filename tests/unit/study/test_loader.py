@@ -92,10 +92,10 @@ def test_shipped_snapshots_keep_their_hashes() -> None:
 
 def test_prolific_hosts_match_the_servers_default() -> None:
     from teamstudy.core.settings import Settings
-    from teamstudy.study.schema import PROLIFIC_COMPLETION_HOSTS
+    from teamstudy.study.schema import prolific_completion_hosts
 
-    assert list(PROLIFIC_COMPLETION_HOSTS) == Settings.model_fields["prolific_completion_hosts"].default
-    assert PROLIFIC_COMPLETION_HOSTS == ("app.prolific.com", "app.prolific.co")
+    assert list(prolific_completion_hosts()) == Settings.model_fields["prolific_completion_hosts"].default
+    assert prolific_completion_hosts() == ("app.prolific.com", "app.prolific.co")
 
 
 @pytest.mark.parametrize("url", [
@@ -146,7 +146,8 @@ def test_a_study_id_repeated_across_files(tmp_path: Path) -> None:
     (tmp_path / "b.yaml").write_text(GOOD)
     with pytest.raises(StudyError) as exc:
         load_studies(tmp_path)
-    assert [str(p) for p in exc.value.problems] == [f"{tmp_path / 'b.yaml'} id: study id 'tasc-nav1' is used twice"]
+    assert [str(p) for p in exc.value.problems] == [
+        f"{tmp_path / 'b.yaml'} id: study id 'tasc-nav1' is used twice (also in {tmp_path / 'a.yaml'})"]
 
 
 def test_the_task_size_limit_is_a_loader_parameter(tmp_path: Path) -> None:

@@ -20,19 +20,18 @@ from teamstudy.core.text_fields import (
     ANSWERS_MAX, ITEM_ID_MAX, NAME_MAX, RECRUITMENT_ID_MAX, SUBMIT_URL_MAX, TOKEN_MAX, TextRefused,
     check_text,
 )
-from teamstudy.core.worker_identity import PLATFORM_PARAMS, normalized_id
+from teamstudy.core.worker_identity import PLATFORMS, normalized_id
 from teamstudy.db.models import StudySession, utcnow
 from teamstudy.services import sessions
 from teamstudy.services.errors import Conflict, InvalidRequest, NotFound, TurnedAway
 
 router = APIRouter(tags=["pages"])
 
-MTURK_PARAMS = ("workerId", "assignmentId", "hitId", "turkSubmitTo")
-PROLIFIC_PARAMS = ("PROLIFIC_PID", "STUDY_ID", "SESSION_ID")
-ENTRY_PARAMS = ("condition", *MTURK_PARAMS, *PROLIFIC_PARAMS)
+ID_PARAMS = tuple(name for platform in PLATFORMS.values() for name in platform.id_params)
+ENTRY_PARAMS = ("condition", *ID_PARAMS, "turkSubmitTo")
 PREVIEW = "ASSIGNMENT_ID_NOT_AVAILABLE"
 # The longest each entry parameter may be (the same limits as the API's NewSession).
-ENTRY_PARAM_MAX = {k: RECRUITMENT_ID_MAX for k in (*MTURK_PARAMS, *PROLIFIC_PARAMS)} | {
+ENTRY_PARAM_MAX = {k: RECRUITMENT_ID_MAX for k in ID_PARAMS} | {
     "turkSubmitTo": SUBMIT_URL_MAX, "condition": NAME_MAX,
 }
 log = logging.getLogger("teamstudy.entry")
@@ -51,11 +50,11 @@ def _entry_params(source: Any, settings: Settings) -> dict[str, str]:
         except TextRefused as exc:
             raise InvalidRequest(f"This study link is damaged ({exc}). Please open it again from "
                                  "the page that gave it to you.") from None
-    for platform, names in PLATFORM_PARAMS.items():
-        for name in names:
+    for platform in PLATFORMS.values():
+        for name in platform.id_params:
             if name in params:
                 try:
-                    params[name] = normalized_id(platform, params[name])
+                    params[name] = normalized_id(platform.name, params[name])
                 except ValueError as exc:
                     raise InvalidRequest(f"This study link is damaged (its {name} {exc}). Please "
                                          "open it again from the page that gave it to you.") from None
@@ -82,11 +81,10 @@ def index(request: Request, catalog: CatalogDep) -> Response:
 
 
 def _worker(params: dict[str, str]) -> tuple[str, str | None]:
-    """(platform, worker id) of a study link's parameters."""
-    if "workerId" in params:
-        return "mturk", params["workerId"]
-    if "PROLIFIC_PID" in params:
-        return "prolific", params["PROLIFIC_PID"]
+    """(platform, worker id) of a study link's parameters (MTurk's first, if both are given)."""
+    for platform in PLATFORMS.values():
+        if platform.worker_param in params:
+            return platform.name, params[platform.worker_param]
     return "link", None
 
 
@@ -157,7 +155,7 @@ def _start(request: Request, study_id: str, form: Any, db: Any, catalog: Any, se
                                           {"message": exc.message, "heading": exc.heading}, status_code=403)
     response = RedirectResponse(f"/play/{view['session_id']}", status_code=303)
     response.set_cookie(_cookie(study_id), view["resume_token"], httponly=True, samesite="lax",
-                        max_age=7 * 24 * 3600)
+                        max_age=7 * 24 * 3600, secure=request.url.scheme == "https")
     return response
 
 

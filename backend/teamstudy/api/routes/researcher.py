@@ -13,6 +13,7 @@ It is ``HttpOnly``, ``SameSite=Strict``, and ``Secure`` when the site is served 
 from __future__ import annotations
 
 import hashlib
+import ipaddress
 import hmac
 import math
 import re
@@ -69,9 +70,20 @@ def _open_token(settings: Settings) -> str:
 
 
 def _address(request: Request) -> str:
+    """What failures are counted against: the client's IPv4 address, or its IPv6 /64 (one
+    household or host gets a whole /64 and could otherwise rotate through it)."""
     # Set from X-Forwarded-For by uvicorn's proxy headers for the trusted proxy only: never read
     # that header here, or any client could name the address it is counted against.
-    return request.client.host if request.client else "unknown"
+    host = request.client.host if request.client else "unknown"
+    try:
+        ip = ipaddress.ip_address(host)
+    except ValueError:
+        return host
+    if isinstance(ip, ipaddress.IPv6Address):
+        if ip.ipv4_mapped is not None:
+            return str(ip.ipv4_mapped)
+        return str(ipaddress.ip_network(f"{ip}/64", strict=False))
+    return str(ip)
 
 
 def _throttle(request: Request) -> LoginThrottle:

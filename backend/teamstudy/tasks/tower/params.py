@@ -50,6 +50,9 @@ class DistanceParams(TaskParams):
     prep_table: Positive = TowerSpec.distance_prep_table
 
 
+MAX_BLOCKS = 16
+
+
 class TowerPacingParams(TaskParams):
     """The clock-driven parameters (see TowerPacing for what each one means)."""
 
@@ -71,7 +74,9 @@ class TowerPacingParams(TaskParams):
 class TowerParams(TowerPacingParams):
     """``task.params`` of a tower study (see TowerSpec and TowerPacing for what each one means)."""
 
-    blocks: list[BlockParams] = Field(min_length=1)
+    # Far more blocks than any size limit lets through (9 blocks need 6.7 GiB): the bound only
+    # keeps the state count's arithmetic itself quick for an absurd file.
+    blocks: list[BlockParams] = Field(min_length=1, max_length=MAX_BLOCKS)
     towers: list[TowerOrderParams] = Field(min_length=1)
     distances: DistanceParams = DistanceParams()
     goal_reward: FiniteFloat = TowerSpec.goal_reward
