@@ -1,8 +1,9 @@
 """What every route may answer, as its OpenAPI ``responses``: the error body (``detail`` is a
 string, and a 409 carries the participant's current ``state``), redirects, HTML pages and the zip.
 
-Two statuses can come from any route, before it runs: 413 from the body limit and 422 from a
-control character in the address (``api/request_limits.py``); every route lists them.
+Three statuses can come from any route: 413 from the body limit and 422 from a control character
+in the address (``api/request_limits.py``), and 503 when the database does not grant a lock in
+time; every route lists them. A POST from another website's page gets 403 (``api/same_origin.py``).
 """
 
 from __future__ import annotations
@@ -25,26 +26,31 @@ class ErrorBody(BaseModel):
 WHY = {
     400: "the form could not be read",
     401: "the researcher token is missing or wrong",
-    403: "not allowed: a field that belongs to the server, a worker who already took part, or a "
-         "closed researcher side",
+    403: "not allowed: a field that belongs to the server, a worker who already took part, a "
+         "closed researcher side, or a form posted from another website",
     404: "no such study or session",
     409: "the request does not fit the session's state (a retried or stale step); the reply holds "
          "the current state",
     413: "the body is larger than the server accepts",
     422: "invalid input: a field is missing, too long, holds a control character, or is not allowed",
     429: "too many failed logins from this address; try again later",
+    503: "the database was busy (a lock not granted in time); nothing was stored: try again",
 }
 HTML = {"text/html": {"schema": {"type": "string"}}}
 
 
+# Any route may answer these: the body limit, a control character in the address, a busy database.
+ALWAYS = {413, 422, 503}
+
+
 def api_errors(*codes: int) -> dict[int | str, dict[str, Any]]:
-    """JSON errors with ErrorBody; 413 and 422 are always included."""
-    return {code: {"model": ErrorBody, "description": WHY[code]} for code in sorted({*codes, 413, 422})}
+    """JSON errors with ErrorBody; the ALWAYS ones are included."""
+    return {code: {"model": ErrorBody, "description": WHY[code]} for code in sorted({*codes, *ALWAYS})}
 
 
 def page_errors(*codes: int) -> dict[int | str, dict[str, Any]]:
-    """Errors of an HTML route: a page that says what is wrong; 413 and 422 are always included."""
-    return {code: {"description": WHY[code], "content": HTML} for code in sorted({*codes, 413, 422})}
+    """Errors of an HTML route: a page that says what is wrong; the ALWAYS ones are included."""
+    return {code: {"description": WHY[code], "content": HTML} for code in sorted({*codes, *ALWAYS})}
 
 
 def html_page(description: str) -> dict[int | str, dict[str, Any]]:

@@ -233,7 +233,7 @@ def play(request: Request, session_id: str, db: DbDep, catalog: CatalogDep, sett
 
 @router.post("/play/{session_id}/pages/{page_index}", response_class=RedirectResponse, status_code=303,
              responses={**redirect("the session's next page, or the Prolific completion URL"),
-                        **page_errors(400, 404)})
+                        **page_errors(400, 403, 404)})
 async def submit(request: Request, session_id: str, page_index: Annotated[int, Path(ge=0, le=10_000)], db: DbDep, catalog: CatalogDep,
                  settings: SettingsDep) -> Response:
     form = await request.form(max_fields=ANSWERS_MAX, max_files=0)

@@ -179,7 +179,7 @@ def login(request: Request, settings: SettingsDep, token: Annotated[str, Form()]
 
 
 @router.post("/researcher/logout", response_class=RedirectResponse, status_code=303,
-             responses={**redirect("logged out: the login form"), **page_errors()})
+             responses={**redirect("logged out: the login form"), **page_errors(403)})
 def logout(request: Request) -> Response:
     """Forget the login cookie in this browser. POST only: a link or image cannot log one out."""
     response = RedirectResponse("/researcher/login?logged_out=1", status_code=303)

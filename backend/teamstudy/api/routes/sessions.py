@@ -48,19 +48,19 @@ def get_session(session_id: str, db: DbDep, catalog: CatalogDep) -> dict[str, An
     return sessions.get_session_view(db, catalog, session_id, seen=True)
 
 
-@router.post("/sessions/{session_id}/trials/{trial_index}/start", responses=api_errors(404, 409))
+@router.post("/sessions/{session_id}/trials/{trial_index}/start", responses=api_errors(403, 404, 409))
 def start_trial(session_id: str, trial_index: Annotated[int, Path(ge=0, le=10_000)], db: DbDep, catalog: CatalogDep) -> dict[str, Any]:
     return sessions.start_trial(db, catalog, session_id, trial_index)
 
 
-@router.post("/sessions/{session_id}/actions", responses=api_errors(404, 409))
+@router.post("/sessions/{session_id}/actions", responses=api_errors(403, 404, 409))
 def act(session_id: str, body: ActionRequest, db: DbDep, catalog: CatalogDep) -> dict[str, Any]:
     return sessions.apply_human_action(
         db, catalog, session_id, step_index=body.step_index, action=body.action
     )
 
 
-@router.post("/sessions/{session_id}/press", responses=api_errors(404, 409))
+@router.post("/sessions/{session_id}/press", responses=api_errors(403, 404, 409))
 def press(session_id: str, body: PressRequest, db: DbDep, catalog: CatalogDep) -> dict[str, Any]:
     return sessions.press_block(db, catalog, session_id, step_index=body.step_index, block=body.block)
 
@@ -77,12 +77,12 @@ def drop(session_id: str, body: DropRequest, db: DbDep, catalog: CatalogDep,
     )
 
 
-@router.post("/sessions/{session_id}/pages/{page_index}", responses=api_errors(404, 409))
+@router.post("/sessions/{session_id}/pages/{page_index}", responses=api_errors(403, 404, 409))
 def submit_page(session_id: str, page_index: Annotated[int, Path(ge=0, le=10_000)], body: PageAnswers, db: DbDep, catalog: CatalogDep) -> dict[str, Any]:
     return sessions.submit_page(db, catalog, session_id, page_index, body.answers)
 
 
-@router.post("/sessions/{session_id}/predictions", responses=api_errors(404, 409))
+@router.post("/sessions/{session_id}/predictions", responses=api_errors(403, 404, 409))
 def predict(session_id: str, body: PredictionRequest, db: DbDep, catalog: CatalogDep) -> dict[str, Any]:
     return sessions.predict_goal(
         db, catalog, session_id, step_index=body.step_index, goal=body.goal, confidence=body.confidence
