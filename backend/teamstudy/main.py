@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 from fastapi import FastAPI, Request
 from fastapi.exceptions import RequestValidationError
 from fastapi.responses import JSONResponse, Response
@@ -36,6 +38,22 @@ PAGE_MESSAGES = {
 
 def _wants_html(request: Request) -> bool:
     return not request.url.path.startswith("/api/")
+
+
+def _error(
+    request: Request, status: int, message: str, *, headers: dict[str, str] | None = None,
+    state: dict[str, Any] | None = None, page_message: str | None = None,
+    template: str = "error.html", heading: str = "",
+) -> Response:
+    """An error as a page that says what is wrong (page routes) or as ``{"detail": ...}``, with
+    the session's ``state`` for a 409 (the API)."""
+    if _wants_html(request):
+        context = {"message": page_message or message, "heading": heading}
+        return templates.TemplateResponse(request, template, context, status_code=status, headers=headers)
+    body: dict[str, Any] = {"detail": message}
+    if state is not None:
+        body["state"] = state
+    return JSONResponse(body, status_code=status, headers=headers)
 
 
 def create_app(settings: Settings | None = None, catalog: StudyCatalog | None = None) -> FastAPI:
@@ -78,43 +96,26 @@ def create_app(settings: Settings | None = None, catalog: StudyCatalog | None = 
 
     @app.exception_handler(ServiceError)
     def service_error(request: Request, exc: ServiceError) -> Response:
-        if _wants_html(request):
-            if isinstance(exc, TurnedAway):
-                return templates.TemplateResponse(
-                    request, "turned_away.html", {"message": exc.message, "heading": exc.heading},
-                    status_code=exc.status_code,
-                )
-            return templates.TemplateResponse(
-                request, "error.html", {"message": exc.message}, status_code=exc.status_code
-            )
-        body: dict[str, object] = {"detail": exc.message}
-        if exc.state is not None:
-            body["state"] = exc.state
-        return JSONResponse(body, status_code=exc.status_code)
+        if isinstance(exc, TurnedAway):
+            return _error(request, exc.status_code, exc.message, template="turned_away.html",
+                          heading=exc.heading)
+        return _error(request, exc.status_code, exc.message, state=exc.state)
 
     @app.exception_handler(OperationalError)
     def database_busy(request: Request, exc: OperationalError) -> Response:
         """A lock not granted in time (SQLite's busy timeout) or a database gone away: nothing
         was stored, so the participant can simply try again."""
-        message = "The server is busy and could not save this just now. Please try again in a moment."
-        headers = {"Retry-After": "5"}
-        if _wants_html(request):
-            return templates.TemplateResponse(request, "error.html", {"message": message},
-                                              status_code=503, headers=headers)
-        return JSONResponse({"detail": message}, status_code=503, headers=headers)
+        return _error(request, 503, "The server is busy and could not save this just now. Please "
+                      "try again in a moment.", headers={"Retry-After": "5"})
 
     @app.exception_handler(StarletteHTTPException)
     def http_error(request: Request, exc: StarletteHTTPException) -> Response:
-        """A redirect stays a redirect; a page route's error is a page that says what is wrong; the
-        API's is ``{"detail": "..."}`` like every other error."""
+        """A redirect stays a redirect; otherwise an error like every other."""
         headers = dict(exc.headers or {})
         if 300 <= exc.status_code < 400:
             return Response(status_code=exc.status_code, headers=headers)
-        if _wants_html(request):
-            message = PAGE_MESSAGES.get(exc.status_code, exc.detail) if exc.detail in GENERIC else exc.detail
-            return templates.TemplateResponse(request, "error.html", {"message": message},
-                                              status_code=exc.status_code, headers=headers)
-        return JSONResponse({"detail": exc.detail}, status_code=exc.status_code, headers=headers)
+        page_message = PAGE_MESSAGES.get(exc.status_code, exc.detail) if exc.detail in GENERIC else exc.detail
+        return _error(request, exc.status_code, exc.detail, headers=headers, page_message=page_message)
 
     @app.exception_handler(RequestValidationError)
     def invalid_body(request: Request, exc: RequestValidationError) -> Response:
@@ -122,10 +123,6 @@ def create_app(settings: Settings | None = None, catalog: StudyCatalog | None = 
             f"{'.'.join(str(p) for p in e['loc'][1:]) or 'body'}: {e['msg'].removeprefix('Value error, ')}"
             for e in exc.errors()
         )
-        if _wants_html(request):
-            return templates.TemplateResponse(
-                request, "error.html", {"message": f"Bad request: {problems}"}, status_code=422
-            )
-        return JSONResponse({"detail": problems}, status_code=422)
+        return _error(request, 422, problems, page_message=f"Bad request: {problems}")
 
     return app

@@ -14,7 +14,7 @@ import pytest
 from playwright.sync_api import BrowserContext, Page, expect
 
 from tests.conftest import free_port, start_server, stop_server
-from tests.e2e.test_nav1_browser import SETTLED, shortest_path_step, through_consent
+from tests.e2e.test_nav1_browser import play_trial_by_clicking, through_consent, until
 
 TOKEN = "csp-token"
 SANDBOX = "https://workersandbox.mturk.com"
@@ -28,33 +28,6 @@ LISTEN = """document.addEventListener('securitypolicyviolation', e =>
 def browser_context_args(browser_context_args: dict) -> dict:
     """The policy enforced, as a participant's browser does (the other e2e tests bypass it)."""
     return {**browser_context_args, "bypass_csp": False}
-
-
-def until(page: Page, expression: str, timeout: float = 15.0) -> None:
-    """Wait until ``expression`` is true in the page. Playwright's wait_for_function would poll
-    with eval(), which the policy refuses; page.evaluate goes through the debugger instead."""
-    deadline = time.monotonic() + timeout
-    while not page.evaluate(expression):
-        if time.monotonic() > deadline:
-            raise AssertionError(f"timed out waiting for {expression}")
-        time.sleep(0.05)
-
-
-def play_a_nav_trial(page: Page, base: str, sid: str) -> int:
-    """Click the shortest path's next cell until the trial ends; returns the number of moves."""
-    for moves in range(60):
-        until(page, SETTLED)
-        if page.evaluate("document.body.dataset.phase") != "your-turn":
-            return moves
-        view = httpx.get(f"{base}/api/sessions/{sid}").json()
-        move = shortest_path_step(view)
-        box = page.locator("#grid").bounding_box()
-        cell = box["width"] / view["task"]["width"]
-        step = page.evaluate("document.body.dataset.step")
-        page.mouse.click(box["x"] + (move["x"] + 0.5) * cell, box["y"] + (move["y"] + 0.5) * cell)
-        until(page, f"({SETTLED}) && document.body.dataset.step !== '{step}'"
-                    " || document.body.dataset.phase !== 'your-turn'")
-    raise AssertionError("the trial did not end")
 
 
 def _skip_to_last_form(base: str, sid: str) -> None:
@@ -99,10 +72,11 @@ def test_the_listener_sees_a_violation(page: Page, violations: list[str], csp_se
     page.goto(f"{csp_server}/")
     page.evaluate("""() => { const s = document.createElement('script');
                              s.textContent = 'window.inlineRan = true'; document.head.appendChild(s); }""")
-    until(page, "document.readyState === 'complete'")
-    page.wait_for_timeout(200)  # let the event arrive
+    deadline = time.monotonic() + 30
+    while not any(v.startswith("script-src") for v in violations):  # the refusal is an event
+        assert time.monotonic() < deadline, violations
+        page.wait_for_timeout(50)
     assert page.evaluate("window.inlineRan") is None
-    assert any(v.startswith("script-src") for v in violations), violations
 
 
 def test_a_participant_plays_with_no_csp_violation(page: Page, violations: list[str], csp_server: str) -> None:
@@ -121,7 +95,7 @@ def test_a_participant_plays_with_no_csp_violation(page: Page, violations: list[
     sid = page.url.rsplit("/", 1)[1]
     expect(page.locator("#overlay-button")).to_have_text("Start trial 1 of 5")
     page.click("#overlay-button")
-    assert play_a_nav_trial(page, csp_server, sid) > 0
+    assert len(play_trial_by_clicking(page, csp_server, sid)) > 0
     expect(page.locator("#overlay-text")).to_contain_text("The car reached the goal.")
     # The completion form posts to MTurk (form-action): submit one like it from this page.
     with page.expect_navigation(url=f"{SANDBOX}/mturk/externalSubmit"):

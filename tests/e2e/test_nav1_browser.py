@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import time
 from collections import deque
 
 import httpx
@@ -12,6 +13,17 @@ from teamstudy.db.engine import session_factory
 from teamstudy.db.models import Step, Trial
 
 SETTLED = "['your-turn', 'ready', 'completed', 'page', 'predict'].includes(document.body.dataset.phase)"
+
+
+def until(page: Page, expression: str, timeout: float = 30.0) -> None:
+    """Wait until ``expression`` is true in the page (a state, polled). Playwright's
+    wait_for_function polls with eval(), which the pages' Content-Security-Policy refuses;
+    page.evaluate goes through the debugger, so this works with the policy enforced too."""
+    deadline = time.monotonic() + timeout
+    while not page.evaluate(expression):
+        if time.monotonic() > deadline:
+            raise AssertionError(f"timed out waiting for {expression}")
+        time.sleep(0.05)
 
 
 def through_consent(page: Page) -> None:
@@ -46,7 +58,7 @@ def play_trial_by_clicking(page: Page, base: str, sid: str, refresh_after: int |
     With ``refresh_after``, the page is reloaded once after that many moves."""
     clicked: list[str] = []
     for _ in range(60):
-        page.wait_for_function(SETTLED)
+        until(page, SETTLED)
         if page.evaluate("document.body.dataset.phase") != "your-turn":
             break
         expect(page.locator("#turn")).to_contain_text("Your turn")
@@ -57,12 +69,11 @@ def play_trial_by_clicking(page: Page, base: str, sid: str, refresh_after: int |
         step = page.evaluate("document.body.dataset.step")
         page.mouse.click(box["x"] + (move["x"] + 0.5) * cell, box["y"] + (move["y"] + 0.5) * cell)
         clicked.append(move["action"])
-        page.wait_for_function(
-            f"({SETTLED}) && document.body.dataset.step !== '{step}' || document.body.dataset.phase !== 'your-turn'"
-        )
+        until(page, f"({SETTLED}) && document.body.dataset.step !== '{step}'"
+                    " || document.body.dataset.phase !== 'your-turn'")
         if refresh_after is not None and len(clicked) == refresh_after:
             page.reload()
-    page.wait_for_function(SETTLED)
+    until(page, SETTLED)
     return clicked
 
 

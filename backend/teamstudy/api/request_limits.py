@@ -15,12 +15,9 @@ from urllib.parse import unquote_plus
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
 from teamstudy.api.templating import templates
+from teamstudy.core.text_fields import forbidden_character
 
 __all__ = ["RequestLimits", "refuse"]
-
-
-def _has_control(text: str) -> bool:
-    return any(ord(ch) < 0x20 or 0x7F <= ord(ch) <= 0x9F or 0xD800 <= ord(ch) <= 0xDFFF for ch in text)
 
 
 class RequestLimits:
@@ -36,7 +33,7 @@ class RequestLimits:
             return
         query = unquote_plus(scope.get("query_string", b"").decode("latin-1"), encoding="utf-8",
                              errors="surrogateescape")
-        if _has_control(scope.get("path", "")) or _has_control(query):
+        if forbidden_character(scope.get("path", "")) or forbidden_character(query):
             await refuse(scope, send, 422, "This link is damaged: it holds a character that is not "
                                            "allowed. Please open it again from the page that gave it to you.")
             return

@@ -46,7 +46,7 @@ class NewSession(BaseModel):
             for name in ("worker_id", "assignment_id", "hit_id", "prolific_study_id", "prolific_session_id"):
                 value = getattr(self, name)
                 if value is not None:
-                    object.__setattr__(self, name, normalized_id(self.platform, value))
+                    setattr(self, name, normalized_id(self.platform, value))
         except ValueError as exc:
             raise ValueError(f"{name} {exc}") from None
         return self

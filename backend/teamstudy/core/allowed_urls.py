@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from urllib.parse import urlsplit
 
-__all__ = ["allowed_completion_url", "allowed_submit_origin"]
+__all__ = ["allowed_completion_url", "allowed_submit_origin", "completion_url_problem"]
 
 
 def _origin(url: str) -> str | None:
@@ -40,10 +40,26 @@ def allowed_submit_origin(turk_submit_to: str, origins: list[str]) -> str | None
     return origin if origin in allowed else None
 
 
+def completion_url_problem(url: str, hosts: list[str] | tuple[str, ...]) -> str | None:
+    """What is wrong with a Prolific completion URL, or None for an https URL on one of ``hosts``
+    (exact host names, no subdomains, no user name, no port but 443)."""
+    named = " or ".join(hosts)
+    if any(c.isspace() or ord(c) < 32 for c in url):
+        return f"must be an https:// link on {named} without spaces or control characters"
+    try:
+        parts = urlsplit(url)
+        port = parts.port
+    except ValueError as exc:
+        return f"must be an https:// link on {named} ({exc})"
+    if parts.scheme != "https":
+        return f"must be an https:// link on {named} (got {parts.scheme or 'no'} scheme)"
+    if parts.username is not None or parts.password is not None or port not in (None, 443):
+        return f"must be a plain https:// link on {named}, without user name or port"
+    if parts.hostname not in {h.lower() for h in hosts}:
+        return f"must be an https:// link on {named} (got host {parts.hostname!r})"
+    return None
+
+
 def allowed_completion_url(url: str, hosts: list[str]) -> bool:
-    """True for an https URL on one of ``hosts`` (exact host names, no subdomains)."""
-    origin = _origin(url)
-    if origin is None:
-        return False
-    host = urlsplit(origin).hostname
-    return host in {h.lower() for h in hosts}
+    """True for a completion URL the server may redirect to (see completion_url_problem)."""
+    return completion_url_problem(url, hosts) is None

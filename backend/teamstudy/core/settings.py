@@ -69,22 +69,27 @@ class Settings(BaseSettings):
         return self.simulation_key or self._kept_secret("simulation.key")
 
     def _kept_secret(self, name: str) -> str:
-        """A random secret generated once and kept (mode 600) beside the cache under data/."""
-        path = self.cache_dir.parent / name
-        if not path.exists():
-            import secrets
+        return _kept_secret(self.cache_dir.parent / name)
 
-            path.parent.mkdir(parents=True, exist_ok=True)
-            tmp = path.with_suffix(f".{secrets.token_hex(4)}.tmp")
-            tmp.write_text(secrets.token_hex(32))
-            tmp.chmod(0o600)
-            try:
-                os.link(tmp, path)  # atomic: two processes starting at once agree on one secret
-            except FileExistsError:
-                pass
-            finally:
-                tmp.unlink()
-        return path.read_text().strip()
+
+@lru_cache(maxsize=64)
+def _kept_secret(path: Path) -> str:
+    """A random secret generated once and kept (mode 600) at ``path``, read once per process:
+    the simulation key is compared on every drop of a simulated tower step."""
+    if not path.exists():
+        import secrets
+
+        path.parent.mkdir(parents=True, exist_ok=True)
+        tmp = path.with_suffix(f".{secrets.token_hex(4)}.tmp")
+        tmp.write_text(secrets.token_hex(32))
+        tmp.chmod(0o600)
+        try:
+            os.link(tmp, path)  # atomic: two processes starting at once agree on one secret
+        except FileExistsError:
+            pass
+        finally:
+            tmp.unlink()
+    return path.read_text().strip()
 
 
 @lru_cache

@@ -19,7 +19,7 @@ from pydantic import AfterValidator, Field
 
 __all__ = [
     "ANSWERS_MAX", "FREE_TEXT_MAX", "ITEM_ID_MAX", "NAME_MAX", "RECRUITMENT_ID_MAX",
-    "TOKEN_MAX", "FreeText", "ItemId", "Name", "RecruitmentId", "Token", "TextRefused",
+    "TOKEN_MAX", "FreeText", "forbidden_character", "ItemId", "Name", "RecruitmentId", "Token", "TextRefused",
     "check_text",
 ]
 
@@ -45,7 +45,9 @@ class TextRefused(ValueError):
     """A text is too long or holds a character that is not allowed; the message says which."""
 
 
-def _bad_character(value: str, multiline: bool) -> str | None:
+def forbidden_character(value: str, multiline: bool = False) -> str | None:
+    """The first control character (or lone surrogate) ``value`` may not hold, as ``U+XXXX``;
+    None when there is none. Free text (``multiline``) may hold tab, LF and CR."""
     for ch in value:
         category = unicodedata.category(ch)
         if category == "Cc" and not (multiline and ch in _FREE_TEXT_CONTROLS):
@@ -59,7 +61,7 @@ def check_text(value: str, *, max_length: int, multiline: bool = False, what: st
     """Return ``value`` unchanged if it fits; raise TextRefused naming the problem otherwise."""
     if len(value) > max_length:
         raise TextRefused(f"{what} is {len(value):,} characters long; the most allowed is {max_length:,}")
-    bad = _bad_character(value, multiline)
+    bad = forbidden_character(value, multiline)
     if bad is not None:
         raise TextRefused(f"{what} holds the control character {bad}, which is not allowed")
     return value

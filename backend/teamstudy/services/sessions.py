@@ -37,10 +37,6 @@ __all__ = [
 ]
 
 
-# Without the resume cookie, a worker resumes only with the ids the platform gave the entry that
-# created the session (core/worker_identity.py: psiTurk's (workerId, assignmentId, hitId) on MTurk,
-# (PROLIFIC_PID, STUDY_ID, SESSION_ID) on Prolific). A worker id alone is no credential: it shows
-# in URLs and screenshots.
 # One answer whether the worker's session is under way or finished: a stranger who knows a
 # worker id learns nothing about that worker's session (the entry log keeps which it was).
 ALREADY_STARTED = (
@@ -106,34 +102,41 @@ def _resumable(
     return None, ""
 
 
+def _log_entry(db: Session, study: StudyConfig, worker_id: str, outcome: str, session_id: str | None,
+               params: dict[str, str]) -> None:
+    """Record how an entry with a known worker id ended, and commit it (a refusal is logged too)."""
+    db.add(EntryLog(study_id=study.id, worker_id=worker_id, outcome=outcome, session_id=session_id,
+                    params=params))
+    db.commit()
+
+
 def _enter_as_known_worker(
     db: Session, catalog: StudyCatalog, study: StudyConfig, *, platform: str, worker_id: str,
     params: dict[str, str], resume_token: str | None,
 ) -> dict[str, Any] | None:
     """Resume the worker's session if this entry proves it is theirs; refuse (and log) an entry
-    that cannot; None for a worker id not seen in this study's group."""
+    that cannot; None for a worker id not seen in this study's group.
+
+    Without the resume cookie, a worker resumes only with the ids the platform gave the entry that
+    created the session (``Platform.resume_key``): a worker id alone is no credential, since it
+    shows in URLs and screenshots.
+    """
     lock_study(db, f"group:{study.group}")  # not a study's own lock: a group may share a study's id
     earlier = _existing_sessions(db, study, platform, worker_id)
     if not earlier:
         if _ids_of_another_worker(db, study, platform, worker_id, params):
-            db.add(EntryLog(study_id=study.id, worker_id=worker_id, outcome="ids_of_another_worker",
-                            session_id=None, params=params))
-            db.commit()
+            _log_entry(db, study, worker_id, "ids_of_another_worker", None, params)
             raise TurnedAway(NOT_YOUR_LINK, heading="This task link is not yours")
         return None
     mine, how = _resumable(earlier, study.id, platform, params, resume_token)
     if mine is not None:
-        db.add(EntryLog(study_id=study.id, worker_id=worker_id, outcome=how, session_id=mine.id,
-                        params=params))
-        db.commit()
+        _log_entry(db, study, worker_id, how, mine.id, params)
         token = mine.resume_token
         return {**get_session_view(db, catalog, mine.id), "resumed": True, "resume_token": token}
     first = earlier[0]
     under_way = first.study_id == study.id and first.status == "active"
     outcome = "refused_without_resume_key" if under_way else "turned_away"
-    db.add(EntryLog(study_id=study.id, worker_id=worker_id, outcome=outcome, session_id=first.id,
-                    params=params))
-    db.commit()
+    _log_entry(db, study, worker_id, outcome, first.id, params)
     raise TurnedAway(ALREADY_STARTED, heading=ALREADY_STARTED_HEADING)
 
 

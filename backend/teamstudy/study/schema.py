@@ -13,17 +13,17 @@ location (``located_problems``), so that the loader can report each at its line.
 from __future__ import annotations
 
 from typing import Annotated, Any, Literal
-from urllib.parse import urlsplit
 
 from pydantic import (
     BaseModel, ConfigDict, Field, ValidationError, ValidationInfo, field_validator, model_validator,
 )
 
+from teamstudy.core.allowed_urls import completion_url_problem
 from teamstudy.core.settings import get_settings
 
 from teamstudy.study.validation_messages import located_messages
 from teamstudy.tasks.gridworld.params import cost_table_problems
-from teamstudy.tasks.params import Location, located_problems
+from teamstudy.tasks.params import Location, located_problems, repeats
 from teamstudy.tasks.registry import params_model
 
 __all__ = [
@@ -213,21 +213,9 @@ class Recruitment(StrictModel):
     def _prolific_host(cls, url: str | None, info: ValidationInfo) -> str | None:
         if url is None or _stored(info):  # a stored session keeps the link it was given
             return url
-        allowed = prolific_completion_hosts()
-        hosts = " or ".join(allowed)
-        if any(c.isspace() or ord(c) < 32 for c in url):
-            raise ValueError(f"must be an https:// link on {hosts} without spaces or control characters")
-        try:
-            parts = urlsplit(url)
-            port = parts.port
-        except ValueError as exc:
-            raise ValueError(f"must be an https:// link on {hosts} ({exc})") from None
-        if parts.scheme != "https":
-            raise ValueError(f"must be an https:// link on {hosts} (got {parts.scheme or 'no'} scheme)")
-        if parts.username is not None or parts.password is not None or port not in (None, 443):
-            raise ValueError(f"must be a plain https:// link on {hosts}, without user name or port")
-        if parts.hostname not in allowed:
-            raise ValueError(f"must be an https:// link on {hosts} (got host {parts.hostname!r})")
+        problem = completion_url_problem(url, prolific_completion_hosts())
+        if problem is not None:
+            raise ValueError(problem)
         return url
 
 
@@ -348,11 +336,5 @@ def _repeats(what: str, values: list[str], list_name: str, *, prefix: Location =
              suffix: Location = ()) -> list[tuple[Location, str]]:
     """A problem at every repeat of a value in ``values`` (the list ``list_name``), located at the
     repeating item, ``(*prefix, index, *suffix)``, naming where the value first appears."""
-    first: dict[str, int] = {}
-    problems: list[tuple[Location, str]] = []
-    for i, value in enumerate(values):
-        if value in first:
-            problems.append(((*prefix, i, *suffix),
-                             f"{what} {value!r} is used twice (first at {list_name}[{first[value]}])"))
-        first.setdefault(value, i)
-    return problems
+    return [((*prefix, i, *suffix), f"{what} {values[i]!r} is used twice (first at {list_name}[{j}])")
+            for i, j in repeats(values)]

@@ -16,7 +16,7 @@ problem is reported at its own line.
 from __future__ import annotations
 
 import difflib
-from collections.abc import Iterable, Sequence
+from collections.abc import Hashable, Iterable, Sequence
 from typing import Annotated, Any
 
 from pydantic import BaseModel, ConfigDict, Field
@@ -31,6 +31,7 @@ __all__ = [
     "TaskParams",
     "did_you_mean",
     "located_problems",
+    "repeats",
     "unknown_key",
 ]
 
@@ -66,6 +67,17 @@ def located_problems(problems: Sequence[tuple[Location, str]]) -> PydanticCustom
     )
     ctx: dict[str, Any] = {"summary": summary, "problems": [(tuple(l), m) for l, m in problems]}
     return PydanticCustomError(LOCATED_PROBLEMS, "{summary}", ctx)
+
+
+def repeats(values: Iterable[Hashable]) -> list[tuple[int, int]]:
+    """``(index, first index)`` of every value that repeats an earlier one in ``values``."""
+    first: dict[Hashable, int] = {}
+    found: list[tuple[int, int]] = []
+    for i, value in enumerate(values):
+        if value in first:
+            found.append((i, first[value]))
+        first.setdefault(value, i)
+    return found
 
 
 def did_you_mean(word: str, candidates: Iterable[str]) -> str | None:

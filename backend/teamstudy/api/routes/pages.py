@@ -4,8 +4,6 @@ from __future__ import annotations
 
 from typing import Annotated, Any
 
-import logging
-
 from fastapi import APIRouter, Path, Request
 from fastapi.responses import HTMLResponse, RedirectResponse, Response
 from sqlalchemy import select
@@ -23,7 +21,7 @@ from teamstudy.core.text_fields import (
 from teamstudy.core.worker_identity import PLATFORMS, normalized_id
 from teamstudy.db.models import StudySession, utcnow
 from teamstudy.services import sessions
-from teamstudy.services.errors import Conflict, InvalidRequest, NotFound, TurnedAway
+from teamstudy.services.errors import Conflict, InvalidRequest, NotFound
 
 router = APIRouter(tags=["pages"])
 
@@ -34,7 +32,11 @@ PREVIEW = "ASSIGNMENT_ID_NOT_AVAILABLE"
 ENTRY_PARAM_MAX = {k: RECRUITMENT_ID_MAX for k in ID_PARAMS} | {
     "turkSubmitTo": SUBMIT_URL_MAX, "condition": NAME_MAX,
 }
-log = logging.getLogger("teamstudy.entry")
+
+
+def _damaged_link(problem: object) -> InvalidRequest:
+    return InvalidRequest(f"This study link is damaged ({problem}). Please open it again from the "
+                          "page that gave it to you.")
 
 
 def _entry_params(source: Any, settings: Settings) -> dict[str, str]:
@@ -48,16 +50,14 @@ def _entry_params(source: Any, settings: Settings) -> dict[str, str]:
         try:
             params[name] = check_text(str(value), max_length=ENTRY_PARAM_MAX[name], what=name)
         except TextRefused as exc:
-            raise InvalidRequest(f"This study link is damaged ({exc}). Please open it again from "
-                                 "the page that gave it to you.") from None
+            raise _damaged_link(exc) from None
     for platform in PLATFORMS.values():
         for name in platform.id_params:
             if name in params:
                 try:
                     params[name] = normalized_id(platform.name, params[name])
                 except ValueError as exc:
-                    raise InvalidRequest(f"This study link is damaged (its {name} {exc}). Please "
-                                         "open it again from the page that gave it to you.") from None
+                    raise _damaged_link(f"its {name} {exc}") from None
     if "turkSubmitTo" in params:
         origin = allowed_submit_origin(params["turkSubmitTo"], settings.mturk_submit_origins)
         if origin is None:
@@ -113,9 +113,10 @@ def landing(request: Request, study_id: str, db: DbDep, catalog: CatalogDep,
         existing = db.scalar(select(StudySession).where(StudySession.resume_token == token))
         platform, worker = _worker(params)
         # The cookie resumes its own session only: another worker in the same browser starts anew.
-        mine = (existing is not None and existing.study_id == study_id
-                and (worker is None or (existing.platform, existing.worker_id) == (platform, worker)))
-        resume = existing.id if mine and existing is not None else None
+        resume = None
+        if existing is not None and existing.study_id == study_id and (
+                worker is None or (existing.platform, existing.worker_id) == (platform, worker)):
+            resume = existing.id
         db.rollback()  # end the read transaction now (on SQLite it holds the write lock)
         if resume:
             return RedirectResponse(f"/play/{resume}", status_code=303)
@@ -137,22 +138,17 @@ def _start(request: Request, study_id: str, form: Any, db: Any, catalog: Any, se
         try:
             check_text(str(name), max_length=ITEM_ID_MAX, what="a form field's name")
         except TextRefused as exc:
-            raise InvalidRequest(f"This study link is damaged ({exc}). Please open it again from "
-                                 "the page that gave it to you.") from None
+            raise _damaged_link(exc) from None
     if form.get("assignmentId") == PREVIEW:
         raise InvalidRequest("This is a preview of the task: accept the task on Mechanical Turk "
                              "first, then press Start.")
     params = _entry_params(form, settings)
     platform, worker = _worker(params)
-    try:
-        view = sessions.create_session(
-            db, catalog, study_id, condition=params.pop("condition", None), worker_id=worker,
-            platform=platform, entry_params=params, resume_token=_resume_token(request, study_id),
-        )
-    except TurnedAway as exc:
-        log.info("entry refused: study %s, platform %s", study_id, platform)
-        return templates.TemplateResponse(request, "turned_away.html",
-                                          {"message": exc.message, "heading": exc.heading}, status_code=403)
+    # A refusal (TurnedAway) is rendered by the app's handler, like every service error.
+    view = sessions.create_session(
+        db, catalog, study_id, condition=params.pop("condition", None), worker_id=worker,
+        platform=platform, entry_params=params, resume_token=_resume_token(request, study_id),
+    )
     response = RedirectResponse(f"/play/{view['session_id']}", status_code=303)
     response.set_cookie(_cookie(study_id), view["resume_token"], httponly=True, samesite="lax",
                         max_age=7 * 24 * 3600, secure=request.url.scheme == "https")
@@ -243,13 +239,8 @@ async def submit(request: Request, session_id: str, page_index: Annotated[int, P
 
 def _submit(request: Request, session_id: str, page_index: int, form: Any, db: Any, catalog: Any,
             settings: Settings) -> Response:
+    # Names and values are checked by the service, as for the API (services/flow.py).
     answers = {str(k): str(v) for k, v in form.items()}
-    try:
-        for name in answers:  # a field name is text the participant's browser sent, too
-            check_text(name, max_length=ITEM_ID_MAX, what="a form field's name")
-    except TextRefused as exc:
-        db.rollback()
-        return _page_of(request, db, catalog, settings, session_id, error=str(exc), status_code=422)
     try:
         sessions.submit_page(db, catalog, session_id, page_index, answers)
     except Conflict:

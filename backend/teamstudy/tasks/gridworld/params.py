@@ -18,6 +18,7 @@ from teamstudy.tasks.params import (
     Name,
     TaskParams,
     located_problems,
+    repeats,
     unknown_key,
 )
 
@@ -75,18 +76,15 @@ class GridworldParams(TaskParams):
                 problems.append((loc, f"({x}, {y}) is an obstacle"))
 
         check_cell(("start",), self.start, free=True)
-        names: dict[str, int] = {}
-        cells: dict[Cell, int] = {}
+        first_name = dict(repeats(g.name for g in self.goals))
+        first_cell = dict(repeats(g.cell for g in self.goals))
         for i, goal in enumerate(self.goals):
-            if goal.name in names:
+            if i in first_name:
                 problems.append((("goals", i, "name"),
-                                 f"goal name {goal.name!r} is already used by goals[{names[goal.name]}]"))
-            names.setdefault(goal.name, i)
+                                 f"goal name {goal.name!r} is already used by goals[{first_name[i]}]"))
             check_cell(("goals", i, "cell"), goal.cell, free=True)
-            if goal.cell in cells:
-                problems.append((("goals", i, "cell"),
-                                 f"{goal.cell} is already the cell of goals[{cells[goal.cell]}]"))
-            cells.setdefault(goal.cell, i)
+            if i in first_cell:
+                problems.append((("goals", i, "cell"), f"{goal.cell} is already the cell of goals[{first_cell[i]}]"))
         for i, cell in enumerate(self.obstacles):
             check_cell(("obstacles", i), cell, free=False)
         problems += [(("costs", *loc), message)

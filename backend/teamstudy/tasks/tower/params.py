@@ -12,7 +12,7 @@ from typing import Annotated, Literal
 
 from pydantic import Field, StrictInt, model_validator
 
-from teamstudy.tasks.params import FiniteFloat, Location, Name, TaskParams, located_problems
+from teamstudy.tasks.params import FiniteFloat, Location, Name, TaskParams, located_problems, repeats
 from teamstudy.tasks.tower.pacing import TowerPacing
 from teamstudy.tasks.tower.rules import TowerSpec
 
@@ -86,12 +86,11 @@ class TowerParams(TowerPacingParams):
     def _towers_stack_every_block(self) -> TowerParams:
         n = len(self.blocks)
         problems: list[tuple[Location, str]] = []
-        names: dict[str, int] = {}
+        first_name = dict(repeats(t.name for t in self.towers))
         for i, tower in enumerate(self.towers):
-            if tower.name in names:
+            if i in first_name:
                 problems.append((("towers", i, "name"),
-                                 f"tower name {tower.name!r} is already used by towers[{names[tower.name]}]"))
-            names.setdefault(tower.name, i)
+                                 f"tower name {tower.name!r} is already used by towers[{first_name[i]}]"))
             if sorted(tower.order) != list(range(n)):
                 problems.append((("towers", i, "order"),
                                  f"must stack every block 0..{n - 1} once (got {tower.order})"))
