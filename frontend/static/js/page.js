@@ -32,3 +32,25 @@ export function partOver(view, lastTrialText) {
   setPhase("page");
   return true;
 }
+
+// An overlay that waits for the participant (a restart, a new teammate): resolves when its button
+// is pressed. The page's own overlay handler ignores the press (its phase is not "ready").
+export function notice(text, buttonLabel) {
+  showOverlay(text, buttonLabel);
+  setPhase("notice");
+  const button = document.getElementById("overlay-button");
+  return new Promise((resolve) => {
+    button.addEventListener("click", () => { hideOverlay(); resolve(); }, { once: true });
+  });
+}
+
+// The robot of this part, by the name and colour the study file gives it (view.teammate).
+export function showTeammate(view) {
+  const el = document.getElementById("teammate");
+  const teammate = view && view.teammate;
+  if (!el) return;
+  el.hidden = !teammate;
+  if (!teammate) return;
+  el.textContent = `Your teammate: ${teammate.name}`;
+  el.style.setProperty("--teammate", teammate.color);
+}
