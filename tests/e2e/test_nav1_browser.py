@@ -65,9 +65,10 @@ def play_trial_by_clicking(page: Page, base: str, sid: str, refresh_after: int |
         view = httpx.get(f"{base}/api/sessions/{sid}").json()
         move = shortest_path_step(view)
         box = page.locator("#grid").bounding_box()
-        cell = box["width"] / view["task"]["width"]
+        # Columns and rows each by their own size: a 12 x 8 grid is wider than it is tall.
+        cell_w, cell_h = box["width"] / view["task"]["width"], box["height"] / view["task"]["height"]
         step = page.evaluate("document.body.dataset.step")
-        page.mouse.click(box["x"] + (move["x"] + 0.5) * cell, box["y"] + (move["y"] + 0.5) * cell)
+        page.mouse.click(box["x"] + (move["x"] + 0.5) * cell_w, box["y"] + (move["y"] + 0.5) * cell_h)
         clicked.append(move["action"])
         until(page, f"({SETTLED}) && document.body.dataset.step !== '{step}'"
                     " || document.body.dataset.phase !== 'your-turn'")
@@ -84,12 +85,20 @@ def test_participant_plays_a_nav1_trial_by_clicking(page: Page, live_server, tmp
     expect(page.get_by_role("heading", name="Drive the car together")).to_be_visible()
     through_consent(page)
     sid = page.url.rsplit("/", 1)[1]
-    expect(page.locator("#overlay-button")).to_have_text("Start trial 1 of 5")
+    # The first trial is the practice: labelled so, by the server's label when it gives one.
+    first = httpx.get(f"{base}/api/sessions/{sid}").json()["trial"]
+    assert first["practice"] is True
+    expect(page.locator("#progress")).to_have_text(first.get("label", "Practice 1"))
+    expect(page.locator("#overlay-button")).to_have_text(
+        "Start p" + first.get("label", "Practice 1")[1:])
     page.click("#overlay-button")
     clicked = play_trial_by_clicking(page, base, sid)
     view = httpx.get(f"{base}/api/sessions/{sid}").json()
     expect(page.locator("#overlay-text")).to_contain_text("The car reached the goal.")
-    expect(page.locator("#overlay-button")).to_have_text("Start trial 2 of 5")
+    second = view["trial"]
+    assert second["practice"] is False
+    label = second.get("label", "Trial 2 of 5")
+    expect(page.locator("#overlay-button")).to_have_text("Start t" + label[1:])
     page.screenshot(path=str(tmp_path / "nav1-after-trial.png"))
 
     with session_factory(db_url)() as db:
@@ -106,6 +115,10 @@ def test_participant_plays_a_nav1_trial_by_clicking(page: Page, live_server, tmp
         assert after.state_before == before.state_after
     assert all(s.decision and s.decision["chosen"] == s.action for s in steps if s.actor == "robot")
     assert trial.reward == 100 - len(steps)
+    # The overlay and the side panel give the same figures for the trial just played.
+    n, points = len(steps), 100 - len(steps)
+    expect(page.locator("#overlay-text")).to_contain_text(f"Moves: {n}. Points: {points}.")
+    expect(page.locator("#score")).to_have_text(f"Last trial: Moves: {n} · Points: {points}")
 
 
 def test_a_refresh_resumes_where_the_participant_was(page: Page, live_server) -> None:

@@ -10,6 +10,8 @@ export function showError(message) {
   el.hidden = !message;
 }
 
+// The overlay is a card that leaves the board visible (no opaque layer over the goal or the target
+// tower it talks about). Its button takes the focus, so a keyboard user can go on with Enter.
 export function showOverlay(text, buttonLabel) {
   const overlay = document.getElementById("overlay");
   const button = document.getElementById("overlay-button");
@@ -17,6 +19,14 @@ export function showOverlay(text, buttonLabel) {
   button.hidden = !buttonLabel;
   button.textContent = buttonLabel || "";
   overlay.hidden = false;
+  if (buttonLabel) button.focus({ preventScroll: !isKeyboardUser() });
+}
+
+// Whether the participant is using the keyboard (the focused element shows its focus ring): only
+// then does a new overlay scroll itself into view; a mouse user's page does not jump.
+function isKeyboardUser() {
+  const active = document.activeElement;
+  return Boolean(active && active !== document.body && active.matches(":focus-visible"));
 }
 
 export function hideOverlay() {

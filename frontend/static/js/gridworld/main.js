@@ -1,34 +1,58 @@
 // The navigation task page: shows the server's state, sends the participant's chosen move.
 import { api } from "../api.js";
-import { hideOverlay, partOver, setPhase as markPhase, showError, showOverlay } from "../page.js";
-import { GridRenderer } from "./render.js";
+import { hideOverlay, partOver, setPhase, showError, showOverlay, showTeammate } from "../page.js";
+import { Cursor, keyIntent } from "./keyboard.js";
+import { drawSwatch, GridRenderer } from "./render.js";
 
 const ROBOT_MOVE_MS = 450;
 const HUMAN_MOVE_MS = 150;
+const YOUR_TURN = "Your turn: click a blue cell, or Stay.";
 
 const root = document.querySelector(".play");
 const sid = root.dataset.session;
 const canvas = document.getElementById("grid");
+const board = canvas.closest(".board");
 const renderer = new GridRenderer(canvas);
+const cursor = new Cursor();
 const els = {
   turn: document.getElementById("turn"),
   stay: document.getElementById("stay"),
   progress: document.getElementById("progress"),
   score: document.getElementById("score"),
   overlayButton: document.getElementById("overlay-button"),
-  legendGoal: document.getElementById("legend-goal"),
-  legendOther: document.getElementById("legend-other"),
+  cursorStatus: document.getElementById("cursor-status"),
 };
+const predictionForm = document.getElementById("prediction");
 
 let view = null;
 let busy = false;
 
-const setPhase = markPhase;
+// "Practice 1 of 1" / "Trial 2 of 4" as the server numbers them (view.trial.label); an older server
+// without labels: "Practice N" for a practice trial, else "Trial N of M" over all trials.
+export function trialLabel(v) {
+  const t = v.trial;
+  if (t.label) return t.label;
+  return t.practice ? `Practice ${t.number}` : `Trial ${t.number} of ${v.trial_count}`;
+}
 
+const lowerFirst = (s) => s.charAt(0).toLowerCase() + s.slice(1);
 
-function frame(v) {
+function yourTurn() {
+  return Boolean(view && view.trial && view.trial.next_actor === "human" && view.status === "playing"
+    && (view.trial.awaiting_prediction === null || view.trial.awaiting_prediction === undefined));
+}
+
+function frame(v, { highlight = false } = {}) {
   const t = v.trial || {};
-  return { goal: t.goal, car: t.position || v.task.start, moves: t.next_actor === "human" ? t.legal_moves : [] };
+  const car = t.position || v.task.start;
+  const mine = yourTurn() && !busy;
+  // The cursor is drawn only for a keyboard user (the board focused from the keyboard).
+  const showCursor = mine && canvas.matches(":focus-visible");
+  return { goal: t.goal, car, moves: mine ? t.legal_moves : [], cursor: showCursor ? cursor.cell(car) : null, highlight };
+}
+
+function redraw() {
+  if (view && renderer.task) renderer.draw(frame(view));
 }
 
 function outcomeText(prev) {
@@ -37,70 +61,114 @@ function outcomeText(prev) {
   return `${result} Moves: ${prev.moves}. Points: ${prev.reward}. `;
 }
 
+// The side panel's score line agrees with the overlay: between trials it gives the last trial's
+// figures (the same numbers the overlay shows), during a trial the running ones.
+function scoreText(v) {
+  const t = v.trial;
+  if (v.status === "playing" && t) return `Moves so far: ${t.moves} · Points so far: ${t.reward}`;
+  const prev = v.previous_trial;
+  return prev ? `Last trial: Moves: ${prev.moves} · Points: ${prev.reward}` : "";
+}
+
+// The board greyed while a move is on its way to the server: at once on a click or a key, until
+// the reply (the robot's reply then plays in colour).
+function pending(on) {
+  board.classList.toggle("pending", on);
+  board.setAttribute("aria-busy", on ? "true" : "false");
+}
+
+function setUpLegend(task) {
+  for (const sw of document.querySelectorAll("canvas.swatch")) {
+    drawSwatch(sw, sw.dataset.swatch, task.participant_knows_goal ? null : sw.dataset.letter);
+  }
+  if (!task.participant_knows_goal) {
+    // Nav 2: no goal is the participant's; every goal is drawn light green with its letter.
+    for (const el of document.querySelectorAll(".legend .knows-goal")) el.hidden = true;
+    document.getElementById("legend-other").textContent = "possible goals, with their letters (only the robot knows which)";
+  }
+}
+
 function render(v) {
   view = v;
   if (!renderer.task) {
     renderer.setTask(v.task);
-    if (!v.task.participant_knows_goal) {
-      // Nav 2: no goal is the participant's; every goal is drawn light green with its letter.
-      els.legendGoal.previousElementSibling.hidden = true;
-      els.legendGoal.hidden = true;
-      els.legendOther.textContent = "possible goals (only the robot knows which)";
-    }
+    setUpLegend(v.task);
   }
+  showTeammate(v);
+  pending(false);
   const t = v.trial;
-  els.progress.textContent = t ? `Trial ${t.number} of ${v.trial_count}` : `${v.trial_count} trials done`;
-  renderer.draw(frame(v));
+  els.progress.textContent = t ? trialLabel(v) : `${v.trial_count} trials done`;
+  els.score.textContent = scoreText(v);
   hideOverlay();
   els.stay.disabled = true;
+  if (v.status === "page" || v.status === "completed") {
+    els.turn.textContent = "";
+    renderer.draw({ ...frame(v), moves: [] });
+  }
   if (partOver(v, outcomeText(v.previous_trial))) return;
   if (v.status === "ready") {
-    const label = `Start trial ${t.number} of ${v.trial_count}`;
-    showOverlay(outcomeText(v.previous_trial) + (t.goal ? "Your goal is the dark green cell." : "Watch the robot: it knows the goal."), label);
+    const label = `Start ${lowerFirst(trialLabel(v))}`;
+    renderer.draw(frame(v, { highlight: Boolean(t.goal) }));
     els.turn.textContent = "";
+    if (predictionForm) predictionForm.hidden = true;
+    showOverlay(outcomeText(v.previous_trial) + (t.goal ? "Your goal is the dark green cell with the star (ringed on the board)." : "Watch the robot: it knows the goal."), label);
     setPhase("ready");
     return;
   }
   document.body.dataset.step = String(t.step_index);
-  els.score.textContent = `Moves so far: ${t.moves} · Points so far: ${t.reward}`;
   if (t.awaiting_prediction !== null && t.awaiting_prediction !== undefined) {
+    renderer.draw(frame(v));
     askPrediction(v);
     return;
   }
   if (predictionForm) predictionForm.hidden = true;
-  if (t.next_actor === "human") {
-    els.turn.textContent = "Your turn: click a blue cell, or Stay.";
+  if (yourTurn()) {
+    cursor.keepIfLegal(t.position, t.legal_moves);
+    els.turn.textContent = YOUR_TURN;
     els.stay.disabled = false;
     setPhase("your-turn");
   } else {
     els.turn.textContent = "The robot is moving…";
     setPhase("busy");
   }
+  renderer.draw(frame(v));
 }
 
-
-async function play(events, before) {
-  let car = before;
+async function play(events) {
   for (const e of events) {
     const robot = e.actor === "robot";
     els.turn.textContent = robot ? "The robot is moving…" : "Moving…";
-    await renderer.animate({ ...frame(view), moves: [] }, e.from, e.to, robot ? ROBOT_MOVE_MS : HUMAN_MOVE_MS);
-    car = e.to;
+    await renderer.animate({ ...frame(view), moves: [], cursor: null }, e.from, e.to, robot ? ROBOT_MOVE_MS : HUMAN_MOVE_MS);
   }
-  return car;
 }
 
-async function send(promise, carBefore) {
+// Keeps the keyboard on the board: a disabled Stay button or a hidden overlay button drops focus.
+function keepFocusOnBoard() {
+  const active = document.activeElement;
+  if (!active || active === document.body || active === els.stay || active === els.overlayButton) {
+    canvas.focus({ preventScroll: true });
+  }
+}
+
+async function send(request, turnText = "Sending your move…") {
   busy = true;
   setPhase("busy");
   showError("");
   els.stay.disabled = true;
+  // Before the request leaves: the board greys and loses its blue cells in this same task, so a
+  // slow reply never leaves "Your turn" on the screen.
+  pending(true);
+  els.turn.textContent = turnText;
+  renderer.draw({ ...frame(view), moves: [], cursor: null });
   try {
-    const next = await promise;
+    const next = await request();
+    pending(false);
     view = { ...view, trial: view.trial && { ...view.trial, goal: next.trial ? next.trial.goal : view.trial.goal } };
-    await play(next.events || [], carBefore);
+    await play(next.events || []); // still busy: nothing may be sent while the reply plays
+    busy = false;
     render(next);
   } catch (err) {
+    busy = false;
     if (err.body && err.body.state) {
       render(err.body.state); // stale page or retried request: show the server's state
     } else {
@@ -109,33 +177,70 @@ async function send(promise, carBefore) {
     }
   } finally {
     busy = false;
+    pending(false);
   }
 }
 
 function act(action) {
-  if (busy || !view || !view.trial || view.trial.next_actor !== "human") return;
-  send(api.act(sid, view.trial.step_index, action), view.trial.position);
+  if (busy || !yourTurn()) return;
+  const stepIndex = view.trial.step_index;
+  send(() => api.act(sid, stepIndex, action));
+  keepFocusOnBoard();
 }
 
 canvas.addEventListener("click", (event) => {
-  if (!view || !view.trial || view.trial.next_actor !== "human") return;
+  if (busy || !yourTurn()) return;
   const cell = renderer.cellAt(event);
   if (!cell) return;
   const move = view.trial.legal_moves.find((m) => m.x === cell.x && m.y === cell.y && m.action !== "idle");
   if (move) act(move.action);
 });
+
+// The keyboard: see keyboard.js for the keys. A key the board uses never scrolls the page.
+canvas.addEventListener("keydown", (event) => {
+  const intent = keyIntent(event);
+  if (!intent) return;
+  event.preventDefault();
+  if (busy || !yourTurn()) return;
+  const t = view.trial;
+  const moveTo = (c) => t.legal_moves.find((m) => m.x === c.x && m.y === c.y);
+  if (intent.kind === "cursor") {
+    cursor.nudge(intent.dx, intent.dy, t.position, view.task);
+    const legal = moveTo(cursor.cell(t.position));
+    els.cursorStatus.textContent = `Chosen: ${cursor.describe()}${legal ? "" : " (blocked)"}`;
+    canvas.dataset.cursor = `${cursor.dx},${cursor.dy}`;
+    els.turn.textContent = YOUR_TURN;
+    redraw();
+  } else if (intent.kind === "reset") {
+    cursor.reset();
+    canvas.dataset.cursor = "0,0";
+    redraw();
+  } else if (intent.kind === "stay") {
+    act("idle");
+  } else {
+    const target = intent.kind === "go"
+      ? { x: t.position.x + intent.dx, y: t.position.y + intent.dy }
+      : cursor.cell(t.position);
+    const move = moveTo(target);
+    if (move) act(move.action);
+    else els.turn.textContent = "You cannot move there (a wall or the edge): choose a blue cell, or press S to stay.";
+  }
+});
+canvas.addEventListener("focus", redraw);
+canvas.addEventListener("blur", redraw);
+
 els.stay.addEventListener("click", () => act("idle"));
 els.overlayButton.addEventListener("click", () => {
   if (busy || !view || view.status !== "ready") return;
   hideOverlay();
-  send(api.startTrial(sid, view.trial.index), view.task.start);
+  const index = view.trial.index;
+  send(() => api.startTrial(sid, index), "Starting…");
+  keepFocusOnBoard();
 });
 
 api.session(sid).then(render).catch((err) => showError(err.message));
 
 // Nav 2: after each robot move the participant says which goal it is heading to, and how sure.
-const predictionForm = document.getElementById("prediction");
-
 function askPrediction(v) {
   const box = document.getElementById("prediction-goals");
   if (!box.childElementCount) {
@@ -152,7 +257,11 @@ function askPrediction(v) {
   }
   predictionForm.reset();
   predictionForm.hidden = false;
-  els.turn.textContent = "Before you move: which goal is the robot heading to?";
+  els.turn.textContent = "Before you move, answer:";
+  // A keyboard user on the board goes on in the form (the board has nothing to do now).
+  if (canvas.matches(":focus-visible")) {
+    box.querySelector("input").focus({ preventScroll: true });
+  }
   setPhase("predict");
 }
 
@@ -168,6 +277,8 @@ if (predictionForm) {
     }
     showError("");
     predictionForm.hidden = true;
-    send(api.predict(sid, view.trial.awaiting_prediction, goal, confidence), view.trial.position);
+    const stepIndex = view.trial.awaiting_prediction;
+    canvas.focus({ preventScroll: true });
+    send(() => api.predict(sid, stepIndex, goal, confidence), "Sending your answer…");
   });
 }
