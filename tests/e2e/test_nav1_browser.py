@@ -6,6 +6,7 @@ import time
 from collections import deque
 
 import httpx
+from playwright.sync_api import Error as PlaywrightError
 from playwright.sync_api import Page, expect
 from sqlalchemy import select
 
@@ -20,10 +21,26 @@ def until(page: Page, expression: str, timeout: float = 30.0) -> None:
     wait_for_function polls with eval(), which the pages' Content-Security-Policy refuses;
     page.evaluate goes through the debugger, so this works with the policy enforced too."""
     deadline = time.monotonic() + timeout
-    while not page.evaluate(expression):
+    while not _evaluate_across_navigation(page, expression):
         if time.monotonic() > deadline:
             raise AssertionError(f"timed out waiting for {expression}")
         time.sleep(0.05)
+
+
+def _evaluate_across_navigation(page: Page, expression: str) -> object:
+    """The expression's value, or None while a navigation replaces the page (a form posted with the
+    keyboard: the old document may go away while it is read)."""
+    try:
+        return page.evaluate(expression)
+    except PlaywrightError as err:
+        if "Execution context was destroyed" in str(err) or "navigat" in str(err):
+            return None
+        raise
+
+
+def start_label(label: str) -> str:
+    """The overlay's button for a trial label: "Practice 1 of 1" -> "Start practice 1 of 1"."""
+    return f"Start {label[0].lower()}{label[1:]}"
 
 
 def through_consent(page: Page) -> None:
@@ -89,8 +106,7 @@ def test_participant_plays_a_nav1_trial_by_clicking(page: Page, live_server, tmp
     first = httpx.get(f"{base}/api/sessions/{sid}").json()["trial"]
     assert first["practice"] is True
     expect(page.locator("#progress")).to_have_text(first.get("label", "Practice 1"))
-    expect(page.locator("#overlay-button")).to_have_text(
-        "Start p" + first.get("label", "Practice 1")[1:])
+    expect(page.locator("#overlay-button")).to_have_text(start_label(first.get("label", "Practice 1")))
     page.click("#overlay-button")
     clicked = play_trial_by_clicking(page, base, sid)
     view = httpx.get(f"{base}/api/sessions/{sid}").json()
@@ -98,7 +114,7 @@ def test_participant_plays_a_nav1_trial_by_clicking(page: Page, live_server, tmp
     second = view["trial"]
     assert second["practice"] is False
     label = second.get("label", "Trial 2 of 5")
-    expect(page.locator("#overlay-button")).to_have_text("Start t" + label[1:])
+    expect(page.locator("#overlay-button")).to_have_text(start_label(label))
     page.screenshot(path=str(tmp_path / "nav1-after-trial.png"))
 
     with session_factory(db_url)() as db:
@@ -136,7 +152,9 @@ def test_a_refresh_resumes_where_the_participant_was(page: Page, live_server) ->
     page.wait_for_function("document.body.dataset.phase === 'predict' && document.body.dataset.step === '3'")
     page.reload()
     page.wait_for_function("document.body.dataset.phase === 'predict' && document.body.dataset.step === '3'")
-    expect(page.locator("#progress")).to_have_text("Trial 1 of 7")
+    shown = httpx.get(f"{base}/api/sessions/{page.url.rsplit('/', 1)[1]}").json()["trial"]
+    assert shown["practice"] is True
+    expect(page.locator("#progress")).to_have_text(shown.get("label", "Practice 1"))
     # Nav 2: the goal is not shown as the participant's; the goals carry letters instead.
     expect(page.locator("#legend-other")).to_contain_text("only the robot knows")
     page.goto(f"{base}/s/tasc-nav2")  # the study link again: same session, same place

@@ -124,6 +124,7 @@ function render(v) {
   if (predictionForm) predictionForm.hidden = true;
   if (yourTurn()) {
     cursor.keepIfLegal(t.position, t.legal_moves);
+    canvas.dataset.cursor = `${cursor.dx},${cursor.dy}`;
     els.turn.textContent = YOUR_TURN;
     els.stay.disabled = false;
     setPhase("your-turn");
@@ -214,6 +215,7 @@ canvas.addEventListener("keydown", (event) => {
   } else if (intent.kind === "reset") {
     cursor.reset();
     canvas.dataset.cursor = "0,0";
+    els.cursorStatus.textContent = `Chosen: ${cursor.describe()}`;
     redraw();
   } else if (intent.kind === "stay") {
     act("idle");

@@ -152,8 +152,8 @@ export class GridRenderer {
     const g = highlight && task.goals.find((c) => c.name === goal);
     if (g) {
       ctx.strokeStyle = COLORS.highlight;
-      ctx.lineWidth = 4;
-      ctx.strokeRect(g.x * cell - 3, g.y * cell - 3, cell + 6, cell + 6);
+      ctx.lineWidth = 4; // inside the cell, so a goal on the edge of the board is ringed all round
+      ctx.strokeRect(g.x * cell + 2, g.y * cell + 2, cell - 4, cell - 4);
     }
     if (car) dot(ctx, (car.x + 0.5) * cell, (car.y + 0.5) * cell, cell * 0.32, COLORS.car);
     if (cursor) {
