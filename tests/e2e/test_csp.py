@@ -14,7 +14,7 @@ import pytest
 from playwright.sync_api import BrowserContext, Page, expect
 
 from tests.conftest import free_port, start_server, stop_server
-from tests.e2e.test_nav1_browser import play_trial_by_clicking, through_consent, until
+from tests.e2e.test_nav1_browser import play_trial_by_clicking, start_label, through_consent, trial_label, until
 
 TOKEN = "csp-token"
 SANDBOX = "https://workersandbox.mturk.com"
@@ -93,7 +93,8 @@ def test_a_participant_plays_with_no_csp_violation(page: Page, violations: list[
     expect(page.get_by_role("heading", name="Drive the car together")).to_be_visible()
     through_consent(page)
     sid = page.url.rsplit("/", 1)[1]
-    expect(page.locator("#overlay-button")).to_have_text("Start trial 1 of 5")
+    first = httpx.get(f"{csp_server}/api/sessions/{sid}").json()
+    expect(page.locator("#overlay-button")).to_have_text(start_label(trial_label(first)))
     page.click("#overlay-button")
     assert len(play_trial_by_clicking(page, csp_server, sid)) > 0
     expect(page.locator("#overlay-text")).to_contain_text("The car reached the goal.")

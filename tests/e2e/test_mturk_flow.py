@@ -8,7 +8,7 @@ from sqlalchemy import select
 
 from teamstudy.db.engine import session_factory
 from teamstudy.db.models import Response, StudySession
-from tests.e2e.test_nav1_browser import play_trial_by_clicking
+from tests.e2e.test_nav1_browser import play_trial_by_clicking, start_label, trial_label
 
 
 def test_mturk_participant_from_link_to_external_submit(page: Page, live_server) -> None:
@@ -31,7 +31,9 @@ def test_mturk_participant_from_link_to_external_submit(page: Page, live_server)
     page.click("#agree")
     page.click("#continue")
     for number in range(1, 6):
-        expect(page.locator("#overlay-button")).to_have_text(f"Start trial {number} of 5")
+        view = httpx.get(f"{base}/api/sessions/{sid}").json()
+        assert view["trial"]["number"] == number and view["trial"]["practice"] == (number == 1)
+        expect(page.locator("#overlay-button")).to_have_text(start_label(trial_label(view)))
         page.click("#overlay-button")
         play_trial_by_clicking(page, base, sid, refresh_after=2 if number == 2 else None)
     # The last trial leads on to the questionnaire.

@@ -38,6 +38,14 @@ def _evaluate_across_navigation(page: Page, expression: str) -> object:
         raise
 
 
+def trial_label(view: dict) -> str:
+    """The page's name for the current trial: the server's label, else as main.js builds it."""
+    t = view["trial"]
+    if t.get("label"):
+        return t["label"]
+    return f"Practice {t['number']}" if t["practice"] else f"Trial {t['number']} of {view['trial_count']}"
+
+
 def start_label(label: str) -> str:
     """The overlay's button for a trial label: "Practice 1 of 1" -> "Start practice 1 of 1"."""
     return f"Start {label[0].lower()}{label[1:]}"
