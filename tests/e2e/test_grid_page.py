@@ -125,6 +125,17 @@ def test_the_overlay_leaves_the_goals_in_view(page: Page, live_server, study: st
     if study == "tasc-nav1":
         expect(page.locator("#overlay-text")).to_contain_text("dark green cell with the star")
         expect(page.locator("#legend-goal")).to_have_text("your goal (dark green, with a star)")
+    # The legend's swatches are drawn by the board's own code: the same fills (near a corner, inside
+    # the swatch's frame), and for nav 2 the lettered goal.
+    swatches = {"goal": GOAL, "otherGoal": OTHER_GOAL, "move": MOVE, "obstacle": (17, 17, 17)}
+    for kind, want in swatches.items():
+        sw = page.locator(f'canvas.swatch[data-swatch="{kind}"]')
+        if not sw.is_visible():
+            assert kind == "goal" and study == "tasc-nav2"  # nav 2: no goal is the participant's
+            continue
+        sw.scroll_into_view_if_needed()
+        box = sw.bounding_box()
+        assert pixels(page, [(box["x"] + 3, box["y"] + 3)]) == [want], kind
 
 
 @pytest.mark.parametrize("size", SIZES, ids=SIZE_IDS)
