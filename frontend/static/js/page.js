@@ -22,11 +22,14 @@ export function showOverlay(text, buttonLabel) {
   if (buttonLabel) button.focus({ preventScroll: !isKeyboardUser() });
 }
 
-// Whether the participant is using the keyboard (the focused element shows its focus ring): only
-// then does a new overlay scroll itself into view; a mouse user's page does not jump.
-function isKeyboardUser() {
-  const active = document.activeElement;
-  return Boolean(active && active !== document.body && active.matches(":focus-visible"));
+// Whether the participant's last input was a key (not a pointer): a keyboard user gets the board's
+// cursor, and a new overlay scrolls itself into view; a mouse user's page does not jump.
+let lastInput = "pointer";
+document.addEventListener("keydown", () => { lastInput = "key"; }, true);
+document.addEventListener("pointerdown", () => { lastInput = "pointer"; }, true);
+
+export function isKeyboardUser() {
+  return lastInput === "key";
 }
 
 export function hideOverlay() {

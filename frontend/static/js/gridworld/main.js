@@ -1,6 +1,6 @@
 // The navigation task page: shows the server's state, sends the participant's chosen move.
 import { api } from "../api.js";
-import { hideOverlay, partOver, setPhase, showError, showOverlay, showTeammate } from "../page.js";
+import { hideOverlay, isKeyboardUser, partOver, setPhase, showError, showOverlay, showTeammate } from "../page.js";
 import { Cursor, keyIntent } from "./keyboard.js";
 import { drawSwatch, GridRenderer } from "./render.js";
 
@@ -46,9 +46,15 @@ function frame(v, { highlight = false } = {}) {
   const t = v.trial || {};
   const car = t.position || v.task.start;
   const mine = yourTurn() && !busy;
-  // The cursor is drawn only for a keyboard user (the board focused from the keyboard).
-  const showCursor = mine && canvas.matches(":focus-visible");
+  // The cursor is drawn only for a keyboard user (the board focused, the last input a key).
+  const showCursor = keyboardOnBoard() && mine;
   return { goal: t.goal, car, moves: mine ? t.legal_moves : [], cursor: showCursor ? cursor.cell(car) : null, highlight };
+}
+
+function keyboardOnBoard() {
+  const on = document.activeElement === canvas && isKeyboardUser();
+  canvas.classList.toggle("keyboard", on); // the focus ring (grid.css)
+  return on;
 }
 
 function redraw() {
@@ -261,7 +267,7 @@ function askPrediction(v) {
   predictionForm.hidden = false;
   els.turn.textContent = "Before you move, answer:";
   // A keyboard user on the board goes on in the form (the board has nothing to do now).
-  if (canvas.matches(":focus-visible")) {
+  if (keyboardOnBoard()) {
     box.querySelector("input").focus({ preventScroll: true });
   }
   setPhase("predict");
