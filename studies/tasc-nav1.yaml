@@ -35,6 +35,9 @@ agent:
   robot_knows_goal: false
   effort: {idle: 0.0, cardinal: 0.5, diagonal: 0.9}   # Pr[E|a], section V.A
   solver: {method: value_iteration, discount: 0.9, epsilon: 0.01, max_iter: 1000}
+# Robots are named by the position the participant meets them in (here every participant meets
+# Robot Blue), never by condition, so a name tells nothing about the condition;
+# conditions[].robot: {name, color} would name them per condition instead.
 conditions:
   - {name: value, label: Value, weights: {value: 1.0, effort: 0.0, legibility: 0.0}}
   - {name: equal, label: Equal, weights: {value: 0.333, effort: 0.333, legibility: 0.333}}
@@ -51,6 +54,8 @@ questionnaire:
   title: About the robot teammate you just played with
   intro: Please rate how much you agree with each statement about the robot in the games you just played.
   scale: {points: 5, labels: [Strongly disagree, Disagree, Neither agree nor disagree, Agree, Strongly agree]}
+  # Every item must be answered (the page names the ones left blank); `required: false` here or
+  # on an item lets participants skip.
   items:                       # the paper's Table I, worded for this task (ours); "reverse" items score 6 - answer
     - {id: mr1, subscale: MR, text: "The robot perceived accurately which goal I was driving to."}
     - {id: mr2, subscale: MR, reverse: true, text: "The robot did not understand what I was trying to accomplish."}
@@ -67,6 +72,9 @@ demographics:
 debrief: Thank you for taking part! The robot's behaviour differed between participants; this helps us learn which robot behaviour people find the most team-like.
 recruitment:
   platform: mturk              # an MTurk link; the same study also works from a plain or Prolific link
+  # The one code a Prolific participant is shown (on the completion page, with the debrief and a
+  # button back to Prolific) and Prolific expects; it must match the URL's cc.
+  prolific_completion_code: TEAMSTUDY
   prolific_completion_url: https://app.prolific.com/submissions/complete?cc=TEAMSTUDY
   payment: "$1.50 for about 10 minutes"
 assignment:

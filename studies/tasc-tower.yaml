@@ -47,6 +47,9 @@ agent:
   type: tasc
   robot_knows_goal: false
   solver: {method: policy_iteration, discount: 0.9, epsilon: 0.01, max_iter: 1000}
+# Robots are named by the position the participant meets them in (Robot Blue, then Robot Orange),
+# never by condition, so a name tells nothing about the condition; conditions[].robot: {name,
+# color} would name them per condition instead.
 conditions:
   - {name: value, label: Value, weights: {value: 1.0, effort: 0.0, legibility: 0.0}}
   - {name: effort, label: Effort, weights: {value: 0.6, effort: 0.4, legibility: 0.0}}
@@ -62,6 +65,8 @@ questionnaire:
   title: About the robot teammate you just played with
   intro: Please rate how much you agree with each statement about the robot in the games you just played.
   scale: {points: 5, labels: [Strongly disagree, Disagree, Neither agree nor disagree, Agree, Strongly agree]}
+  # Every item must be answered (the page names the ones left blank); `required: false` here or
+  # on an item lets participants skip.
   items:                       # the paper's Table I, worded for this task (ours); "reverse" items score 6 - answer
     - {id: mr1, subscale: MR, text: "The robot perceived accurately which tower I was building."}
     - {id: mr2, subscale: MR, reverse: true, text: "The robot did not understand what I was trying to accomplish."}
@@ -73,14 +78,18 @@ questionnaire:
     - {id: cms2, subscale: CMS, reverse: true, text: "The robot did not cooperate with me."}
     - {id: cms3, subscale: CMS, text: "The robot wanted to make the task easier for me."}
     - {id: cms4, subscale: CMS, reverse: true, text: "The robot did not care about supporting me."}
-post_study:
+post_study:                    # the choice is required; "Why?" is optional
   question: Out of the two robot teammate programs, which one do you prefer? Why?
-  choices: [The first robot, The second robot, No preference]
+  # No choices: they are the robots' names in the order the participant met them (Robot Blue,
+  # Robot Orange), then "No preference"; the answer 1 is the first robot met.
 demographics:
   ask_age: true
 debrief: Thank you for taking part! The robot's behaviour differed between participants and between the two parts of this study; this helps us learn which robot behaviour people find the most team-like.
 recruitment:
   platform: mturk              # an MTurk link; the same study also works from a plain or Prolific link
+  # The one code a Prolific participant is shown (on the completion page, with the debrief and a
+  # button back to Prolific) and Prolific expects; it must match the URL's cc.
+  prolific_completion_code: TEAMSTUDY
   prolific_completion_url: https://app.prolific.com/submissions/complete?cc=TEAMSTUDY
   payment: "$2.25 for about 15 minutes"
 assignment:

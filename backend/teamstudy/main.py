@@ -22,7 +22,7 @@ from teamstudy.api.security_headers import SecurityHeadersMiddleware
 from teamstudy.api.templating import FRONTEND, templates
 from teamstudy.core.settings import Settings, get_settings
 from teamstudy.services.catalog import StudyCatalog
-from teamstudy.services.errors import ServiceError, TurnedAway
+from teamstudy.services.errors import NotFound, ServiceError, TurnedAway
 
 __all__ = ["create_app"]
 
@@ -34,21 +34,53 @@ PAGE_MESSAGES = {
          "study link again.",
     405: "This page cannot be opened that way. Please open the study link again.",
 }
+PAGE_HEADINGS = {404: "This page does not exist", 405: "This page cannot be opened that way",
+                 503: "The server is busy"}
+RESEARCHER_CLOSED_PAGE = (
+    "This part of the site is for researchers, and it is closed on this server. If you are "
+    "taking part in a study, nothing is lost: go back to your study below, or open the study "
+    "link again from the page that gave it to you."
+)
 
 
 def _wants_html(request: Request) -> bool:
-    return not request.url.path.startswith("/api/")
+    """A page for a browser, JSON for the API: a browser that opens an API address itself (its
+    Accept names HTML, which fetch() from our pages never does) gets a page too."""
+    if not request.url.path.startswith("/api/"):
+        return True
+    return "text/html" in request.headers.get("accept", "")
+
+
+def back_links(request: Request, *, session_known: bool = True) -> list[dict[str, str]]:
+    """Where the participant belongs, as links for an error page: their session's page (an
+    address under ``/play/<id>/``, unless that session is the one not found), the study of an
+    address under ``/s/<study>``, and every study whose resume cookie the browser holds (its link
+    resumes their session); the list of studies when none is known."""
+    catalog = request.app.state.catalog
+    parts = request.url.path.strip("/").split("/")
+    links: list[dict[str, str]] = []
+    if len(parts) >= 2 and parts[0] == "play" and session_known:
+        links.append({"href": f"/play/{parts[1]}", "label": "Go back to your study"})
+    if len(parts) >= 2 and parts[0] == "s" and parts[1] in catalog.studies:
+        links.append({"href": f"/s/{parts[1]}", "label": f"Go to “{catalog.studies[parts[1]].title}”"})
+    for study_id, study in catalog.studies.items():
+        href = f"/s/{study_id}"
+        if request.cookies.get(f"ts_resume_{study_id}") and all(link["href"] != href for link in links):
+            links.append({"href": href, "label": f"Go back to “{study.title}”"})
+    return links or [{"href": "/", "label": "The studies on this server"}]
 
 
 def _error(
     request: Request, status: int, message: str, *, headers: dict[str, str] | None = None,
     state: dict[str, Any] | None = None, page_message: str | None = None,
-    template: str = "error.html", heading: str = "",
+    template: str = "error.html", heading: str = "", session_known: bool = True,
 ) -> Response:
-    """An error as a page that says what is wrong (page routes) or as ``{"detail": ...}``, with
+    """An error as a page that says what is wrong and links back to where the participant
+    belongs (page routes, and a browser opening an API address), or as ``{"detail": ...}``, with
     the session's ``state`` for a 409 (the API)."""
     if _wants_html(request):
-        context = {"message": page_message or message, "heading": heading}
+        context = {"message": page_message or message, "heading": heading or PAGE_HEADINGS.get(status, ""),
+                   "links": back_links(request, session_known=session_known)}
         return templates.TemplateResponse(request, template, context, status_code=status, headers=headers)
     body: dict[str, Any] = {"detail": message}
     if state is not None:
@@ -99,7 +131,9 @@ def create_app(settings: Settings | None = None, catalog: StudyCatalog | None = 
         if isinstance(exc, TurnedAway):
             return _error(request, exc.status_code, exc.message, template="turned_away.html",
                           heading=exc.heading)
-        return _error(request, exc.status_code, exc.message, state=exc.state)
+        # A session not found is no place to go back to.
+        return _error(request, exc.status_code, exc.message, state=exc.state,
+                      session_known=not isinstance(exc, NotFound))
 
     @app.exception_handler(OperationalError)
     def database_busy(request: Request, exc: OperationalError) -> Response:
@@ -114,6 +148,9 @@ def create_app(settings: Settings | None = None, catalog: StudyCatalog | None = 
         headers = dict(exc.headers or {})
         if 300 <= exc.status_code < 400:
             return Response(status_code=exc.status_code, headers=headers)
+        if exc.detail == researcher.CLOSED:
+            return _error(request, exc.status_code, exc.detail, headers=headers,
+                          page_message=RESEARCHER_CLOSED_PAGE, heading="The researcher pages are closed")
         page_message = PAGE_MESSAGES.get(exc.status_code, exc.detail) if exc.detail in GENERIC else exc.detail
         return _error(request, exc.status_code, exc.detail, headers=headers, page_message=page_message)
 
@@ -123,6 +160,11 @@ def create_app(settings: Settings | None = None, catalog: StudyCatalog | None = 
             f"{'.'.join(str(p) for p in e['loc'][1:]) or 'body'}: {e['msg'].removeprefix('Value error, ')}"
             for e in exc.errors()
         )
-        return _error(request, 422, problems, page_message=f"Bad request: {problems}")
+        # Only a damaged address or a hand-made request reaches this on a page route (the forms
+        # send what the routes expect): the page says what to do, the API says what is wrong.
+        return _error(request, 422, problems, heading="This link is damaged",
+                      page_message="This address or form is not one the study sent. Please go back "
+                                   "to your study, or open the study link again from the page "
+                                   "that gave it to you.")
 
     return app

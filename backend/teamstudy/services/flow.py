@@ -13,9 +13,11 @@ from teamstudy.core.text_fields import ANSWERS_MAX, FREE_TEXT_MAX, ITEM_ID_MAX, 
 from teamstudy.db.models import Response, StudySession, utcnow
 from teamstudy.services.errors import InvalidRequest
 from teamstudy.study.schema import StudyConfig
+from teamstudy.study.teammates import preference_choices
 
-__all__ = ["advance", "current_page", "record_answers"]
+__all__ = ["AGE_MESSAGE", "advance", "completion_code", "current_page", "record_answers", "unanswered"]
 
+Row = tuple[str, int | None, str | None]
 
 
 def current_page(session: StudySession) -> dict[str, Any]:
@@ -30,20 +32,24 @@ def advance(session: StudySession) -> None:
         session.finished_at = utcnow()
 
 
-def _int_in(raw: str, low: int, high: int, what: str) -> int:
+class _NotAWholeNumber(ValueError):
+    pass
+
+
+def _int_in(raw: str, low: int, high: int) -> int:
+    """``raw`` as a whole number from ``low`` to ``high``; _NotAWholeNumber otherwise."""
     if not (raw.isascii() and raw.strip().lstrip("-").isdigit()):  # int() also reads "٣٠" and "１"
-        raise InvalidRequest(f"{what}: expected a whole number, got {raw!r}")
-    try:
-        value = int(raw)
-    except (TypeError, ValueError):
-        raise InvalidRequest(f"{what}: expected a whole number, got {raw!r}") from None
+        raise _NotAWholeNumber(raw)
+    value = int(raw)
     if not low <= value <= high:
-        raise InvalidRequest(f"{what}: {value} is not between {low} and {high}")
+        raise _NotAWholeNumber(raw)
     return value
 
 
 # How the error names an answer to the participant.
 ANSWER_NAMES = {"why": "to “Why?”", "gender_text": "in the self-description"}
+AGE_RANGE = (18, 120)
+AGE_MESSAGE = f"Please enter your age as a number from {AGE_RANGE[0]} to {AGE_RANGE[1]}."
 
 
 def _check_sizes(answers: dict[str, str]) -> None:
@@ -60,44 +66,135 @@ def _check_sizes(answers: dict[str, str]) -> None:
         raise InvalidRequest(str(exc)) from None
 
 
-def _answers_for(config: StudyConfig, page: dict[str, Any], answers: dict[str, str]) -> list[tuple[str, int | None, str | None]]:
-    """(item id, value, text) rows for a page's answers; unanswered items are simply absent
-    (an incomplete questionnaire is an exclusion rule, applied at export, not a refusal)."""
+def _given(answers: dict[str, str]) -> dict[str, str]:
+    return {k: v for k, v in answers.items() if v not in (None, "")}
+
+
+def unanswered(config: StudyConfig, page: dict[str, Any], answers: dict[str, str]) -> list[str]:
+    """The required questions of a page left blank in ``answers`` (item ids; ``choice``, ``age``,
+    ``gender``), in the page's order: what the server refuses and the page marks."""
+    given = _given(answers)
+    kind = page["kind"]
+    if kind == "questionnaire" and config.questionnaire is not None:
+        q = config.questionnaire
+        return [i.id for i in q.items if q.is_required(i) and i.id not in given]
+    if kind == "post_study" and config.post_study is not None and config.post_study.required:
+        return [] if "choice" in given else ["choice"]
+    if kind == "demographics" and config.demographics is not None and config.demographics.required:
+        wanted = (["age"] if config.demographics.ask_age else []) + ["gender"]
+        return [k for k in wanted if k not in given]
+    return []
+
+
+def _quoted(texts: list[str]) -> str:
+    return ", ".join(f"“{t}”" for t in texts)
+
+
+def _questionnaire_rows(config: StudyConfig, page: dict[str, Any], given: dict[str, str]) -> list[Row]:
+    q = config.questionnaire
+    assert q is not None
+    known = {i.id for i in q.items}
+    unknown = sorted(set(given) - known)
+    if unknown:
+        raise InvalidRequest(f"This page has no statements called {', '.join(unknown)}.")
+    rows: list[Row] = []
+    off_scale: list[str] = []
+    for item in q.items:
+        if item.id in given:
+            try:
+                rows.append((item.id, _int_in(given[item.id], 1, q.scale.points), None))
+            except _NotAWholeNumber:
+                off_scale.append(item.text)
+    if off_scale:
+        raise InvalidRequest(f"Please choose one of the {q.scale.points} points of the scale for "
+                             f"{_quoted(off_scale)}.")
+    missing = unanswered(config, page, given)
+    if missing:
+        texts = [i.text for i in q.items if i.id in missing]
+        if len(texts) == 1:
+            raise InvalidRequest(f"Please answer this statement before you continue: {_quoted(texts)}")
+        raise InvalidRequest(f"Please answer every statement before you continue. Not answered yet "
+                             f"({len(texts)}): {_quoted(texts)}")
+    return rows
+
+
+def _post_study_rows(config: StudyConfig, page: dict[str, Any], given: dict[str, str],
+                     order: list[str]) -> list[Row]:
+    choices = preference_choices(config, order)
+    rows: list[Row] = []
+    if "choice" in given:
+        try:
+            rows.append(("choice", _int_in(given["choice"], 1, len(choices)), None))
+        except _NotAWholeNumber:
+            raise InvalidRequest("Please choose one of the answers listed.") from None
+    elif unanswered(config, page, given):
+        raise InvalidRequest(f"Please choose one answer ({_choice_list(choices)}) before you continue.")
+    if "why" in given:
+        rows.append(("why", None, given["why"]))
+    return rows
+
+
+def _choice_list(choices: list[str]) -> str:
+    return ", ".join(choices[:-1]) + " or " + choices[-1] if len(choices) > 1 else choices[0]
+
+
+def _demographics_rows(config: StudyConfig, page: dict[str, Any], given: dict[str, str]) -> list[Row]:
+    d = config.demographics
+    assert d is not None
+    rows: list[Row] = []
+    problems: list[str] = []
+    missing = unanswered(config, page, given)
+    if "age" in given:
+        try:
+            rows.append(("age", _int_in(given["age"], *AGE_RANGE), None))
+        except _NotAWholeNumber:
+            problems.append(AGE_MESSAGE)
+    elif "age" in missing:
+        problems.append(AGE_MESSAGE)
+    if "gender" in given:
+        try:
+            rows.append(("gender", _int_in(given["gender"], 1, len(d.genders)), None))
+        except _NotAWholeNumber:
+            problems.append("Please choose one of the answers listed for gender.")
+    elif "gender" in missing:
+        problems.append("Please choose an answer for gender (“Prefer not to answer” is one of them).")
+    if problems:
+        raise InvalidRequest(" ".join(problems))
+    if "gender_text" in given:
+        rows.append(("gender_text", None, given["gender_text"]))
+    return rows
+
+
+def _answers_for(config: StudyConfig, page: dict[str, Any], answers: dict[str, str],
+                 order: list[str]) -> list[Row]:
+    """(item id, value, text) rows for a page's answers. Required questions left blank are refused
+    (InvalidRequest naming them), and so is an answer off its scale; optional ones left blank are
+    simply absent (an incomplete questionnaire is then an exclusion rule, applied at export)."""
     kind = page["kind"]
     _check_sizes(answers)
-    given = {k: v for k, v in answers.items() if v not in (None, "")}
-    rows: list[tuple[str, int | None, str | None]] = []
+    given = _given(answers)
     if kind == "consent":
         if given.get("agree") != "yes":
-            raise InvalidRequest("consent: answer 'yes' to take part, or close the page to leave")
-        rows.append(("agree", 1, None))
-    elif kind == "questionnaire":
-        q = config.questionnaire
-        assert q is not None
-        known = {i.id for i in q.items}
-        unknown = sorted(set(given) - known)
-        if unknown:
-            raise InvalidRequest(f"unknown questionnaire items {unknown}")
-        for item in q.items:
-            if item.id in given:
-                rows.append((item.id, _int_in(given[item.id], 1, q.scale.points, item.id), None))
-    elif kind == "post_study":
-        ps = config.post_study
-        assert ps is not None
-        if "choice" in given:
-            rows.append(("choice", _int_in(given["choice"], 1, len(ps.choices), "choice"), None))
-        if "why" in given:
-            rows.append(("why", None, given["why"]))
-    elif kind == "demographics":
-        d = config.demographics
-        assert d is not None
-        if "age" in given:
-            rows.append(("age", _int_in(given["age"], 18, 120, "age"), None))
-        if "gender" in given:
-            rows.append(("gender", _int_in(given["gender"], 1, len(d.genders), "gender"), None))
-        if "gender_text" in given:
-            rows.append(("gender_text", None, given["gender_text"]))
-    return rows
+            raise InvalidRequest("To take part, please press the button that says you agree; to "
+                                 "leave, simply close the page.")
+        return [("agree", 1, None)]
+    if kind == "questionnaire":
+        return _questionnaire_rows(config, page, given)
+    if kind == "post_study":
+        assert config.post_study is not None
+        return _post_study_rows(config, page, given, order)
+    if kind == "demographics":
+        return _demographics_rows(config, page, given)
+    return []
+
+
+def completion_code(session: StudySession, config: StudyConfig) -> str:
+    """The code the participant is shown: on Prolific the one Prolific expects (the study's, the
+    same for everyone and on every visit), elsewhere the session's own."""
+    code = config.recruitment.prolific_code
+    if session.platform == "prolific" and code:
+        return code
+    return session.completion_code
 
 
 def record_answers(
@@ -116,7 +213,7 @@ def record_answers(
     # A browser sends a textarea's line breaks as CR LF but counts them (for maxlength) as one
     # character: store and count them as LF, so that what the page allowed is allowed.
     answers = {k: v.replace("\r\n", "\n") for k, v in answers.items()}
-    for item_id, value, text in _answers_for(config, page, answers):
+    for item_id, value, text in _answers_for(config, page, answers, list(session.condition_order)):
         db.add(Response(session_id=session.id, page_index=page_index, page=page["kind"],
                         condition=page.get("condition"), item_id=item_id, value=value, text=text))
     advance(session)

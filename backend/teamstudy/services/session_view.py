@@ -11,7 +11,10 @@ from sqlalchemy import select
 from sqlalchemy.orm import Session
 
 from teamstudy.db.models import StudySession, Trial
+from teamstudy.services import flow
 from teamstudy.study.runtime import StudyRuntime
+from teamstudy.study.schema import Robot
+from teamstudy.study.teammates import preference_choices, teammates
 from teamstudy.tasks.gridworld.rules import apply_move
 from teamstudy.tasks.tower.rules import MOVE_AREAS, TowerState, parse_action
 
@@ -34,20 +37,31 @@ def _outcome(trial: Trial) -> dict[str, Any]:
     }
 
 
-def _form(runtime: StudyRuntime, page: dict[str, Any]) -> dict[str, Any]:
-    """What a form page asks, as its HTML shows it (for API clients such as simulated participants)."""
+def _robot(robot: Robot) -> dict[str, str]:
+    return {"name": robot.name, "color": robot.color}
+
+
+def _form(runtime: StudyRuntime, page: dict[str, Any], order: list[str]) -> dict[str, Any]:
+    """What a form page asks, as its HTML shows it (for API clients such as simulated
+    participants): ``required`` says which questions must be answered before the page is accepted."""
     config = runtime.config
     kind = page["kind"]
+    robots = teammates(config, order)
     if kind == "questionnaire" and config.questionnaire is not None:
         q = config.questionnaire
         return {"kind": kind, "points": q.scale.points, "labels": q.scale.labels,
-                "items": [{"id": i.id, "text": i.text} for i in q.items]}
+                "teammate": _robot(robots[page["condition"]]),
+                "items": [{"id": i.id, "text": i.text, "required": q.is_required(i)} for i in q.items]}
     if kind == "post_study" and config.post_study is not None:
-        return {"kind": kind, "question": config.post_study.question, "choices": config.post_study.choices}
+        return {"kind": kind, "question": config.post_study.question,
+                "choices": preference_choices(config, order), "required": config.post_study.required}
     if kind == "demographics" and config.demographics is not None:
-        return {"kind": kind, "ask_age": config.demographics.ask_age, "genders": config.demographics.genders}
+        d = config.demographics
+        return {"kind": kind, "ask_age": d.ask_age, "genders": d.genders, "required": d.required}
     if kind == "consent" and config.consent is not None:
         return {"kind": kind, "paragraphs": config.consent.paragraphs}
+    if kind in ("new_teammate", "practice_over"):
+        return {"kind": kind, "teammate": _robot(robots[page["condition"]])}
     return {"kind": kind}
 
 
@@ -106,22 +120,29 @@ def session_view(db: Session, session: StudySession, runtime: StudyRuntime) -> d
         "trial": None,
     }
     current = session.current_trial
-    if current > 0:
-        view["previous_trial"] = _outcome(trials[current - 1])
     page = session.pages[session.page_index]
+    # The trial just finished, to say how it went; on a trials page only one of that page's own
+    # trials (null when the page begins), so that a part never opens with another part's result.
+    if current > 0 and (page["kind"] != "trials" or current - 1 in page["trials"]):
+        view["previous_trial"] = _outcome(trials[current - 1])
     view["page"] = {"index": session.page_index, "kind": page["kind"], "count": len(session.pages)}
+    order = list(session.condition_order)
     if session.status == "completed":
         view["status"] = "completed"
-        view["completion_code"] = session.completion_code
+        view["completion_code"] = flow.completion_code(session, runtime.config)
         return view
     if page["kind"] != "trials":
         view["status"] = "page"  # a form page: the browser reloads to show it
-        view["form"] = _form(runtime, page)
+        view["form"] = _form(runtime, page, order)
         return view
     trial = trials[current]
+    # The robot of this part, and the trial's place among this page's trials.
+    view["teammate"] = _robot(teammates(runtime.config, order)[page["condition"]])
+    place, count = page["trials"].index(trial.trial_index) + 1, len(page["trials"])
     info: dict[str, Any] = {
         "index": trial.trial_index,
         "number": trial.trial_index + 1,
+        "label": f"{'Practice' if page.get('practice') else 'Trial'} {place} of {count}",
         "practice": trial.practice,
         "status": trial.status,
         "goal": trial.goal if knows_goal else None,

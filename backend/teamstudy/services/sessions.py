@@ -206,7 +206,10 @@ def create_session(
             simulated=simulated,
             condition_order=order,
             seed=seed,
-            completion_code=secrets.token_hex(4).upper(),
+            # Prolific expects one code for the study (see flow.completion_code); elsewhere each
+            # session has its own.
+            completion_code=(study.recruitment.prolific_code if platform == "prolific"
+                             and study.recruitment.prolific_code else secrets.token_hex(4).upper()),
             entry_params=entry_params or {},
         )
     )

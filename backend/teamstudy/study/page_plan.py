@@ -5,6 +5,10 @@ demographics; sections the study does not configure are left out), then the comp
 ``conditions`` expands, per condition in the session's order, to practice trials (before the first
 condition, or before each), the test trials, and the questionnaire about that condition's robot.
 The post-study preference question is for within-subjects designs only.
+
+Two short pages say what changes: ``practice_over`` after every practice block ("the practice is
+over, the real trials begin"), and ``new_teammate`` before every condition after the first ("from
+now on you work with a new robot"), so that a part never opens with another part's result.
 """
 
 from __future__ import annotations
@@ -43,9 +47,12 @@ def plan_session(config: StudyConfig, order: list[str], goals: list[str], seed: 
             pages.append({"kind": "instructions"})
         elif section == "conditions":
             for k, condition in enumerate(order):
+                if k > 0:
+                    pages.append({"kind": "new_teammate", "condition": condition, "position": k + 1})
                 if config.trials.practice_trials and (k == 0 or config.trials.practice_before == "each"):
                     practice = [goals[int(rng.integers(len(goals)))] for _ in range(config.trials.practice_trials)]
                     block(condition, practice, True)
+                    pages.append({"kind": "practice_over", "condition": condition})
                 if config.trials.goal_order == "random":
                     sequence = [goals[i] for i in rng.permutation(len(goals))]
                 else:

@@ -13,6 +13,7 @@ location (``located_problems``), so that the loader can report each at its line.
 from __future__ import annotations
 
 from typing import Annotated, Any, Literal
+from urllib.parse import parse_qs, urlencode, urlsplit
 
 from pydantic import (
     BaseModel, ConfigDict, Field, ValidationError, ValidationInfo, field_validator, model_validator,
@@ -27,9 +28,9 @@ from teamstudy.tasks.params import Location, located_problems, repeats
 from teamstudy.tasks.registry import params_model
 
 __all__ = [
-    "AgentConfig", "Assignment", "Condition", "Consent", "Demographics", "Exclusions", "LikertItem",
-    "PostStudy", "Questionnaire", "Recruitment", "SolverConfig", "StudyConfig", "TaskConfig",
-    "WeightsConfig",
+    "AgentConfig", "Assignment", "Condition", "Consent", "DEFAULT_ROBOTS", "Demographics", "Exclusions",
+    "LikertItem", "PostStudy", "Questionnaire", "Recruitment", "Robot", "SolverConfig", "StudyConfig",
+    "TaskConfig", "WeightsConfig",
 ]
 
 WEIGHT_SUM_TOLERANCE = 0.01
@@ -78,10 +79,47 @@ class WeightsConfig(StrictModel):
         return self
 
 
+#: Longest robot name: it stands in the title bar and in the preference question's choices.
+MAX_ROBOT_NAME = 40
+#: What a Prolific completion code may hold: Prolific's own codes are upper-case letters and digits;
+#: a code goes into the completion URL's ``cc`` parameter, so nothing that needs escaping.
+PROLIFIC_CODE = r"^[A-Za-z0-9]{1,40}$"
+#: The completion URL Prolific gives every study, with its code as ``cc``.
+PROLIFIC_COMPLETE = "https://app.prolific.com/submissions/complete"
+
+
+class Robot(StrictModel):
+    """How a condition's robot is introduced to the participant: a name and a colour."""
+
+    name: str = Field(min_length=1, max_length=MAX_ROBOT_NAME, pattern=r"^[^\x00-\x1f\x7f-\x9f]+$")
+    color: str = Field(pattern=r"^#[0-9a-fA-F]{6}$", description="#rrggbb")
+
+
+#: The robots a study without ``conditions[].robot`` shows, by the position in which the
+#: participant meets them (first robot, second robot, ...), never by condition: a name or colour
+#: then tells nothing about the condition (every between-subjects participant meets "Robot Blue"),
+#: and whatever a name or colour does to a rating is spread evenly over the conditions by the
+#: counterbalanced order instead of being confounded with one. The colours keep at least 4.5:1
+#: against white. Beyond eight, "Robot 9", "Robot 10"... reuse the colours.
+DEFAULT_ROBOTS = (
+    Robot(name="Robot Blue", color="#1f5fbf"),
+    Robot(name="Robot Orange", color="#b04a00"),
+    Robot(name="Robot Purple", color="#7a3db8"),
+    Robot(name="Robot Teal", color="#00706a"),
+    Robot(name="Robot Pink", color="#b0175a"),
+    Robot(name="Robot Brown", color="#7a4f3a"),
+    Robot(name="Robot Grey", color="#5a5f66"),
+    Robot(name="Robot Olive", color="#5c6b00"),
+)
+
+
 class Condition(StrictModel):
     name: Slug
     label: str = ""
     weights: WeightsConfig
+    # The robot of this condition, by condition (the researcher's choice; then every condition
+    # names one). Without it, robots are named by position (DEFAULT_ROBOTS).
+    robot: Robot | None = None
 
 
 class SolverConfig(StrictModel):
@@ -151,6 +189,8 @@ class LikertItem(StrictModel):
     reverse: bool = False
     # An attention check: the one acceptable answer (1-based scale point); it scores no subscale.
     attention_answer: int | None = Field(None, ge=1)
+    # Must it be answered before the page is accepted? Unset: as the questionnaire's ``required``.
+    required: bool | None = None
 
 
 class Questionnaire(StrictModel):
@@ -160,6 +200,13 @@ class Questionnaire(StrictModel):
     intro: str = ""
     scale: LikertScale = LikertScale()
     items: list[LikertItem] = Field(min_length=1)
+    # Every item must be answered before the page is accepted (the server checks, the page names
+    # the unanswered ones); ``false`` lets the participant skip any item that does not say
+    # otherwise. A skipped item still counts for the incomplete_questionnaire exclusion.
+    required: bool = True
+
+    def is_required(self, item: LikertItem) -> bool:
+        return self.required if item.required is None else item.required
 
     @model_validator(mode="after")
     def _check_items(self) -> Questionnaire:
@@ -178,13 +225,21 @@ class PostStudy(StrictModel):
     """The within-subjects preference question: which teammate, and why (choice + free text)."""
 
     question: str = "Out of the two robot teammate programs, which one do you prefer? Why?"
-    choices: list[str] = ["The first robot", "The second robot", "No preference"]
+    # Unset: the robots by the names the participant met them under, in that order, then "No
+    # preference" (see study.teammates.preference_choices); the answer is then the position of
+    # the robot in the participant's order (1 = the first met), as with fixed choices.
+    choices: list[str] | None = Field(None, min_length=2)
+    # The choice must be made before the page is accepted; "Why?" is always optional.
+    required: bool = True
 
 
 class Demographics(StrictModel):
     ask_age: bool = True
     genders: list[str] = ["Female", "Male", "Non-binary", "Prefer to self-describe",
                           "Prefer not to answer"]
+    # Off by default: a participant may skip a question about themselves (the gender list has
+    # "Prefer not to answer" for those who want to say so); ``true`` requires age (if asked) and gender.
+    required: bool = False
 
 
 class Consent(StrictModel):
@@ -204,6 +259,9 @@ class Recruitment(StrictModel):
     platform: Literal["mturk", "prolific", "link"] = "link"
     payment: str = ""
     prolific_completion_url: str | None = None
+    # The one code a Prolific participant sees and Prolific expects. Unset: the ``cc`` of the
+    # completion URL. Set alone: the URL is Prolific's own with this code.
+    prolific_completion_code: str | None = Field(None, pattern=PROLIFIC_CODE)
     # Studies sharing a group count a worker once (a pilot and its main run, an MTurk and a
     # Prolific run of one study); default: the study's own id.
     group: str | None = Field(None, max_length=MAX_NAME_LENGTH)
@@ -217,6 +275,39 @@ class Recruitment(StrictModel):
         if problem is not None:
             raise ValueError(problem)
         return url
+
+    def _url_code(self) -> str | None:
+        if not self.prolific_completion_url:
+            return None
+        codes = parse_qs(urlsplit(self.prolific_completion_url).query).get("cc")
+        return codes[0] if codes else None
+
+    @property
+    def prolific_code(self) -> str | None:
+        """The completion code Prolific expects: the one set, or the completion URL's ``cc``."""
+        return self.prolific_completion_code or self._url_code()
+
+    @property
+    def prolific_url(self) -> str | None:
+        """Where a Prolific participant returns: the URL set, or Prolific's own with the code."""
+        if self.prolific_completion_url:
+            return self.prolific_completion_url
+        if self.prolific_completion_code:
+            return f"{PROLIFIC_COMPLETE}?{urlencode({'cc': self.prolific_completion_code})}"
+        return None
+
+    def code_problems(self) -> list[tuple[Location, str]]:
+        """A code that the completion URL contradicts, or a Prolific study with no code."""
+        url_code = self._url_code()
+        if self.prolific_completion_code and url_code and url_code != self.prolific_completion_code:
+            return [(("prolific_completion_code",),
+                     f"the completion URL's code is {url_code!r} but prolific_completion_code is "
+                     f"{self.prolific_completion_code!r}: Prolific expects one code")]
+        if self.prolific_completion_url and self.prolific_code is None:
+            return [(("prolific_completion_url",),
+                     "the completion URL has no cc=CODE; set recruitment.prolific_completion_code "
+                     "(the code Prolific expects, shown to the participant)")]
+        return []
 
 
 class Exclusions(StrictModel):
@@ -245,6 +336,9 @@ class StudyConfig(StrictModel):
     debrief: str = "Thank you for taking part."
     # Nav 2: after every robot move the participant predicts its goal and rates confidence.
     predict_robot_goal: bool = False
+    # Who may take part: ``[desktop]`` shows phones a polite "please use a computer" page before
+    # consent (see api/devices.py for how a phone is recognised). Default: both.
+    devices: list[Literal["desktop", "phone"]] = Field(["desktop", "phone"], min_length=1)
     # The page sequence, in order. ``conditions`` stands for every condition's practice, trials and
     # questionnaire; the completion page (with the debrief) always comes last. Default: every
     # configured section in this order.
@@ -278,9 +372,13 @@ class StudyConfig(StrictModel):
                 problems.append((("conditions",), message))
         if self.predict_robot_goal and self.task.type != "gridworld-v1":
             problems.append((("predict_robot_goal",), "predict_robot_goal applies to the navigation task only"))
-        if self.recruitment.platform == "prolific" and not self.recruitment.prolific_completion_url:
+        if self.recruitment.platform == "prolific" and not self.recruitment.prolific_url:
             problems.append((("recruitment", "platform"),
-                             "recruitment.prolific_completion_url is required for Prolific"))
+                             "recruitment.prolific_completion_url (or prolific_completion_code) is "
+                             "required for Prolific"))
+        problems += [(("recruitment", *loc), message) for loc, message in self.recruitment.code_problems()]
+        problems += _repeats("device", list(self.devices), "devices", prefix=("devices",))
+        problems += _robot_problems(self.conditions)
         problems += _repeats("page", list(self.pages), "pages", prefix=("pages",))
         if "conditions" not in self.pages:
             problems.append((("pages",), "pages: 'conditions' (the trials) is required"))
@@ -330,6 +428,24 @@ class StudyConfig(StrictModel):
             task["params"] = known
             return cls.model_validate({**data, "task": task}, strict=False,
                                       context={"stored_snapshot": True})
+
+
+def _robot_problems(conditions: list[Condition]) -> list[tuple[Location, str]]:
+    """Robots named for every condition or for none (a mix would put a default name beside a
+    chosen one, maybe the same), and no two alike in name or colour."""
+    named = [c.robot is not None for c in conditions]
+    if not any(named):
+        return []
+    if not all(named):
+        missing = ", ".join(c.name for c in conditions if c.robot is None)
+        return [(("conditions",), f"a robot is named for some conditions but not for {missing}: "
+                                  "name one for every condition, or for none (then they are "
+                                  "named by position)")]
+    robots = [c.robot for c in conditions if c.robot is not None]
+    return (_repeats("robot name", [r.name.casefold() for r in robots], "conditions",
+                     prefix=("conditions",), suffix=("robot", "name"))
+            + _repeats("robot colour", [r.color.lower() for r in robots], "conditions",
+                       prefix=("conditions",), suffix=("robot", "color")))
 
 
 def _repeats(what: str, values: list[str], list_name: str, *, prefix: Location = (),

@@ -70,12 +70,14 @@ def test_config_hash_is_stable_and_content_based() -> None:
     assert config_hash({"a": 1}) != config_hash({"a": 2})
 
 
-SHIPPED_HASHES = {"tasc-nav1": "2eee983a9d6a3b1b", "tasc-nav2": "aae0311c20c49fd3", "tasc-tower": "7e1316f645f27846"}
+# Issue 8 changed the shipped configurations on purpose (required answers, robot names, devices,
+# the Prolific completion code, preference choices built from the robots' names): new hashes.
+SHIPPED_HASHES = {"tasc-nav1": "8d9539627440ce6c", "tasc-nav2": "97ada1d873e4d356", "tasc-tower": "918f7f12571dab9d"}
 
 
 def test_shipped_snapshots_keep_their_hashes() -> None:
     # Stricter validation must not change a session's configuration snapshot: task.params stays
-    # the YAML's own mapping and no model gained a field, so exports stay byte-identical.
+    # the YAML's own mapping, so exports stay byte-identical until the study itself changes.
     from teamstudy.services.catalog import snapshot_of
     from teamstudy.study.schema import StudyConfig
 
@@ -105,7 +107,8 @@ def test_prolific_hosts_match_the_servers_default() -> None:
 ])
 def test_prolific_completion_links_on_the_allowed_hosts_pass(tmp_path: Path, url: str) -> None:
     study = load_study(write(tmp_path, GOOD.replace(
-        "https://app.prolific.com/submissions/complete?cc=TEAMSTUDY", url)))
+        "https://app.prolific.com/submissions/complete?cc=TEAMSTUDY", url).replace(
+        "prolific_completion_code: TEAMSTUDY", "prolific_completion_code: ABC")))
     assert study.recruitment.prolific_completion_url == url
 
 

@@ -21,10 +21,11 @@ def kinds(plan):
 def test_default_sequence_for_a_within_study() -> None:
     plan = plan_session(NAV2, ["legibility", "value"], ["A", "B", "C"], seed=1)
     assert kinds(plan) == [
-        "consent", "instructions", "trials:legibility:practice", "trials:legibility",
-        "questionnaire:legibility", "trials:value", "questionnaire:value", "post_study",
-        "demographics", "complete",
+        "consent", "instructions", "trials:legibility:practice", "practice_over:legibility",
+        "trials:legibility", "questionnaire:legibility", "new_teammate:value", "trials:value",
+        "questionnaire:value", "post_study", "demographics", "complete",
     ]
+    assert plan.pages[6]["position"] == 2
     assert [t[2] for t in plan.trials] == [True] + [False] * 6
     assert sorted(t[1] for t in plan.trials[1:4]) == ["A", "B", "C"]
 
@@ -36,9 +37,19 @@ def test_practice_before_each_condition_and_a_custom_order() -> None:
     })
     plan = plan_session(study, ["value", "legibility"], ["A", "B", "C"], seed=2)
     assert kinds(plan) == [
-        "instructions", "demographics", "trials:value:practice", "trials:value", "questionnaire:value",
-        "trials:legibility:practice", "trials:legibility", "questionnaire:legibility", "complete",
+        "instructions", "demographics", "trials:value:practice", "practice_over:value", "trials:value",
+        "questionnaire:value", "new_teammate:legibility", "trials:legibility:practice",
+        "practice_over:legibility", "trials:legibility", "questionnaire:legibility", "complete",
     ]
+
+
+def test_a_between_study_has_no_new_teammate_page_and_no_practice_no_practice_over() -> None:
+    nav1 = load_study(REPO_ROOT / "studies" / "tasc-nav1.yaml")
+    plan = plan_session(nav1, ["equal"], ["A", "B", "C", "D"], seed=3)
+    assert kinds(plan) == ["consent", "instructions", "trials:equal:practice", "practice_over:equal",
+                           "trials:equal", "questionnaire:equal", "demographics", "complete"]
+    none = NAV2.model_copy(update={"trials": NAV2.trials.model_copy(update={"practice_trials": 0})})
+    assert "practice_over" not in kinds(plan_session(none, ["value", "legibility"], ["A", "B", "C"], seed=1))
 
 
 def test_pages_must_include_the_trials() -> None:

@@ -10,6 +10,7 @@ from sqlalchemy import select
 from starlette.concurrency import run_in_threadpool
 
 from teamstudy.api.deps import CatalogDep, DbDep, SettingsDep
+from teamstudy.api.devices import device_of
 from teamstudy.api.responses import html_page, page_errors, redirect
 from teamstudy.api.templating import templates
 from teamstudy.core.allowed_urls import allowed_completion_url, allowed_submit_origin
@@ -20,8 +21,9 @@ from teamstudy.core.text_fields import (
 )
 from teamstudy.core.worker_identity import PLATFORMS, normalized_id
 from teamstudy.db.models import StudySession, utcnow
-from teamstudy.services import sessions
+from teamstudy.services import flow, sessions
 from teamstudy.services.errors import Conflict, InvalidRequest, NotFound
+from teamstudy.study.teammates import preference_choices, teammates
 
 router = APIRouter(tags=["pages"])
 
@@ -105,8 +107,9 @@ def landing(request: Request, study_id: str, db: DbDep, catalog: CatalogDep,
     if study is None:
         raise NotFound(f"There is no study called “{study_id}”. Please check the link you were given.")
     query = request.query_params
+    wrong_device = device_of(request) not in study.devices
     if query.get("assignmentId") == PREVIEW:
-        return templates.TemplateResponse(request, "preview.html", {"study": study})
+        return templates.TemplateResponse(request, "preview.html", {"study": study, "wrong_device": wrong_device})
     params = _entry_params(query, settings)
     token = _resume_token(request, study_id)
     if token:
@@ -120,7 +123,25 @@ def landing(request: Request, study_id: str, db: DbDep, catalog: CatalogDep,
         db.rollback()  # end the read transaction now (on SQLite it holds the write lock)
         if resume:
             return RedirectResponse(f"/play/{resume}", status_code=303)
+    if wrong_device:  # before consent, and before any session exists
+        return _use_a_computer(request, study)
     return templates.TemplateResponse(request, "landing.html", {"study": study, "params": params})
+
+
+def _use_a_computer(request: Request, study: Any, status_code: int = 200) -> Response:
+    """The polite page a phone gets from a study that declares ``devices: [desktop]``: nothing is
+    started, and the same link works on a computer."""
+    return templates.TemplateResponse(request, "use_computer.html",
+                                      {"study": study, "link": str(request.url)}, status_code=status_code)
+
+
+@router.get("/s/{study_id}/start", response_class=RedirectResponse, status_code=303,
+            responses={**redirect("the study's landing page: the start form is sent, not opened"),
+                       **page_errors()})
+def start_opened(request: Request, study_id: str) -> Response:
+    """The start address opened (a bookmark, the back button): back to the landing page."""
+    query = f"?{request.url.query}" if request.url.query else ""
+    return RedirectResponse(f"/s/{study_id}{query}", status_code=303)
 
 
 @router.post("/s/{study_id}/start", response_class=RedirectResponse, status_code=303,
@@ -142,6 +163,9 @@ def _start(request: Request, study_id: str, form: Any, db: Any, catalog: Any, se
     if form.get("assignmentId") == PREVIEW:
         raise InvalidRequest("This is a preview of the task: accept the task on Mechanical Turk "
                              "first, then press Start.")
+    study = catalog.studies.get(study_id)
+    if study is not None and device_of(request) not in study.devices:
+        return _use_a_computer(request, study, status_code=403)
     params = _entry_params(form, settings)
     platform, worker = _worker(params)
     # A refusal (TurnedAway) is rendered by the app's handler, like every service error.
@@ -168,7 +192,7 @@ def _mturk_form(session: StudySession, settings: Settings) -> dict[str, str] | N
 
 
 def _prolific_url(session: StudySession, runtime: Any, settings: Settings) -> str | None:
-    url = runtime.config.recruitment.prolific_completion_url
+    url = runtime.config.recruitment.prolific_url
     if session.platform != "prolific" or not url:
         return None
     return url if allowed_completion_url(url, settings.prolific_completion_hosts) else None
@@ -182,6 +206,12 @@ def _render_page(request: Request, session: StudySession, runtime: Any, settings
                                "error": error, "title": study.title, "instructions": study.instructions,
                                "answers": answers or {}}
     kind = page["kind"]
+    order = list(session.condition_order)
+    robots = teammates(study, order)
+    if "condition" in page:
+        context["teammate"] = robots[page["condition"]]
+    # After a refused page: the required questions still blank, to mark beside each.
+    context["missing"] = flow.unanswered(study, page, answers or {}) if error else []
     if kind == "trials":
         name = "play_tower.html" if runtime.is_tower else "play.html"
         context["predict"] = study.predict_robot_goal
@@ -190,18 +220,27 @@ def _render_page(request: Request, session: StudySession, runtime: Any, settings
     elif kind == "instructions":
         name = "instructions.html"
         context["practice"] = study.trials.practice_trials > 0
+        context["first_teammate"] = robots[order[0]]
+        context["teammate_count"] = len(order)
     elif kind == "questionnaire":
         name = "questionnaire.html"
-        context.update(q=study.questionnaire, position=page["position"] if study.design == "within" else None)
+        context["q"] = study.questionnaire
     elif kind == "post_study":
         name = "post_study.html"
-        context["ps"] = study.post_study
+        context.update(ps=study.post_study, choices=preference_choices(study, order))
     elif kind == "demographics":
         name = "demographics.html"
         context["d"] = study.demographics
+    elif kind == "new_teammate":
+        name = "new_teammate.html"
+        previous = order[order.index(page["condition"]) - 1]
+        context.update(previous=robots[previous], practice=study.trials.practice_before == "each"
+                       and study.trials.practice_trials > 0)
+    elif kind == "practice_over":
+        name = "practice_over.html"
     else:
         name = "complete.html"
-        context.update(code=session.completion_code, mturk=_mturk_form(session, settings),
+        context.update(code=flow.completion_code(session, study), mturk=_mturk_form(session, settings),
                        prolific_url=_prolific_url(session, runtime, settings))
     return templates.TemplateResponse(request, name, context, status_code=status_code)
 
@@ -227,8 +266,18 @@ def play(request: Request, session_id: str, db: DbDep, catalog: CatalogDep, sett
     return _page_of(request, db, catalog, settings, session_id)
 
 
+@router.get("/play/{session_id}/pages/{page_index}", response_class=RedirectResponse, status_code=303,
+            responses={**redirect("the page the session is on: a form page is sent, not opened"),
+                       **page_errors()})
+def page_opened(session_id: str, page_index: str) -> Response:
+    """A form's address opened (a reload after a refused page, the back button): the session's
+    page, which shows where the participant is."""
+    return RedirectResponse(f"/play/{session_id}", status_code=303)
+
+
 @router.post("/play/{session_id}/pages/{page_index}", response_class=RedirectResponse, status_code=303,
-             responses={**redirect("the session's next page, or the Prolific completion URL"),
+             responses={**redirect("the session's next page (the completion page, with the debrief "
+                                   "and the Prolific link, after the last form)"),
                         **page_errors(400, 403, 404)})
 async def submit(request: Request, session_id: str, page_index: Annotated[int, Path(ge=0, le=10_000)], db: DbDep, catalog: CatalogDep,
                  settings: SettingsDep) -> Response:
@@ -250,13 +299,7 @@ def _submit(request: Request, session_id: str, page_index: int, form: Any, db: A
         # The page comes back with the error and with what the participant had entered.
         return _page_of(request, db, catalog, settings, session_id, error=exc.message, status_code=422,
                         answers=answers)
-    session = db.get(StudySession, session_id)
-    assert session is not None
-    runtime = catalog.runtime_for(db, session.config_hash)
-    done = session.status == "completed"
-    completion_url = _prolific_url(session, runtime, settings)
+    # Always the session's own page, even after the last form: the completion page shows the
+    # debrief and the code, and its button takes a Prolific participant back to Prolific.
     db.rollback()
-    if done and completion_url:
-        # Only now that the final save is committed does the participant go back to Prolific.
-        return RedirectResponse(completion_url, status_code=303)
     return RedirectResponse(f"/play/{session_id}", status_code=303)
