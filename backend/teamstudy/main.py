@@ -39,7 +39,8 @@ PAGE_HEADINGS = {404: "This page does not exist", 405: "This page cannot be open
 RESEARCHER_CLOSED_PAGE = (
     "This part of the site is for researchers, and it is closed on this server. If you are "
     "taking part in a study, nothing is lost: go back to your study below, or open the study "
-    "link again from the page that gave it to you."
+    "link again from the page that gave it to you. (Researchers: the server opens this part "
+    "when its RESEARCHER_TOKEN setting is set.)"
 )
 
 

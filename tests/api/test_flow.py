@@ -1,5 +1,5 @@
 """The participant flow: MTurk preview, repeat workers, questionnaires and their scoring, nav 2
-predictions and their measures, the Prolific return after the final save."""
+predictions and their measures, robot names, practice and part pages, the Prolific completion page."""
 
 from __future__ import annotations
 
@@ -66,30 +66,59 @@ def test_nav2_predictions_questionnaire_scoring_and_prolific_return(client, db_u
     assert r.status_code == 409 and "which goal" in r.json()["detail"]
     r = client.post(f"/api/sessions/{sid}/predictions", json={"step_index": 0, "goal": "Z", "confidence": 3})
     assert r.status_code == 422
+    assert view["teammate"] == {"name": "Robot Blue", "color": "#1f5fbf"}  # value: met first
+    assert view["trial"]["label"] == "Practice 1 of 1" and view["previous_trial"] is None
+    view = play_grid_trial(client, {"session_id": sid, "trial": view["trial"]})
+    # The practice is over: a page says so, and the real trials begin with no practice result.
+    assert view["page"]["kind"] == "practice_over" and view["previous_trial"]["practice"] is True
+    assert view["form"] == {"kind": "practice_over", "teammate": {"name": "Robot Blue", "color": "#1f5fbf"}}
+    view = client.post(f"/api/sessions/{sid}/pages/{view['page']['index']}", json={"answers": {}}).json()
+    assert view["status"] == "ready" and view["previous_trial"] is None
+    labels = []
     while view["status"] != "page":
-        view = play_grid_trial(client, view) if view["status"] == "ready" else view
-        if view["status"] == "playing":
-            view = play_grid_trial(client, {"session_id": sid, "trial": view["trial"]})
+        labels.append(view["trial"]["label"])
+        view = play_grid_trial(client, view)
+    assert labels == ["Trial 1 of 3", "Trial 2 of 3", "Trial 3 of 3"]
     assert view["page"]["kind"] == "questionnaire" and view["form"]["items"][0]["id"] == "mr1"
+    assert view["form"]["teammate"]["name"] == "Robot Blue"
+    assert all(i["required"] for i in view["form"]["items"])
     answers = {i["id"]: "4" for i in view["form"]["items"]}
     answers.update(check="2", mr2="1")
-    bad = client.post(f"/api/sessions/{sid}/pages/{view['page']['index']}", json={"answers": {"mr1": "9"}})
-    assert bad.status_code == 422 and "mr1: 9 is not between 1 and 5" in bad.json()["detail"]
+    bad = client.post(f"/api/sessions/{sid}/pages/{view['page']['index']}", json={"answers": {**answers, "mr1": "9"}})
+    assert bad.status_code == 422
+    assert bad.json()["detail"] == ("Please choose one of the 5 points of the scale for “The robot's moves "
+                                    "showed me clearly which goal it was going to.”.")
     view = client.post(f"/api/sessions/{sid}/pages/{view['page']['index']}", json={"answers": answers}).json()
-    assert view["status"] == "ready"  # the second condition's trials
+    # The second condition: a page introduces its robot, and its trials open without the first's result.
+    assert view["page"]["kind"] == "new_teammate"
+    assert view["form"]["teammate"] == {"name": "Robot Orange", "color": "#b04a00"}
+    view = client.post(f"/api/sessions/{sid}/pages/{view['page']['index']}", json={"answers": {}}).json()
+    assert view["status"] == "ready" and view["previous_trial"] is None
+    assert view["teammate"]["name"] == "Robot Orange" and view["trial"]["label"] == "Trial 1 of 3"
     while view["status"] in ("ready", "playing"):
         view = play_grid_trial(client, view)
-    assert view["page"]["kind"] == "questionnaire"
+    assert view["page"]["kind"] == "questionnaire" and view["form"]["teammate"]["name"] == "Robot Orange"
     view = client.post(f"/api/sessions/{sid}/pages/{view['page']['index']}", json={"answers": answers}).json()
     assert view["page"]["kind"] == "post_study"
+    assert view["form"]["choices"] == ["Robot Blue", "Robot Orange", "No preference"]
+    page = client.get(f"/play/{sid}").text
+    assert all(f"> {name}</label>" in page for name in ("Robot Blue", "Robot Orange", "No preference"))
+    blank = client.post(f"/api/sessions/{sid}/pages/{view['page']['index']}", json={"answers": {"why": "no idea"}})
+    assert blank.status_code == 422
+    assert blank.json()["detail"] == ("Please choose one answer (Robot Blue, Robot Orange or No preference) "
+                                      "before you continue.")
     view = client.post(f"/api/sessions/{sid}/pages/{view['page']['index']}",
                        json={"answers": {"choice": "1", "why": "=SUM(A1:A9) it was clearer"}}).json()
     assert view["page"]["kind"] == "demographics"
     final = client.post(f"/play/{sid}/pages/{view['page']['index']}", data={"age": "33", "gender": "5"},
                         follow_redirects=False)
-    # Prolific: back to the completion URL only after the final save.
-    assert final.status_code == 303 and final.headers["location"].startswith("https://app.prolific.com/")
-    assert client.get(f"/api/sessions/{sid}").json()["status"] == "completed"
+    # Prolific: the completion page first (debrief, the study's one code, a link back to Prolific).
+    assert final.status_code == 303 and final.headers["location"] == f"/play/{sid}"
+    done = client.get(f"/api/sessions/{sid}").json()
+    assert done["status"] == "completed" and done["completion_code"] == "TEAMSTUDY"
+    page = client.get(f"/play/{sid}").text
+    assert 'id="completion-code">TEAMSTUDY<' in page and "between the two parts of this study" in page
+    assert 'href="https://app.prolific.com/submissions/complete?cc=TEAMSTUDY"' in page
 
     with session_factory(db_url)() as db:
         preds = db.scalars(select(Prediction).where(Prediction.session_id == sid)

@@ -1,5 +1,9 @@
 """150 simulated nav 1 participants, some misbehaving, through the real HTTP API on SQLite and on
-PostgreSQL: the cells come out balanced and the exclusion flags match the misbehaviour exactly."""
+PostgreSQL: the cells come out balanced and the exclusion flags match the misbehaviour exactly.
+
+Nav 1's questionnaire is required (the default), so a participant who leaves items blank is
+refused and prompted, answers them, and is not excluded; the incomplete_questionnaire rule is
+exercised on a copy of the study whose questionnaire says ``required: false``."""
 
 from __future__ import annotations
 
@@ -7,6 +11,8 @@ import csv
 from collections import Counter
 
 from sqlalchemy import select
+
+import re
 
 from teamstudy.core.settings import REPO_ROOT
 from teamstudy.db.engine import session_factory
@@ -18,7 +24,7 @@ EXPECTED = {
     None: "",
     "straight_line": "straight_lining",
     "fail_attention": "failed_attention_check",
-    "incomplete": "incomplete_questionnaire",
+    "incomplete": "",  # prompted by the server, it answered the blanks
     "refresh": "",
     "repeat_worker": "",
 }
@@ -31,11 +37,19 @@ def test_balanced_cells_and_exact_exclusions(db_url, tmp_path) -> None:
     assert behaviours == {None: 120, "straight_line": 6, "fail_attention": 6, "incomplete": 6,
                           "refresh": 6, "repeat_worker": 6}
     assert all(p.turned_away_again for p in summary.participants if p.behaviour == "repeat_worker")
+    # Each incomplete participant was refused once per questionnaire, the two blanks named.
+    for p in summary.participants:
+        if p.behaviour == "incomplete":
+            assert p.prompts == ["Please answer every statement before you continue. Not answered yet "
+                                 "(2): “The robot perceived accurately which goal I was driving to.”, "
+                                 "“The robot did not understand what I was trying to accomplish.”"]
+        else:
+            assert p.prompts == []
     key = b"test-key"
     with session_factory(db_url)() as db:
         result = export_all(db, tmp_path / "out", key=key)
         turned_away = db.scalars(select(EntryLog).where(EntryLog.outcome == "turned_away")).all()
-    assert result.sessions == 150 and result.excluded == 18
+    assert result.sessions == 150 and result.excluded == 12
     assert len(turned_away) == 6
     with open(tmp_path / "out" / "participants.csv", newline="") as fh:
         rows = {r["session_id"]: r for r in csv.DictReader(fh)}
@@ -52,3 +66,28 @@ def test_balanced_cells_and_exact_exclusions(db_url, tmp_path) -> None:
         survey = list(csv.DictReader(fh))
     texts = [r["text"] for r in survey if r["text"]]
     assert not any(t.startswith(("=", "+", "-", "@")) for t in texts)
+
+
+def test_blank_optional_items_pass_and_are_flagged_incomplete(db_url, tmp_path) -> None:
+    """The same study with ``questionnaire.required: false``: blanks are accepted, and flagged."""
+    text = (REPO_ROOT / "studies" / "tasc-nav1.yaml").read_text()
+    optional = re.sub(r"^questionnaire:\n", "questionnaire:\n  required: false\n", text, flags=re.M)
+    assert optional != text
+    (tmp_path / "study").mkdir()
+    study = tmp_path / "study" / "tasc-nav1.yaml"
+    study.write_text(optional)
+    summary = simulate(study, participants=10, seed=3, noise=0.1, misbehave=0.5, database_url=db_url)
+    assert Counter(p.behaviour for p in summary.participants)["incomplete"] == 1
+    with session_factory(db_url)() as db:
+        export_all(db, tmp_path / "out", key=b"k")
+    with open(tmp_path / "out" / "participants.csv", newline="") as fh:
+        rows = {r["session_id"]: r for r in csv.DictReader(fh)}
+    for p in summary.participants:
+        assert p.prompts == []
+        wanted = "incomplete_questionnaire" if p.behaviour == "incomplete" else EXPECTED[p.behaviour]
+        assert rows[p.session_id]["exclusion_reasons"] == wanted, p.behaviour
+    with open(tmp_path / "out" / "survey.csv", newline="") as fh:
+        answered = {r["item_id"] for r in csv.DictReader(fh)
+                    if r["row_type"] == "item" and r["page"] == "questionnaire"
+                    and r["session_id"] == next(p.session_id for p in summary.participants if p.behaviour == "incomplete")}
+    assert "mr1" not in answered and "mr2" not in answered and "mr3" in answered

@@ -5,6 +5,11 @@ which also happens to pass the attention check, so straight-lining is its only f
 ``fail_attention`` (a wrong answer to the attention check), ``incomplete`` (two items left blank),
 ``refresh`` (reloads mid-trial: exercised by the runner), ``repeat_worker`` (comes back with the
 same worker id after finishing: exercised by the runner).
+
+The server refuses a page whose required questions are blank (see services/flow.py). An
+``incomplete`` participant sends its blanks all the same; where the items are required the page
+comes back naming them and the participant, prompted, answers them (``fill_required``), so only a
+study with optional items ends up with an incomplete questionnaire and its exclusion.
 """
 
 from __future__ import annotations
@@ -14,7 +19,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["BEHAVIOURS", "answer_form"]
+__all__ = ["BEHAVIOURS", "answer_form", "fill_required"]
 
 BEHAVIOURS = ("straight_line", "fail_attention", "incomplete", "refresh", "repeat_worker")
 ASKED = re.compile(r"select (.+?) for this statement", re.IGNORECASE)
@@ -60,8 +65,31 @@ def answer_form(form: dict[str, Any], rng: np.random.Generator, behaviour: str |
                 del answers[item_id]
         return answers
     if kind == "post_study":
+        if behaviour == "incomplete":
+            return {}  # skips the preference question too (prompted where it is required)
         return {"choice": str(int(rng.integers(1, len(form["choices"]) + 1))),
                 "why": FREE_TEXT[int(rng.integers(len(FREE_TEXT)))]}
     if kind == "demographics":
         return {"age": str(int(rng.integers(19, 70))), "gender": str(int(rng.integers(1, len(form["genders"]) + 1)))}
     return {}
+
+
+def fill_required(form: dict[str, Any], answers: dict[str, str], rng: np.random.Generator) -> dict[str, str]:
+    """The answers after the page came back naming blank required questions: each answered now,
+    as a careful participant would (an asked-for scale point where the statement asks for one)."""
+    filled = dict(answers)
+    kind = form["kind"]
+    if kind == "questionnaire":
+        points, labels = form["points"], form["labels"]
+        for item in form["items"]:
+            if item.get("required", True) and not filled.get(item["id"]):
+                asked = _asked_point(item["text"], labels)
+                filled[item["id"]] = str(asked if asked is not None else int(rng.integers(2, points + 1)))
+    elif kind == "post_study" and form.get("required", True) and not filled.get("choice"):
+        filled["choice"] = str(int(rng.integers(1, len(form["choices"]) + 1)))
+    elif kind == "demographics" and form.get("required"):
+        if form.get("ask_age") and not filled.get("age"):
+            filled["age"] = str(int(rng.integers(19, 70)))
+        if not filled.get("gender"):
+            filled["gender"] = str(len(form["genders"]))
+    return filled

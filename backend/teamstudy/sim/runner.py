@@ -16,7 +16,7 @@ import numpy as np
 
 from tqdm import tqdm
 
-from teamstudy.sim.form_answers import BEHAVIOURS, answer_form
+from teamstudy.sim.form_answers import BEHAVIOURS, answer_form, fill_required
 from teamstudy.sim.human_model import GridHuman
 from teamstudy.sim.tower_human import TowerHuman
 from teamstudy.study.loader import load_study
@@ -33,6 +33,8 @@ class SimulatedParticipant:
     behaviour: str | None
     session_id: str = ""
     turned_away_again: bool = False
+    # What the server said each time it refused a page (required questions left blank).
+    prompts: list[str] = field(default_factory=list)
 
 
 @dataclass
@@ -114,11 +116,12 @@ def _post(client: httpx.Client, url: str, body: dict[str, Any] | None = None) ->
 def play_session(
     client: httpx.Client, study_id: str, rng: np.random.Generator, noise: float,
     *, condition: str | None = None, outcomes: list[dict[str, Any]] | None = None,
-    behaviour: str | None = None, worker_id: str | None = None,
+    behaviour: str | None = None, worker_id: str | None = None, prompts: list[str] | None = None,
 ) -> dict[str, Any]:
     """Play one simulated participant from consent to the completion code; returns the final view.
 
-    Each finished trial's outcome, as the participant's page shows it, is appended to ``outcomes``.
+    Each finished trial's outcome, as the participant's page shows it, is appended to ``outcomes``;
+    what the server said when it refused a page (a required question left blank) to ``prompts``.
     """
     body: dict[str, Any] = {"simulated": True, "seed": int(rng.integers(2**48))}
     if condition:
@@ -135,8 +138,7 @@ def play_session(
         if status == "completed":
             return view
         if status == "page":
-            answers = answer_form(view["form"], rng, behaviour)
-            view = _post(client, f"/api/sessions/{sid}/pages/{view['page']['index']}", {"answers": answers})
+            view = _submit_page(client, sid, view, rng, behaviour, prompts)
         elif status == "ready":
             grid_human.new_trial()
             view = _post(client, f"/api/sessions/{sid}/trials/{view['trial']['index']}/start")
@@ -148,6 +150,22 @@ def play_session(
             view, refreshed = _grid_step(client, sid, view, grid_human, rng, refreshed)
         _note_outcome(view, sid, outcomes)
     raise RuntimeError(f"session {sid} did not finish")
+
+
+def _submit_page(client, sid, view, rng, behaviour, prompts):  # type: ignore[no-untyped-def]
+    """Send a form page; when the server refuses it for blank required questions (422), answer
+    them as prompted and send it again."""
+    url = f"/api/sessions/{sid}/pages/{view['page']['index']}"
+    answers = answer_form(view["form"], rng, behaviour)
+    response = client.post(url, json={"answers": answers})
+    if response.status_code == 422:
+        if prompts is not None:
+            prompts.append(response.json()["detail"])
+        return _post(client, url, {"answers": fill_required(view["form"], answers, rng)})
+    if response.status_code == 409:
+        return response.json()["state"]
+    response.raise_for_status()
+    return response.json()
 
 
 def _grid_step(client, sid, view, human, rng, refreshed):  # type: ignore[no-untyped-def]
@@ -220,7 +238,7 @@ def simulate(
             rng = np.random.default_rng([seed, i])
             who = SimulatedParticipant(i, f"SIM{seed}-{i:05d}", next(order) if i in bad else None)
             final = play_session(client, study.id, rng, noise, outcomes=summary.outcomes,
-                                 behaviour=who.behaviour, worker_id=who.worker_id)
+                                 behaviour=who.behaviour, worker_id=who.worker_id, prompts=who.prompts)
             who.session_id = final["session_id"]
             if who.behaviour == "repeat_worker":
                 again = client.post(f"/api/studies/{study.id}/sessions",
