@@ -36,6 +36,10 @@ PAGE_MESSAGES = {
 }
 PAGE_HEADINGS = {404: "This page does not exist", 405: "This page cannot be opened that way",
                  503: "The server is busy"}
+API_PAGE_MESSAGE = (
+    "This address is where the study's pages talk to the server; there is nothing to read here. "
+    "Please go back to your study, or open the study link again from the page that gave it to you."
+)
 RESEARCHER_CLOSED_PAGE = (
     "This part of the site is for researchers, and it is closed on this server. If you are "
     "taking part in a study, nothing is lost: go back to your study below, or open the study "
@@ -80,6 +84,8 @@ def _error(
     belongs (page routes, and a browser opening an API address), or as ``{"detail": ...}``, with
     the session's ``state`` for a 409 (the API)."""
     if _wants_html(request):
+        if request.url.path.startswith("/api/"):  # the API's words are for programs
+            page_message = API_PAGE_MESSAGE
         context = {"message": page_message or message, "heading": heading or PAGE_HEADINGS.get(status, ""),
                    "links": back_links(request, session_known=session_known)}
         return templates.TemplateResponse(request, template, context, status_code=status, headers=headers)

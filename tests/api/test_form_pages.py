@@ -223,6 +223,7 @@ def test_error_pages_link_back_to_where_the_participant_belongs(client, db_url) 
     # A browser that opens an API address gets a page; the API's own clients get JSON.
     browser = client.get("/api/sessions/nope", headers={"Accept": "text/html,application/xhtml+xml,*/*;q=0.8"})
     assert browser.status_code == 404 and browser.headers["content-type"].startswith("text/html")
+    assert "nothing to read here" in browser.text and "no session" not in browser.text
     assert client.get("/api/sessions/nope").json() == {"detail": "no session 'nope'"}
 
 

@@ -143,10 +143,10 @@ def test_mturk_may_frame_a_study_page_but_no_one_else_and_no_one_the_researcher_
         violations.clear()
 
 
-def test_the_last_prolific_form_returns_the_participant_to_prolific(
+def test_the_prolific_completion_page_returns_the_participant_to_prolific(
     page: Page, violations: list[str], csp_server: str
 ) -> None:
-    """The final form is answered by a redirect to Prolific: form-action must allow it."""
+    """After the final form the completion page (debrief, the one code) links back to Prolific."""
     arrived: list[str] = []
 
     def prolific(route) -> None:
@@ -166,9 +166,14 @@ def test_the_last_prolific_form_returns_the_participant_to_prolific(
     expect(page.get_by_role("heading", name="About you")).to_be_visible()
     page.fill("#age", "30")
     page.click("#finish")
+    expect(page.get_by_role("heading", name="All done: thank you!")).to_be_visible()
+    expect(page.locator("#debrief")).to_contain_text("between the two parts of this study")
+    expect(page.locator("#completion-code")).to_have_text("TEAMSTUDY")
+    assert arrived == []  # no redirect straight from the last form
+    page.click("#prolific-return")
     expect(page.get_by_role("heading", name="Prolific: submission complete")).to_be_visible()
-    assert arrived and arrived[0].startswith("https://app.prolific.com/submissions/complete")
-    assert not [v for v in violations if "form-action" in v], violations
+    assert arrived == ["https://app.prolific.com/submissions/complete?cc=TEAMSTUDY"]
+    assert violations == []
 
 
 def test_the_researcher_pages_work_with_no_csp_violation(page: Page, violations: list[str], csp_server: str) -> None:

@@ -31,17 +31,22 @@ def test_mturk_participant_from_link_to_external_submit(page: Page, live_server)
     page.click("#agree")
     page.click("#continue")
     for number in range(1, 6):
-        expect(page.locator("#overlay-button")).to_have_text(f"Start trial {number} of 5")
+        expect(page.locator("#overlay-button")).to_contain_text("Start")
         page.click("#overlay-button")
         play_trial_by_clicking(page, base, sid, refresh_after=2 if number == 2 else None)
+        if number == 1:  # the practice, then a page that says the real trials begin
+            expect(page.locator("#overlay-button")).to_have_text("Continue")
+            page.click("#overlay-button")
+            expect(page.get_by_role("heading", name="The practice is over")).to_be_visible()
+            page.click("#continue")
     # The last trial leads on to the questionnaire.
     expect(page.locator("#overlay-button")).to_have_text("Continue")
     page.click("#overlay-button")
     expect(page.get_by_role("heading", name="About the robot teammate you just played with")).to_be_visible()
-    for row in page.locator("form.likert tbody tr").all():
-        text = row.locator("th").inner_text()
+    for item in page.locator("form.likert fieldset.item").all():
+        text = item.locator("legend").inner_text()
         value = "2" if "select Disagree" in text else "4"
-        row.locator(f'input[value="{value}"]').check()
+        item.locator(f'input[value="{value}"]').check()
     page.click("#continue")
     expect(page.get_by_role("heading", name="About you")).to_be_visible()
     page.fill("#age", "41")

@@ -89,8 +89,11 @@ def test_participant_plays_a_nav1_trial_by_clicking(page: Page, live_server, tmp
     clicked = play_trial_by_clicking(page, base, sid)
     view = httpx.get(f"{base}/api/sessions/{sid}").json()
     expect(page.locator("#overlay-text")).to_contain_text("The car reached the goal.")
-    expect(page.locator("#overlay-button")).to_have_text("Start trial 2 of 5")
+    # The practice is over: a page says so before the real trials (issue 8, point 6).
+    expect(page.locator("#overlay-button")).to_have_text("Continue")
     page.screenshot(path=str(tmp_path / "nav1-after-trial.png"))
+    page.click("#overlay-button")
+    expect(page.get_by_role("heading", name="The practice is over")).to_be_visible()
 
     with session_factory(db_url)() as db:
         trial = db.scalar(select(Trial).where(Trial.session_id == sid, Trial.trial_index == 0))
