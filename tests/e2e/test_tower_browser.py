@@ -13,7 +13,7 @@ from teamstudy.db.models import Step, Trial
 from teamstudy.sim.tower_human import planned_move
 from tests.e2e.test_nav1_browser import through_consent
 
-SETTLED = "['your-turn', 'ready', 'completed'].includes(document.body.dataset.phase)"
+SETTLED = "['your-turn', 'ready', 'completed', 'page'].includes(document.body.dataset.phase)"
 
 
 def drag_block(page: Page, block: int, area: str) -> None:
@@ -52,7 +52,7 @@ def test_participant_builds_a_tower_by_dragging(page: Page, live_server) -> None
         drag_block(page, block, area)
         intended.append((block, area))
         page.wait_for_function(f"({SETTLED}) && document.body.dataset.step !== '{step}'"
-                               " || document.body.dataset.phase === 'ready'")
+                               " || ['ready', 'page'].includes(document.body.dataset.phase)")
     expect(page.locator("#overlay-text")).to_contain_text("Tower built!")
 
     with session_factory(db_url)() as db:
