@@ -217,6 +217,8 @@ def test_error_pages_link_back_to_where_the_participant_belongs(client, db_url) 
     damaged = client.post(f"/play/{sid}/pages/x", data={})
     assert damaged.status_code == 422 and "<h1>This link is damaged</h1>" in damaged.text
     assert f'href="/play/{sid}"' in damaged.text
+    logout = client.get("/researcher/logout")  # a POST-only address, opened
+    assert logout.status_code == 405 and 'href="/s/tasc-nav1"' in logout.text and "{" not in logout.text
     closed = client.get("/researcher/", follow_redirects=True)
     assert closed.status_code == 403 and "<h1>The researcher pages are closed</h1>" in closed.text
     assert 'href="/s/tasc-nav1"' in closed.text

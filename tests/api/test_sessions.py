@@ -184,7 +184,9 @@ def test_a_finished_trial_records_its_measures(client, db_url) -> None:
                                                      abs(m["x"] - goal["x"]) + abs(m["y"] - goal["y"])))
         view = client.post(f"/api/sessions/{sid}/actions",
                            json={"step_index": t["step_index"], "action": best["action"]}).json()
-    assert view["status"] == "ready" and view["previous_trial"]["status"] == "succeeded"
+    # The practice trial is followed by the page that says the real trials begin (issue 8).
+    assert view["status"] == "page" and view["page"]["kind"] == "practice_over"
+    assert view["previous_trial"]["status"] == "succeeded"
     with session_factory(db_url)() as db:
         trial = db.scalar(select(Trial).where(Trial.session_id == sid, Trial.trial_index == 0))
         steps = db.scalars(select(Step).where(Step.session_id == sid, Step.trial_index == 0)
