@@ -122,8 +122,6 @@ def test_participant_plays_a_nav1_trial_by_clicking(page: Page, live_server, tmp
     # The practice is over: a page says so before the real trials (issue 8, point 6).
     expect(page.locator("#overlay-button")).to_have_text("Continue")
     page.screenshot(path=str(tmp_path / "nav1-after-trial.png"))
-    page.click("#overlay-button")
-    expect(page.get_by_role("heading", name="The practice is over")).to_be_visible()
 
     with session_factory(db_url)() as db:
         trial = db.scalar(select(Trial).where(Trial.session_id == sid, Trial.trial_index == 0))
@@ -143,6 +141,8 @@ def test_participant_plays_a_nav1_trial_by_clicking(page: Page, live_server, tmp
     n, points = len(steps), 100 - len(steps)
     expect(page.locator("#overlay-text")).to_contain_text(f"Moves: {n}. Points: {points}.")
     expect(page.locator("#score")).to_have_text(f"Last trial: Moves: {n} · Points: {points}")
+    page.click("#overlay-button")
+    expect(page.get_by_role("heading", name="The practice is over")).to_be_visible()
 
 
 def test_a_refresh_resumes_where_the_participant_was(page: Page, live_server) -> None:
