@@ -1,0 +1,324 @@
+"""Every page a participant meets, in every shipped study, at a laptop's, a small laptop's and a
+phone's size: axe-core finds no WCAG 2 A/AA violation, nothing scrolls sideways, and a screenshot
+is saved for a person to look at.
+
+The walk is generic: it follows the session's own page list (``view.page.kind``) from the study
+link to the completion code, so a page kind added later is checked without a change here. Form
+pages are answered in the browser (each form filled and its button pressed); one trial per study
+is played in the real page at phone size (clicks on the grid, drags of the blocks), the other
+trials through the participant API from a tab of the site, as the task pages call it. Then the
+pages a participant may meet instead: the MTurk preview, the "already taken part" refusal, 404,
+405, and the server's front page and researcher login.
+
+To look at the screenshots: run
+    TEAMSTUDY_SCREENSHOTS=/tmp/shots .venv/bin/python -m pytest tests/e2e/test_every_page.py
+and open /tmp/shots/*.png in an image viewer (``index.txt`` there lists them in walk order); they
+are named ``<study>-<size>-<nn>-<page>.png``. Without the variable they go to a pytest temporary
+directory (``pytest --basetemp=DIR`` chooses it).
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+import warnings
+from collections.abc import Iterator
+from pathlib import Path
+
+import pytest
+import yaml
+from playwright.sync_api import Browser, BrowserContext, Page, expect
+
+from teamstudy.sim.form_answers import answer_form
+from teamstudy.sim.tower_human import planned_move
+from tests.conftest import STUDIES, free_port, start_server, stop_server
+from tests.e2e.page_audit import PHONE, SIZES, PageAudit, ParticipantApi, settle, until
+from tests.e2e.test_nav1_browser import shortest_path_step
+from tests.e2e.test_tower_browser import drag_block
+
+SANDBOX = "https://workersandbox.mturk.com"
+STUDY_IDS = sorted(yaml.safe_load(p.read_text())["id"] for p in STUDIES.glob("*.yaml"))
+# A task page at rest: waiting for the participant, between trials, or showing a notice.
+SETTLED = ("['your-turn', 'predict', 'ready', 'completed', 'page', 'notice']"
+           ".includes(document.body.dataset.phase)")
+PHASE = "document.body.dataset.phase"
+
+# Problems this harness found in pages that other branches own, as (study, page, size) -> reason.
+# Each is reported as an expected failure; delete an entry once its owner's fix has merged (the
+# test warns about entries that no longer fail).
+KNOWN: dict[tuple[str, str, str], str] = {
+    **{(study, "questionnaire", "390x844"): (
+        "FLOW (questionnaire.html, forms.css): the 5-point Likert table is 505 px wide on a 390 px "
+        "phone; 'Agree' and 'Strongly agree' are off-screen (form.likert > table: thead th, tbody "
+        "td > input), issue 8 point 12") for study in STUDY_IDS},
+}
+
+
+@pytest.fixture(scope="module")
+def audit(tmp_path_factory: pytest.TempPathFactory) -> Iterator[PageAudit]:
+    where = os.environ.get("TEAMSTUDY_SCREENSHOTS")
+    shots = Path(where) if where else tmp_path_factory.mktemp("screenshots")
+    shots.mkdir(parents=True, exist_ok=True)
+    result = PageAudit(shots)
+    yield result
+    (shots / "index.txt").write_text("".join(f"{p}\n" for p in result.screenshots))
+
+
+def _verdict(audit: PageAudit, study: str) -> None:
+    """Fail on an unexpected finding; report known ones as an expected failure."""
+    found = [f for f in audit.findings if f.study == study]
+    unexpected = [f for f in found if f.key not in KNOWN]
+    assert not unexpected, "\n".join(map(str, unexpected))
+    known = sorted({f.key for f in found})
+    stale = [k for k in KNOWN if k[0] == study and k not in known]
+    if stale:
+        warnings.warn(f"these KNOWN entries no longer fail, remove them: {stale}", stacklevel=1)
+    if known:
+        pytest.xfail("; ".join(f"{k}: {KNOWN[k]}" for k in known))
+
+
+# --- answering a page, as a participant --------------------------------------------------------
+
+FILL = """(answers) => {
+  const form = [...document.querySelectorAll('main form')]
+    .find((f) => new URL(f.action).origin === location.origin);
+  if (!form) return false;
+  const fields = [...form.elements];
+  for (const [name, value] of Object.entries(answers)) {
+    for (const el of fields.filter((e) => e.name === name)) {
+      if (el.type === 'radio') el.checked = el.value === value;
+      else if (el.type !== 'hidden') el.value = value;
+    }
+  }
+  // Whatever the study's answers did not cover (a page kind added later): a middle choice, a
+  // checked box, a number in range, a few words.
+  const radios = fields.filter((e) => e.type === 'radio');
+  for (const name of new Set(radios.map((r) => r.name))) {
+    const group = radios.filter((r) => r.name === name);
+    if (!group.some((r) => r.checked)) group[Math.floor((group.length - 1) / 2)].checked = true;
+  }
+  for (const el of fields) {
+    if (el.type === 'checkbox' && el.required) el.checked = true;
+    else if (el.type === 'number' && !el.value) el.value = el.min || '30';
+    else if (el.tagName === 'SELECT' && !el.value) el.selectedIndex = el.options.length - 1;
+    else if ((el.tagName === 'TEXTAREA' || (el.type === 'text' && el.required)) && !el.value) el.value = 'It was fine.';
+  }
+  return true;
+}"""
+
+
+def answer_page(page: Page, view: dict) -> None:
+    """Fill in the page's form (the answers a careful simulated participant gives, where the page
+    is one the simulator knows) and press its button; the next page follows."""
+    answers = answer_form(view.get("form") or {"kind": view["page"]["kind"]}, _rng(), None)
+    assert page.evaluate(FILL, answers), f"no form on the {view['page']['kind']} page"
+    button = page.locator("main form button[type=submit], main form button:not([type])").first
+    with page.expect_navigation() as nav:
+        button.click()
+    response = nav.value
+    assert response is not None and response.ok, page.locator("main").inner_text()
+
+
+def _rng():  # type: ignore[no-untyped-def]
+    import numpy as np
+
+    return np.random.default_rng(8)
+
+
+# --- playing trials ------------------------------------------------------------------------------
+
+def _tower(view: dict) -> bool:
+    return view["task"]["type"].startswith("tower")
+
+
+def play_part_by_api(api: ParticipantApi, sid: str) -> dict:
+    """Play the rest of the current trials page through the API; returns the view after it."""
+    view = api.view(sid)
+    index = view["page"]["index"]
+    for _ in range(2000):
+        if view["status"] not in ("ready", "playing") or view["page"]["index"] != index:
+            return view
+        trial = view["trial"]
+        if view["status"] == "ready":
+            view = api.call("POST", f"/api/sessions/{sid}/trials/{trial['index']}/start")
+        elif _tower(view):
+            step = trial["step_index"]
+            if trial.get("pending") is not None:  # a drag the page left under way
+                view = api.call("POST", f"/api/sessions/{sid}/drop",
+                                {"step_index": step, "block": trial["pending"]["block"], "to": None})
+                continue
+            block, area = planned_move(trial["state"], trial["target"])
+            api.call("POST", f"/api/sessions/{sid}/press", {"step_index": step, "block": block})
+            view = api.call("POST", f"/api/sessions/{sid}/drop", {"step_index": step, "block": block, "to": area})
+        elif trial.get("awaiting_prediction") is not None:
+            goal = view["task"]["goals"][0]["name"]
+            view = api.call("POST", f"/api/sessions/{sid}/predictions",
+                            {"step_index": trial["awaiting_prediction"], "goal": goal, "confidence": 3})
+        else:
+            action = shortest_path_step(view)["action"] if trial.get("goal") else "idle"
+            view = api.call("POST", f"/api/sessions/{sid}/actions", {"step_index": trial["step_index"], "action": action})
+    raise AssertionError(f"session {sid}: the trials page {index} did not end")
+
+
+def _click_cell(page: Page, view: dict, x: int, y: int) -> None:
+    box = page.locator("#grid").bounding_box()
+    assert box is not None
+    w, h = box["width"] / view["task"]["width"], box["height"] / view["task"]["height"]
+    page.mouse.click(box["x"] + (x + 0.5) * w, box["y"] + (y + 0.5) * h)
+
+
+def play_trial_in_page(page: Page, api: ParticipantApi, sid: str, study: str, audit: PageAudit) -> None:
+    """Play one trial in the participant's page, as a participant does: press the overlay's
+    button, then click cells (or Stay, and answer the prediction form) or drag blocks until the
+    trial ends. Each kind of moment (the participant's turn, a prediction, the end) is checked
+    once."""
+    started, seen = False, set()
+    for _ in range(200):
+        until(page, SETTLED)
+        phase = page.evaluate(PHASE)
+        if phase == "notice" or (phase == "ready" and not started):
+            started = started or phase == "ready"
+            page.click("#overlay-button")
+            until(page, f"{PHASE} !== '{phase}'")
+            continue
+        if phase in ("ready", "page", "completed"):
+            audit.check(page, study, "task-after-trial" if phase == "ready" else "task-part-over")
+            return
+        if phase not in seen:
+            seen.add(phase)
+            audit.check(page, study, f"task-{phase}")
+            continue  # the tower's idle timer may have moved on meanwhile: look again
+        view = api.view(sid)
+        step = page.evaluate("document.body.dataset.step")
+        if phase == "predict":
+            page.locator("#prediction input[name=goal]").first.check()
+            page.locator("#prediction input[name=confidence]").nth(2).check()
+            page.click("#predict")
+        elif _tower(view):
+            drag_block(page, *planned_move(view["trial"]["state"], view["trial"]["target"]))
+        elif view["trial"].get("goal"):
+            move = shortest_path_step(view)
+            _click_cell(page, view, move["x"], move["y"])
+        else:
+            page.click("#stay")
+        until(page, f"({SETTLED}) && (document.body.dataset.step !== '{step}' || {PHASE} !== '{phase}')")
+    raise AssertionError(f"{study}: the trial played in the page did not end")
+
+
+# --- the walk ------------------------------------------------------------------------------------
+
+def walk(page: Page, api: ParticipantApi, base: str, study: str, worker: str, audit: PageAudit) -> str:
+    """From the study link to the completion page, checking each page on arrival; returns the
+    session id."""
+    page.set_viewport_size(SIZES[PHONE])
+    page.goto(f"{base}/s/{study}?workerId={worker}&assignmentId={worker}-A1&hitId={worker}-H"
+              f"&turkSubmitTo={SANDBOX}")
+    audit.check(page, study, "landing")
+    with page.expect_navigation(url="**/play/*"):
+        page.click("#start")
+    sid = page.url.rsplit("/", 1)[1]
+    played = False
+    for _ in range(200):
+        view = api.view(sid)
+        kind = view["page"]["kind"]
+        if view["status"] == "completed":
+            expect(page.locator("#completion-code")).to_have_text(view["completion_code"])
+            audit.check(page, study, kind)
+            return sid
+        if view["status"] == "page":
+            audit.check(page, study, kind)
+            answer_page(page, view)
+            continue
+        until(page, SETTLED)
+        audit.check(page, study, f"task-{page.evaluate(PHASE)}")
+        if not played:  # the first trial in the real page, at phone size
+            play_trial_in_page(page, api, sid, study, audit)
+            played = True
+        if api.view(sid)["page"]["index"] == view["page"]["index"]:
+            play_part_by_api(api, sid)
+        page.reload()
+    raise AssertionError(f"{study}: the walk did not reach the completion page")
+
+
+@pytest.fixture
+def fresh_context(browser: Browser, browser_context_args: dict) -> Iterator[BrowserContext]:
+    """A second browser (no cookies): another device of the same worker."""
+    context = browser.new_context(**browser_context_args)
+    yield context
+    context.close()
+
+
+@pytest.mark.parametrize("study", STUDY_IDS)
+def test_every_page_of_a_study(study: str, page: Page, context: BrowserContext, fresh_context: BrowserContext,
+                               live_server, audit: PageAudit) -> None:
+    base, _ = live_server
+    worker = f"PAGES{study.replace('-', '').upper()}"
+    api = ParticipantApi(context.new_page(), base)
+    page.bring_to_front()  # a drag in a page behind another tab is not followed (no focus)
+    walk(page, api, base, study, worker, audit)
+
+    page.goto(f"{base}/s/{study}?assignmentId=ASSIGNMENT_ID_NOT_AVAILABLE&hitId={worker}-H")
+    expect(page.locator("#start")).to_have_count(0)
+    audit.check(page, study, "preview")
+
+    other = fresh_context.new_page()
+    other.set_viewport_size(SIZES[PHONE])
+    other.goto(f"{base}/s/{study}?workerId={worker}&assignmentId={worker}-A2&hitId={worker}-H2"
+               f"&turkSubmitTo={SANDBOX}")
+    with other.expect_navigation() as nav:
+        other.click("#start")
+    assert nav.value is not None and nav.value.status == 403
+    audit.check(other, study, "turned-away")
+    _verdict(audit, study)
+
+
+@pytest.fixture(scope="module")
+def open_server(tmp_path_factory: pytest.TempPathFactory, cache_dir: Path) -> Iterator[str]:
+    """A server with the researcher side open (the shared live server has it closed)."""
+    db = tmp_path_factory.mktemp("pages") / "pages.db"
+    port = free_port()
+    proc = start_server([sys.executable, "-m", "teamstudy.cli", "serve", "--log-level", "warning"],
+                        {"DATABASE_URL": f"sqlite:///{db}", "PORT": str(port), "CACHE_DIR": str(cache_dir),
+                         "RESEARCHER_TOKEN": "pages-token"}, port)
+    yield f"http://127.0.0.1:{port}"
+    stop_server(proc)
+
+
+def test_the_pages_between_studies(page: Page, live_server, open_server: str, audit: PageAudit) -> None:
+    """The front page, a mistyped link (404), a form address opened by hand (405), and the
+    researcher side, closed (no RESEARCHER_TOKEN) and open (its login form)."""
+    base, _ = live_server
+    page.set_viewport_size(SIZES[PHONE])
+    for name, url, status in (("index", f"{base}/", 200), ("404-study", f"{base}/s/no-such-study", 404),
+                              ("404-session", f"{base}/play/no-such-session", 404),
+                              ("405", f"{base}/s/{STUDY_IDS[0]}/start", 405),
+                              ("researcher-closed", f"{base}/researcher/login", 403),
+                              ("researcher-login", f"{open_server}/researcher/login", 200)):
+        response = page.goto(url)
+        assert response is not None and response.status == status, name
+        settle(page)
+        audit.check(page, "site", name)
+    _verdict(audit, "site")
+
+
+def test_the_audit_sees_a_violation_and_an_overflow(page: Page, live_server, tmp_path: Path) -> None:
+    """The control: a page made wrong on purpose is caught, so silence above means something."""
+    base, _ = live_server
+    page.set_viewport_size(SIZES[PHONE])
+    page.goto(f"{base}/")
+    page.evaluate("""() => { const i = document.createElement('img'); i.src = 'data:,'; i.id = 'bad';
+                             i.style.width = '600px'; i.style.height = '10px'; document.querySelector('main').append(i); }""")
+    audit = PageAudit(tmp_path)
+    audit.check(page, "control", "index")
+    phone = [f for f in audit.findings if f.size == PHONE]
+    assert {f.problem for f in phone} == {"axe:image-alt", "overflow"}
+    assert any("img#bad" in w for f in phone for w in f.where)
+    assert {f.problem for f in audit.findings if f.size != PHONE} == {"axe:image-alt"}  # 600 px fit there
+    assert len(audit.screenshots) == 3 and all(p.exists() for p in audit.screenshots)
+
+
+def test_known_problems_name_real_pages() -> None:
+    """Each KNOWN entry names a shipped study (or 'site') and one of the sizes."""
+    for study, name, size in KNOWN:
+        assert study in [*STUDY_IDS, "site"] and size in SIZES and name, (study, name, size)
+
