@@ -6,6 +6,7 @@ A check resizes the page to each size in turn and, at each, asks three things:
   A/AA rules, finds no violation;
 - the page does not scroll sideways (``scrollWidth <= innerWidth``), and if it does, which
   elements stick out;
+- no visible text is drawn smaller than SMALLEST_TEXT_PX (a page scaled down to fit a phone);
 - and it saves a full-page screenshot ``<study>-<size>-<nn>-<page>.png`` for a person to look at.
 
 axe is injected with ``page.evaluate`` (through the debugger, so the pages' Content-Security-Policy,
@@ -50,6 +51,28 @@ OVERFLOWING = """() => {
 }"""
 
 
+#: The smallest text a participant must read, in CSS pixels as drawn (after any scaling): below
+#: it a phone's reader zooms, and the task beneath moves away. (Ours: WCAG sets no minimum.)
+SMALLEST_TEXT_PX = 11
+# Visible text drawn smaller than that: its font size times the scale of its transforms.
+SMALL_TEXT = """(smallest) => {
+  const name = (el) => el.tagName.toLowerCase() + (el.id ? '#' + el.id : '')
+    + [...el.classList].map((c) => '.' + c).join('');
+  const found = new Map();
+  const walker = document.createTreeWalker(document.body, NodeFilter.SHOW_TEXT);
+  for (let node = walker.nextNode(); node; node = walker.nextNode()) {
+    const el = node.parentElement;
+    if (!node.textContent.trim() || !el || !el.checkVisibility({ visibilityProperty: true, opacityProperty: false })) continue;
+    const rect = el.getBoundingClientRect();
+    if (rect.width === 0 || rect.height === 0 || el.offsetHeight === 0) continue;
+    const scale = rect.height / el.offsetHeight;
+    const px = parseFloat(getComputedStyle(el).fontSize) * scale;
+    if (px < smallest - 0.05 && !found.has(name(el))) found.set(name(el), `${name(el)} (${px.toFixed(1)} px: "${node.textContent.trim().slice(0, 20)}")`);
+  }
+  return [...found.values()].slice(0, 6);
+}"""
+
+
 def until(page: Page, expression: str, timeout: float = 60.0) -> None:
     """Wait until ``expression`` is true in the page: a state, polled (page.evaluate works under
     the Content-Security-Policy, which refuses the eval that wait_for_function polls with)."""
@@ -67,7 +90,8 @@ def settle(page: Page) -> None:
 
 @dataclass(frozen=True)
 class Finding:
-    """One problem on one page at one size: an axe rule (``axe:<rule id>``) or ``overflow``."""
+    """One problem on one page at one size: an axe rule (``axe:<rule id>``), ``overflow`` or
+    ``small-text``."""
 
     study: str
     page: str
@@ -109,6 +133,7 @@ class PageAudit:
                 page.set_viewport_size(SIZES[size])
             settle(page)
             self._overflow(page, study, name, size)
+            self._small_text(page, study, name, size)
             self._axe(page, study, name, size)
             path = self.shots / f"{study}-{size}-{number:02d}-{name}.png"
             page.screenshot(path=str(path), full_page=True)
@@ -119,6 +144,12 @@ class PageAudit:
         if scroll > inner:
             self.findings.append(Finding(study, name, size, "overflow", tuple(page.evaluate(OVERFLOWING)),
                                          f"(scrollWidth {scroll} > innerWidth {inner})"))
+
+    def _small_text(self, page: Page, study: str, name: str, size: str) -> None:
+        small = page.evaluate(SMALL_TEXT, SMALLEST_TEXT_PX)
+        if small:
+            self.findings.append(Finding(study, name, size, "small-text", tuple(small),
+                                         f"(drawn below {SMALLEST_TEXT_PX} px)"))
 
     def _axe(self, page: Page, study: str, name: str, size: str) -> None:
         if not page.evaluate("typeof window.axe === 'object'"):

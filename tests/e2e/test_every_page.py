@@ -1,6 +1,6 @@
 """Every page a participant meets, in every shipped study, at a laptop's, a small laptop's and a
-phone's size: axe-core finds no WCAG 2 A/AA violation, nothing scrolls sideways, and a screenshot
-is saved for a person to look at.
+phone's size: axe-core finds no WCAG 2 A/AA violation, nothing scrolls sideways, no text is drawn
+too small to read (page_audit.SMALLEST_TEXT_PX), and a screenshot is saved for a person to look at.
 
 The walk is generic: it follows the session's own page list (``view.page.kind``) from the study
 link to the completion code, so a page kind added later is checked without a change here. Form
@@ -51,6 +51,11 @@ KNOWN: dict[tuple[str, str, str], str] = {
         "FLOW (questionnaire.html, forms.css): the 5-point Likert table is 505 px wide on a 390 px "
         "phone; 'Agree' and 'Strongly agree' are off-screen (form.likert > table: thead th, tbody "
         "td > input), issue 8 point 12") for study in STUDY_IDS},
+    **{("tasc-tower", page, "390x844"): (
+        "TOWER (tower.css, tower/main.js fit()): the stage is scaled to 0.44 on a 390 px phone, so "
+        "the area labels and the overlay's text and button are drawn at 6.4 px and the block numbers "
+        "at 5.2 px (#stage span, #stage > .block, #overlay-text, #overlay-button), issue 8 point 12")
+       for page in ("task-ready", "task-your-turn", "task-after-trial")},
 }
 
 
@@ -307,13 +312,18 @@ def test_the_audit_sees_a_violation_and_an_overflow(page: Page, live_server, tmp
     page.set_viewport_size(SIZES[PHONE])
     page.goto(f"{base}/")
     page.evaluate("""() => { const i = document.createElement('img'); i.src = 'data:,'; i.id = 'bad';
-                             i.style.width = '600px'; i.style.height = '10px'; document.querySelector('main').append(i); }""")
+                             i.style.width = '600px'; i.style.height = '10px'; document.querySelector('main').append(i);
+                             const p = document.createElement('p'); p.id = 'tiny'; p.textContent = 'fine print';
+                             p.style.transform = 'scale(0.5)'; document.querySelector('main').append(p); }""")
     audit = PageAudit(tmp_path)
     audit.check(page, "control", "index")
     phone = [f for f in audit.findings if f.size == PHONE]
-    assert {f.problem for f in phone} == {"axe:image-alt", "overflow"}
+    assert {f.problem for f in phone} == {"axe:image-alt", "overflow", "small-text"}
     assert any("img#bad" in w for f in phone for w in f.where)
-    assert {f.problem for f in audit.findings if f.size != PHONE} == {"axe:image-alt"}  # 600 px fit there
+    (tiny,) = [f.where for f in phone if f.problem == "small-text"]  # 16 px x 0.5 (+ rounding)
+    assert len(tiny) == 1 and tiny[0].startswith("p#tiny (8.") and tiny[0].endswith('px: "fine print")')
+    # 600 px fit the laptops' windows; 16 px scaled by 0.5 is small at every size.
+    assert {f.problem for f in audit.findings if f.size != PHONE} == {"axe:image-alt", "small-text"}
     assert len(audit.screenshots) == 3 and all(p.exists() for p in audit.screenshots)
 
 
