@@ -8,7 +8,7 @@ pages are answered in the browser (each form filled and its button pressed); one
 is played in the real page at phone size (clicks on the grid, drags of the blocks), the other
 trials through the participant API from a tab of the site, as the task pages call it. Then the
 pages a participant may meet instead: the MTurk preview, the "already taken part" refusal, 404,
-405, and the server's front page and researcher login.
+405, and the server's front page and researcher side.
 
 To look at the screenshots: run
     TEAMSTUDY_SCREENSHOTS=/tmp/shots .venv/bin/python -m pytest tests/e2e/test_every_page.py
@@ -25,6 +25,7 @@ import warnings
 from collections.abc import Iterator
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
 from playwright.sync_api import Browser, BrowserContext, Page, expect
@@ -88,6 +89,7 @@ FILL = """(answers) => {
   const form = [...document.querySelectorAll('main form')]
     .find((f) => new URL(f.action).origin === location.origin);
   if (!form) return false;
+  form.dataset.answered = 'yes';  // the form whose button is pressed next
   const fields = [...form.elements];
   for (const [name, value] of Object.entries(answers)) {
     for (const el of fields.filter((e) => e.name === name)) {
@@ -115,19 +117,14 @@ FILL = """(answers) => {
 def answer_page(page: Page, view: dict) -> None:
     """Fill in the page's form (the answers a careful simulated participant gives, where the page
     is one the simulator knows) and press its button; the next page follows."""
-    answers = answer_form(view.get("form") or {"kind": view["page"]["kind"]}, _rng(), None)
+    answers = answer_form(view.get("form") or {"kind": view["page"]["kind"]}, np.random.default_rng(8), None)
     assert page.evaluate(FILL, answers), f"no form on the {view['page']['kind']} page"
-    button = page.locator("main form button[type=submit], main form button:not([type])").first
+    form = "form[data-answered=yes]"
+    button = page.locator(f"{form} button[type=submit], {form} button:not([type])").first
     with page.expect_navigation() as nav:
         button.click()
     response = nav.value
     assert response is not None and response.ok, page.locator("main").inner_text()
-
-
-def _rng():  # type: ignore[no-untyped-def]
-    import numpy as np
-
-    return np.random.default_rng(8)
 
 
 # --- playing trials ------------------------------------------------------------------------------
@@ -192,7 +189,10 @@ def play_trial_in_page(page: Page, api: ParticipantApi, sid: str, study: str, au
         if phase not in seen:
             seen.add(phase)
             audit.check(page, study, f"task-{phase}")
-            continue  # the tower's idle timer may have moved on meanwhile: look again
+            # The tower's idle timer ran on during the check: a reload (which resumes exactly)
+            # gives the next drag its full time.
+            page.reload()
+            continue
         view = api.view(sid)
         step = page.evaluate("document.body.dataset.step")
         if phase == "predict":
@@ -290,19 +290,26 @@ def open_server(tmp_path_factory: pytest.TempPathFactory, cache_dir: Path) -> It
 
 
 def test_the_pages_between_studies(page: Page, live_server, open_server: str, audit: PageAudit) -> None:
-    """The front page, a mistyped link (404), a form address opened by hand (405), and the
-    researcher side, closed (no RESEARCHER_TOKEN) and open (its login form)."""
+    """The front page, a mistyped link (404), the researcher side, closed (no RESEARCHER_TOKEN)
+    and open (its login form), and a form posted where only reading is allowed (405)."""
     base, _ = live_server
     page.set_viewport_size(SIZES[PHONE])
     for name, url, status in (("index", f"{base}/", 200), ("404-study", f"{base}/s/no-such-study", 404),
                               ("404-session", f"{base}/play/no-such-session", 404),
-                              ("405", f"{base}/s/{STUDY_IDS[0]}/start", 405),
                               ("researcher-closed", f"{base}/researcher/login", 403),
                               ("researcher-login", f"{open_server}/researcher/login", 200)):
         response = page.goto(url)
         assert response is not None and response.status == status, name
         settle(page)
         audit.check(page, "site", name)
+    # A 405: a form posted to a page that is only read (an old bookmark's form, a stale tab).
+    page.goto(f"{base}/")
+    with page.expect_navigation() as nav:
+        page.evaluate("""(action) => { const f = document.createElement('form'); f.method = 'post';
+                                       f.action = action; document.body.append(f); f.submit(); }""",
+                      f"/s/{STUDY_IDS[0]}")
+    assert nav.value is not None and nav.value.status == 405
+    audit.check(page, "site", "405")
     _verdict(audit, "site")
 
 
