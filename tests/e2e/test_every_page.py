@@ -48,10 +48,6 @@ PHASE = "document.body.dataset.phase"
 # Each is reported as an expected failure; delete an entry once its owner's fix has merged (the
 # test warns about entries that no longer fail).
 KNOWN: dict[tuple[str, str, str], str] = {
-    **{(study, "questionnaire", "390x844"): (
-        "FLOW (questionnaire.html, forms.css): the 5-point Likert table is 505 px wide on a 390 px "
-        "phone; 'Agree' and 'Strongly agree' are off-screen (form.likert > table: thead th, tbody "
-        "td > input), issue 8 point 12") for study in STUDY_IDS},
     **{("tasc-tower", page, "390x844"): (
         "TOWER (tower.css, tower/main.js fit()): the stage is scaled to 0.44 on a 390 px phone, so "
         "the area labels and the overlay's text and button are drawn at 6.4 px and the block numbers "
