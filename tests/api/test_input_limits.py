@@ -149,7 +149,7 @@ def test_what_the_browser_allows_the_server_allows_and_a_refused_page_keeps_its_
     assert len(typed) == FREE_TEXT_MAX
     too_long = "é" * (FREE_TEXT_MAX + 1)
     refused = client.post(f"/play/{sid}/pages/{index}", data={"choice": "2", "why": too_long})
-    assert refused.status_code == 422 and "Your answer to “Why?” is 5,001 characters long" in refused.text
+    assert refused.status_code == 422 and "Your answer explaining your choice is 5,001 characters long" in refused.text
     assert f">{too_long}</textarea>" in refused.text and 'value="2" checked' in refused.text
     ok = client.post(f"/play/{sid}/pages/{index}", data={"choice": "2", "why": typed.replace("\n", "\r\n")},
                      follow_redirects=False)

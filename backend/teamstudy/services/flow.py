@@ -47,7 +47,7 @@ def _int_in(raw: str, low: int, high: int) -> int:
 
 
 # How the error names an answer to the participant.
-ANSWER_NAMES = {"why": "to “Why?”", "gender_text": "in the self-description"}
+ANSWER_NAMES = {"why": "explaining your choice", "gender_text": "in the self-description"}
 AGE_RANGE = (18, 120)
 AGE_MESSAGE = f"Please enter your age as a number from {AGE_RANGE[0]} to {AGE_RANGE[1]}."
 
