@@ -8,11 +8,13 @@ description: >
   from prep onto the table. Moving blocks tires you: watch the exhaustion meter. The robot does not
   know which tower you are building; it watches what you do.
 instructions:
-  - Drag a block from storage to prep, or from prep onto the top of the table. Only the top block of the table can be taken off (back to prep).
+  # Every legal move is named (tasks/tower/rules.py: place_prep, place_table, removeblock_table, removeblock_prep).
+  - "There are four moves: storage to prep, prep onto the top of the table, the top block of the table back to prep, and prep back to storage. A block never goes straight between storage and the table, and only the top block of the table can move."
   - Build the tower shown beside the table, bottom block first.
-  - Big blocks are heavy - they move slowly and tire you more. The robot can move blocks too.
+  - Big blocks are heavy - they move slowly (hold on until the block reaches the area) and tire you more. The exhaustion meter counts the time you hold a block, at most 10 seconds per move. The robot can move blocks too.
   - If the exhaustion meter reaches 100%, the tower starts over from the beginning.
-  - If you wait for 3 seconds, the robot moves on its own.
+  - If you wait for 3 seconds without picking up a block, the robot moves on its own; a countdown shows the time left.
+  - "With the keyboard: the arrow keys choose a block and Enter picks it up; the arrow keys then choose where it goes, Enter puts it down, and Escape puts it back."
 design: within
 task:
   type: tower-v1
@@ -43,6 +45,9 @@ task:
     idle_timeout_s: 3
     speed_cap: 600                           # px/s for a size-1 block; 600/size for bigger ones
     step_cap: 150                            # time steps before a trial fails (ours)
+    # The most one move charges to the meter (ours): the charge is the smallest of the press-to-drop
+    # time on the server's clock, the pointer-down to pointer-up time the page reports, and this.
+    drag_cap_s: 10
 agent:
   type: tasc
   robot_knows_goal: false
@@ -97,4 +102,4 @@ notes:
   - Block sizes and colours are ours; the paper gives none.
   - Trial reward = sum over time steps of R_i in the state the step began in, plus the goal reward when the tower is built.
   - A drop on an illegal area, or a release without moving, is an idle move; a robot move made illegal by the participant's move is void.
-  - The exhaustion meter adds rate x (drop time - press time) by the server's clock; at 100% the tower starts over.
+  - The exhaustion meter adds rate x the charged time of each move, the smallest of press to drop on the server's clock, pointer-down to pointer-up as the page measured it, and drag_cap_s; a keyboard move is charged the time a drag at the speed cap takes (140 px per distance unit). At 100% the tower starts over.

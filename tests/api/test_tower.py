@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import time
-
 import pytest
 from sqlalchemy import select
 from sqlalchemy.orm.attributes import flag_modified
@@ -60,7 +58,9 @@ def test_a_time_step_is_two_rows_and_the_meter_adds_rate_times_drag(client, db_u
     assert [(r.step_index, r.actor) for r in rows] == [(0, "human"), (0, "robot")]
     human, bot = rows
     assert human.action == "place_prep:5" and human.reward == -8
-    assert human.details["pressed_block"] == 5 and human.details["drag_ms"] == 1500
+    assert human.details["pressed_block"] == 5 and human.details["sim_ms"] == 1500
+    assert human.details["charged_ms"] == 1500 and human.details["page_ms"] is None
+    assert human.details["cap_ms"] == 10_000 and human.details["input"] == "pointer"
     assert human.details["exhaustion_after"] == pytest.approx(RATE * 1.5)
     assert bot.action == robot["action"] and bot.details == {"void": False}
     assert bot.state_before == human.state_after
@@ -70,17 +70,105 @@ def test_a_time_step_is_two_rows_and_the_meter_adds_rate_times_drag(client, db_u
     assert retry.status_code == 409 and len(steps_of(db_url, sid)) == 2
 
 
-def test_a_real_participant_is_timed_by_the_server(client, db_url) -> None:
+@pytest.fixture
+def clock(monkeypatch):
+    """The server's clock, set by hand: ``clock.now`` is what ``now_ms()`` returns."""
+    class Clock:
+        now = 1_000_000
+
+    monkeypatch.setattr("teamstudy.services.tower_play.now_ms", lambda: Clock.now)
+    return Clock
+
+
+def drag(client, sid, clock, step, block, to, server_ms, **body):
+    """Press, let ``server_ms`` pass on the server's clock, drop; returns the drop's reply."""
+    pressed = client.post(f"/api/sessions/{sid}/press", json={"step_index": step, "block": block})
+    assert pressed.status_code == 200, pressed.text
+    clock.now += server_ms
+    r = client.post(f"/api/sessions/{sid}/drop", json={"step_index": step, "block": block, "to": to, **body})
+    assert r.status_code == 200, r.text
+    return r.json()
+
+
+@pytest.mark.parametrize(("server_ms", "held_ms", "charged_ms"), [
+    (1777, 1200, 1200),     # the issue's case: the page's 1.20 s hold, not the robot's animation
+    (6400, 1200, 1200),     # an outage after the release is not the participant's effort
+    (900, 1500, 900),       # a page clock that over-reports is held to the server's
+    (14_000, 14_000, 10_000),  # a 14 s hold is charged the cap
+    (700, None, 700),       # a page that reports nothing: the server's clock
+])
+def test_a_real_participant_is_charged_the_smallest_of_three_times(
+    client, db_url, clock, server_ms, held_ms, charged_ms,
+) -> None:
     sid, _ = start(client, simulated=False)
+    body = {} if held_ms is None else {"held_ms": held_ms}
+    view = drag(client, sid, clock, 0, 0, "prep", server_ms, **body)
+    expected = RATE * charged_ms / 1000  # 8.2 %/s: e.g. 8.2 x 1.2 = 9.84
+    assert view["trial"]["exhaustion"] == pytest.approx(expected)
+    assert view["events"][0]["charged_ms"] == charged_ms
+    assert view["events"][0]["exhaustion_added"] == pytest.approx(expected)
+    human = steps_of(db_url, sid)[0]
+    assert human.details["server_ms"] == server_ms and human.details["page_ms"] == held_ms
+    assert human.details["sim_ms"] is None and human.details["keyboard_ms"] is None
+    assert human.details["cap_ms"] == 10_000 and human.details["charged_ms"] == charged_ms
+    assert human.details["exhaustion_after"] == pytest.approx(expected)
+
+
+def test_a_keyboard_move_is_charged_the_drag_at_the_speed_cap(client, db_url, clock) -> None:
+    sid, _ = start(client, simulated=False)
+    # Block 5 is large (3 units): storage to prep is 2 units x 140 px at 600/3 px/s = 1.4 s, however
+    # long the participant took to choose the area.
+    view = drag(client, sid, clock, 0, 5, "prep", 5000, input="keyboard")
+    assert view["trial"]["exhaustion"] == pytest.approx(RATE * 1.4)
+    # Block 3 is small (1 unit): storage to prep is 2 x 140 px at 600 px/s = 0.4667 s -> 467 ms.
+    view = drag(client, sid, clock, 1, 3, "prep", 300, input="keyboard")
+    assert view["trial"]["exhaustion"] == pytest.approx(RATE * (1.4 + 0.467))
+    # Escape puts the block back: no carry, no charge.
+    view = drag(client, sid, clock, 2, 3, None, 2000, input="keyboard")
+    assert view["trial"]["exhaustion"] == pytest.approx(RATE * (1.4 + 0.467))
+    human = [r for r in steps_of(db_url, sid) if r.actor == "human"]
+    assert [h.details["keyboard_ms"] for h in human] == [1400, 467, 0]
+    assert [h.details["charged_ms"] for h in human] == [1400, 467, 0]
+    assert [h.details["server_ms"] for h in human] == [5000, 300, 2000]
+    assert [h.details["input"] for h in human] == ["keyboard"] * 3
+
+
+def test_a_lost_step_and_the_idle_timeout_charge_nothing(client, db_url, clock) -> None:
+    sid, _ = start(client, simulated=False)
+    # A reload while block 0 was held: the page ends the step it lost, an hour later.
+    view = drag(client, sid, clock, 0, 0, None, 3_600_000, input="resume")
+    assert view["trial"]["exhaustion"] == 0
+    view = drag(client, sid, clock, 1, None, None, 3000)  # the idle timeout began the step
+    assert view["trial"]["exhaustion"] == 0
+    human = [r for r in steps_of(db_url, sid) if r.actor == "human"]
+    assert [(h.details["input"], h.details["server_ms"], h.details["charged_ms"]) for h in human] == [
+        ("resume", 3_600_000, 0), ("pointer", 3000, 0)]
+
+
+def test_a_simulation_client_gives_the_drag_time_and_the_cap_still_holds(client, db_url, clock) -> None:
+    sid, _ = start(client)
     client.post(f"/api/sessions/{sid}/press", json={"step_index": 0, "block": 0})
-    refused = client.post(f"/api/sessions/{sid}/drop",
-                          json={"step_index": 0, "block": 0, "to": "prep", "drag_ms": 1}, headers=SIM)
-    assert refused.status_code == 422 and "simulated participants only" in refused.json()["detail"]
-    time.sleep(0.3)
-    view = client.post(f"/api/sessions/{sid}/drop", json={"step_index": 0, "block": 0, "to": "prep"}).json()
-    measured = steps_of(db_url, sid)[0].details["measured_ms"]
-    assert 300 <= measured < 3000
-    assert view["trial"]["exhaustion"] == pytest.approx(RATE * measured / 1000)
+    clock.now += 5
+    view = client.post(f"/api/sessions/{sid}/drop", headers=SIM,
+                       json={"step_index": 0, "block": 0, "to": "prep", "drag_ms": 12_000}).json()
+    assert view["trial"]["exhaustion"] == pytest.approx(RATE * 10)
+    details = steps_of(db_url, sid)[0].details
+    assert (details["server_ms"], details["sim_ms"], details["charged_ms"]) == (5, 12_000, 10_000)
+
+
+def test_page_times_that_do_not_belong_to_the_drop_are_refused(client, db_url) -> None:
+    sid, _ = start(client, simulated=False)
+    client.post(f"/api/sessions/{sid}/press", json={"step_index": 0, "block": None})
+    r = client.post(f"/api/sessions/{sid}/drop", json={"step_index": 0, "block": None, "to": None, "held_ms": 10})
+    assert r.status_code == 422 and "held_ms" in r.json()["detail"]
+    r = client.post(f"/api/sessions/{sid}/drop", json={"step_index": 0, "block": None, "to": None, "input": "keyboard"})
+    assert r.status_code == 422 and "keyboard" in r.json()["detail"]
+    r = client.post(f"/api/sessions/{sid}/drop", json={"step_index": 0, "block": None, "to": None, "held_ms": -1})
+    assert r.status_code == 422
+    r = client.post(f"/api/sessions/{sid}/drop", json={"step_index": 0, "block": None, "to": None, "input": "mouse"})
+    assert r.status_code == 422
+    assert steps_of(db_url, sid) == []  # nothing was applied: the step is still under way
+    assert client.post(f"/api/sessions/{sid}/drop", json={"step_index": 0, "block": None, "to": None}).status_code == 200
 
 
 def test_illegal_drops_and_releases_are_idle(client, db_url) -> None:

@@ -3,6 +3,8 @@ meter's values agree with the server's record."""
 
 from __future__ import annotations
 
+import re
+
 import httpx
 import pytest
 from playwright.sync_api import Page, expect
@@ -13,7 +15,7 @@ from teamstudy.db.models import Step, Trial
 from teamstudy.sim.tower_human import planned_move
 from tests.e2e.test_nav1_browser import through_consent
 
-SETTLED = "['your-turn', 'ready', 'completed'].includes(document.body.dataset.phase)"
+SETTLED = "['your-turn', 'ready', 'completed', 'notice', 'page'].includes(document.body.dataset.phase)"
 
 
 def drag_block(page: Page, block: int, area: str) -> None:
@@ -26,7 +28,7 @@ def drag_block(page: Page, block: int, area: str) -> None:
     # A big block lags behind the pointer (its speed is capped); hold on until it arrives.
     page.wait_for_function(
         f"document.querySelector('#stage > .block[data-block=\"{block}\"]').dataset.lag === '0'",
-        timeout=90_000,  # a state, not a duration: frames come slowly on a busy machine
+        polling="raf", timeout=90_000,  # a state, not a duration: frames come slowly on a busy machine
     )
     page.mouse.up()
 
@@ -37,7 +39,7 @@ def test_participant_builds_a_tower_by_dragging(page: Page, live_server) -> None
     page.goto(f"{base}/s/tasc-tower?condition=effort")
     through_consent(page)
     sid = page.url.rsplit("/", 1)[1]
-    expect(page.locator("#overlay-button")).to_have_text("Start practice tower 1 of 7")
+    expect(page.locator("#overlay-button")).to_have_text(re.compile(r"Start practice tower 1 of \d"))
     page.click("#overlay-button")
     intended = []
     for _ in range(40):
@@ -63,8 +65,13 @@ def test_participant_builds_a_tower_by_dragging(page: Page, live_server) -> None
     human = [r for r in rows if r.actor == "human" and r.details["pressed_block"] is not None]
     assert [(h.details["pressed_block"], h.details["drop"]) for h in human] == intended
     assert all(h.action != "idle" for h in human)  # every drag landed on a legal area
-    # The meter: the sum of rate x (drop - press) by the server's clock, as the page showed it.
-    drag_total = sum(h.details["measured_ms"] for h in human) / 1000
+    # The meter: rate x the charged time, the smallest of the server's press-to-drop time, the hold
+    # the page reported and the 10 s cap, as the page showed it.
+    for h in human:
+        d = h.details
+        assert d["input"] == "pointer" and d["page_ms"] is not None and d["cap_ms"] == 10_000
+        assert d["charged_ms"] == min(d["server_ms"], d["page_ms"], 10_000)
+    drag_total = sum(h.details["charged_ms"] for h in human) / 1000
     assert trial.exhaustion == pytest.approx(8.2 * drag_total)
     assert human[-1].details["exhaustion_after"] == pytest.approx(trial.exhaustion)
     expect(page.locator("#overlay-text")).to_contain_text(

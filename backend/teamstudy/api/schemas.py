@@ -75,7 +75,12 @@ class PressRequest(BaseModel):
 
 
 class DropRequest(BaseModel):
-    """The drop ends the time step: the pressed block and the area under it (null: no move)."""
+    """The drop ends the time step: the pressed block and the area under it (null: no move).
+
+    The meter is charged the smallest of the server's press-to-drop time, ``held_ms`` and the
+    study's ``drag_cap_s`` (a keyboard move: the time a drag at the speed cap takes; a resumed
+    step: nothing); see ``tasks.tower.pacing.charge_drag``.
+    """
 
     model_config = ConfigDict(extra="forbid", strict=True)  # "1", 1.0 and true are not 1
 
@@ -84,7 +89,16 @@ class DropRequest(BaseModel):
     to: Literal["storage", "prep", "table"] | None = None
     drag_ms: int | None = Field(
         None, ge=0, le=600_000,
-        description="simulation clients only: the drag's duration (real ones are timed by the server)",
+        description="simulation clients only: the drag's duration in place of the server's clock",
+    )
+    held_ms: int | None = Field(
+        None, ge=0, le=600_000,
+        description="pointer drags: pointer-down to pointer-up as the page measured it (ms)",
+    )
+    input: Literal["pointer", "keyboard", "resume"] = Field(
+        "pointer",
+        description="how the drop was made: a pointer drag, the keyboard, or a step the page lost "
+        "(a reload while a block was held)",
     )
 
 

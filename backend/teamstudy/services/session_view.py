@@ -52,6 +52,9 @@ def _form(runtime: StudyRuntime, page: dict[str, Any]) -> dict[str, Any]:
 
 
 def _tower_task(runtime: StudyRuntime) -> dict[str, Any]:
+    """The tower as the page draws it, and the pacing it needs to project the meter during a drag
+    (``exhaustion_rate`` percent per second held, at most ``drag_cap_ms``); the server's value
+    replaces the projection at the drop."""
     spec, pacing = runtime.task.spec, runtime.task.pacing  # type: ignore[union-attr]
     return {
         "type": runtime.config.task.type,
@@ -63,6 +66,8 @@ def _tower_task(runtime: StudyRuntime) -> dict[str, Any]:
         "speed_cap": pacing.speed_cap,
         "idle_timeout_ms": int(pacing.idle_timeout_s * 1000),
         "exhaustion_limit": pacing.exhaustion_limit,
+        "exhaustion_rate": pacing.exhaustion_rate,
+        "drag_cap_ms": pacing.cap_ms,
         "participant_knows_goal": runtime.config.task.participant_knows_goal,
     }
 

@@ -384,15 +384,16 @@ def press_block(
 
 def drop_block(
     db: Session, catalog: StudyCatalog, session_id: str, *, step_index: int, block: int | None,
-    to: str | None, drag_ms: int | None = None,
+    to: str | None, drag_ms: int | None = None, held_ms: int | None = None, input: str = "pointer",
 ) -> dict[str, Any]:
-    """Tower: the drop ends the time step; both moves are applied and stored before the reply."""
+    """Tower: the drop ends the time step; both moves are applied and stored before the reply
+    (``held_ms``, ``input``: see tower_play.drop)."""
     session, runtime, trial, conflict = _active_trial(db, catalog, session_id)
     if not runtime.is_tower:
         raise conflict("this task has no blocks to drop")
     done, events = tower_play.drop(
         db, session, runtime, trial, step_index=step_index, block=block, to=to, drag_ms=drag_ms,
-        conflict=conflict,
+        held_ms=held_ms, input=input, conflict=conflict,  # type: ignore[arg-type]
     )
     if done:
         _finish_trial(db, session, runtime, trial)

@@ -2,10 +2,11 @@
 drop, both agents moving in each; the exhaustion meter; restarts.
 
 A time step: at the press, in state s, the robot decides (C_A from the pressed block) and the page
-animates its move; at the drop the server applies the participant's move (an illegal drop, or a
-release without moving, is idle), then the robot's if it is still legal (otherwise it is void),
-adds ``rate x (drop time - press time)`` to the meter by its own clock, and, if the meter reached
-its limit without the tower built, starts the tower over.
+animates its move; at the drop (sent at pointer-up, while the robot's animation may still play) the
+server applies the participant's move (an illegal drop, or a release without moving, is idle), then
+the robot's if it is still legal (otherwise it is void), adds ``rate x charged seconds`` to the meter
+(the charge is the participant's own effort only: see ``pacing.charge_drag``), and, if the meter
+reached its limit without the tower built, starts the tower over.
 """
 
 from __future__ import annotations
@@ -20,8 +21,8 @@ from teamstudy.services.clock import now_ms
 from teamstudy.services.errors import InvalidRequest
 from teamstudy.services.step_log import record_step
 from teamstudy.study.runtime import StudyRuntime
-from teamstudy.tasks.tower.pacing import add_exhaustion
-from teamstudy.tasks.tower.rules import MOVE_AREAS, TowerState, parse_action
+from teamstudy.tasks.tower.pacing import DropInput, add_exhaustion, charge_drag, keyboard_ms
+from teamstudy.tasks.tower.rules import MOVE_AREAS, TowerState, move_distance, parse_action
 
 __all__ = ["AREAS", "begin", "drop", "measures", "press", "tower_state"]
 
@@ -95,8 +96,15 @@ def _human_action(runtime: StudyRuntime, state: TowerState, block: int | None, t
 def drop(
     db: Session, session: StudySession, runtime: StudyRuntime, trial: Trial, *,
     step_index: int, block: int | None, to: str | None, drag_ms: int | None, conflict: Any,
+    held_ms: int | None = None, input: DropInput = "pointer",
 ) -> tuple[bool, list[dict[str, Any]]]:
-    """End the time step under way; returns (trial over, events)."""
+    """End the time step under way; returns (trial over, events).
+
+    ``held_ms`` is the pointer-down to pointer-up time the page measured; ``drag_ms`` the duration a
+    simulation client gives in place of the server's clock; ``input`` how the drop was made. The
+    human row's details keep every raw figure beside the charge (see DragCharge). A page can only
+    lower its charge with ``held_ms``; ``server_ms`` stays in the export beside it.
+    """
     data = dict(trial.task_state or {})
     if step_index != trial.next_step:
         raise conflict(f"expected step {trial.next_step}, got {step_index}")
@@ -109,13 +117,22 @@ def drop(
         raise InvalidRequest(f"unknown area {to!r}; areas are {', '.join(AREAS)}")
     if drag_ms is not None and not session.simulated:
         raise InvalidRequest("drag_ms is accepted from simulated participants only")
+    if held_ms is not None and (block is None or input != "pointer"):
+        raise InvalidRequest("held_ms is the hold of a pointer drag: it needs a pressed block and input 'pointer'")
+    if input == "keyboard" and block is None:
+        raise InvalidRequest("a keyboard drop needs the block that was picked")
     task, pacing, spec = runtime.task, runtime.task.pacing, runtime.task.spec  # type: ignore[union-attr]
     state = tower_state(trial)
-    measured_ms = max(0, now_ms() - int(pending["press_ms"]))
-    dragged_ms = (drag_ms if drag_ms is not None else measured_ms) if block is not None else 0
-    exhaustion = add_exhaustion(float(data["exhaustion"]), dragged_ms / 1000.0, pacing.exhaustion_rate)
-
     human_action = _human_action(runtime, state, block, to)
+    server_ms = max(0, now_ms() - int(pending["press_ms"]))
+    by_keys = None
+    if input == "keyboard" and block is not None:
+        by_keys = keyboard_ms(spec.size_units(block), move_distance(spec, human_action), pacing.speed_cap)
+    charge = charge_drag(pressed=block is not None, input=input, server_ms=server_ms, page_ms=held_ms,
+                         sim_ms=drag_ms, keyboard_ms=by_keys, cap_ms=pacing.cap_ms)
+    before = float(data["exhaustion"])
+    exhaustion = add_exhaustion(before, charge.charged_ms / 1000.0, pacing.exhaustion_rate)
+
     after_human = task.successor(state, human_action)  # type: ignore[arg-type]
     robot_action = pending["decision"]["chosen"]
     void = not task.is_legal(after_human, robot_action)  # type: ignore[union-attr]
@@ -130,8 +147,7 @@ def drop(
         after=after_human.to_json(n), reward=step_reward,
         details={
             "pressed_block": block, "started_by": pending["started_by"], "drop": to,
-            "drag_ms": dragged_ms, "measured_ms": measured_ms,
-            "exhaustion_after": exhaustion, "restart": restart,
+            **charge.to_json(), "exhaustion_after": exhaustion, "restart": restart,
         },
     )
     record_step(
@@ -157,7 +173,8 @@ def drop(
     data["failed"] = not built and trial.next_step >= pacing.step_cap
     trial.task_state = data
     events = [
-        _move_event("human", human_action, state, drop=to),
+        _move_event("human", human_action, state, drop=to, charged_ms=charge.charged_ms,
+                    exhaustion_added=exhaustion - before, exhaustion_after=exhaustion),
         _move_event("robot", robot_action, after_human, void=void),
     ]
     if restart:

@@ -47,6 +47,7 @@ export const api = {
     request("POST", `/api/sessions/${sid}/predictions`, { step_index: stepIndex, goal, confidence }),
   press: (sid, stepIndex, block) =>
     request("POST", `/api/sessions/${sid}/press`, { step_index: stepIndex, block }),
-  drop: (sid, stepIndex, block, to) =>
-    request("POST", `/api/sessions/${sid}/drop`, { step_index: stepIndex, block, to }),
+  // `extra`: the tower page's held_ms (pointer-down to pointer-up) and input (pointer | keyboard | resume).
+  drop: (sid, stepIndex, block, to, extra = {}) =>
+    request("POST", `/api/sessions/${sid}/drop`, { step_index: stepIndex, block, to, ...extra }),
 };

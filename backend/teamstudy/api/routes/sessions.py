@@ -73,7 +73,7 @@ def drop(session_id: str, body: DropRequest, db: DbDep, catalog: CatalogDep,
                         f"({SIMULATION_KEY_HEADER}) may give its duration")
     return sessions.drop_block(
         db, catalog, session_id, step_index=body.step_index, block=body.block, to=body.to,
-        drag_ms=body.drag_ms,
+        drag_ms=body.drag_ms, held_ms=body.held_ms, input=body.input,
     )
 
 

@@ -17,7 +17,7 @@ from teamstudy.tasks.tower.pacing import TowerPacing
 from teamstudy.tasks.tower.rules import TowerSpec
 
 __all__ = [
-    "MAX_IDLE_TIMEOUT_S", "BlockParams", "DistanceParams", "TowerOrderParams", "TowerPacingParams",
+    "MAX_DRAG_CAP_S", "MAX_IDLE_TIMEOUT_S", "BlockParams", "DistanceParams", "TowerOrderParams", "TowerPacingParams",
     "TowerParams",
 ]
 
@@ -25,6 +25,9 @@ __all__ = [
 #: above 2**31 - 1 ms (24.8 days): a huge timeout would start every time step immediately. An hour
 #: is far beyond any sensible wait and far below that overflow.
 MAX_IDLE_TIMEOUT_S = 3600.0
+
+#: The longest drag cap: ten minutes, the longest drag a simulation client may report (``drag_ms``).
+MAX_DRAG_CAP_S = 600.0
 
 Positive = Annotated[FiniteFloat, Field(gt=0)]
 
@@ -63,11 +66,13 @@ class TowerPacingParams(TaskParams):
     )
     speed_cap: Positive = TowerPacing.speed_cap
     step_cap: int = Field(TowerPacing.step_cap, ge=1)
+    drag_cap_s: Annotated[FiniteFloat, Field(gt=0, le=MAX_DRAG_CAP_S)] = TowerPacing.drag_cap_s
 
     def pacing(self) -> TowerPacing:
         return TowerPacing(
             exhaustion_rate=self.exhaustion_rate, exhaustion_limit=self.exhaustion_limit,
             idle_timeout_s=self.idle_timeout_s, speed_cap=self.speed_cap, step_cap=self.step_cap,
+            drag_cap_s=self.drag_cap_s,
         )
 
 

@@ -1,50 +1,100 @@
-// The tower task page: press a block to begin a time step, drag it (speed capped by size), drop it.
-// The server decides the robot's move at the press, applies both moves at the drop, and owns the
-// exhaustion meter; this page only shows what the server says.
+// The tower task page: press a block to begin a time step, drag it (speed capped by size), drop it;
+// or, with the keyboard, pick a block and then its area. The server decides the robot's move at the
+// press, applies both moves at the drop, and owns the exhaustion meter; this page shows what the
+// server says, and projects the meter while a block is held (the server's value wins at the drop).
+//
+// A time step: the press is sent at pointer-down (the robot's planned move comes back and is
+// animated), the drop at pointer-up with the hold the page measured (held_ms). The reply is shown
+// once it is in and the animations are over; the robot's animation is cut short when the reply
+// comes, so the participant never waits for the robot.
 import { api } from "../api.js";
-import { hideOverlay, partOver, setPhase as markPhase, showError, showOverlay } from "../page.js";
-import { AREAS, areaAt, areaOf, blockWidth, landing, slot } from "./layout.js";
+import { hideOverlay, notice, partOver, setPhase as markPhase, showError, showOverlay, showTeammate } from "../page.js";
+import { textOn } from "./contrast.js";
+import { areaAt, areaOf, blockWidth, landing, makeLayout, slot, stackSlot } from "./layout.js";
+import { distance, glide, stepToward } from "./motion.js";
 
 const root = document.querySelector(".play");
 const sid = root.dataset.session;
 const stage = document.getElementById("stage");
+const wrap = stage.parentElement;
 const els = {
   turn: document.getElementById("turn"),
+  feedback: document.getElementById("feedback"),
   progress: document.getElementById("progress"),
   score: document.getElementById("score"),
+  overlay: document.getElementById("overlay"),
   overlayButton: document.getElementById("overlay-button"),
+  meter: document.getElementById("meter"),
   meterFill: document.getElementById("meter-fill"),
   meterValue: document.getElementById("meter-value"),
   target: document.getElementById("target"),
+  idle: document.getElementById("idle"),
+  idleText: document.getElementById("idle-text"),
+  idleFill: document.getElementById("idle-fill"),
 };
+const areaEls = {
+  storage: document.getElementById("area-storage"),
+  prep: document.getElementById("area-prep"),
+  table: document.getElementById("area-table"),
+};
+const AREA_NAME = { storage: "storage", prep: "prep", table: "the table" };
 
 let view = null;
 let blocks = [];
-const blockEls = new Map();
-let phase = "loading"; // ready | input | step | busy | completed
-let idleTimer = null;
-let drag = null;
+let geo = null;
 let scale = 1;
+let shown = null; // the state the blocks are laid out in
+const blockEls = new Map();
+let phase = "loading"; // ready | input | step | busy | notice | completed | page
+let idle = null; // the idle timeout under way: {timer, ticker, deadline, ms}
+let drag = null; // the pointer drag under way
+let pick = null; // the keyboard pick under way
+let focusId = null; // the block that holds the board's tab stop
+let refit = false;
 
 function setPhase(p) {
   phase = p;
   markPhase(p === "input" ? "your-turn" : p);
 }
 
-
-function fit() {
-  const wrap = stage.parentElement;
-  scale = Math.min(1, wrap.clientWidth / 880);
-  stage.style.transform = `scale(${scale})`;
-  wrap.style.height = `${420 * scale}px`;
-}
-window.addEventListener("resize", fit);
+// ---- layout -------------------------------------------------------------------------------------
 
 function place(el, pos) {
   el.style.left = `${pos.x}px`;
   el.style.top = `${pos.y}px`;
-  el._pos = { ...pos };
+  el._pos = { x: pos.x, y: pos.y };
 }
+
+function box(el, a) {
+  Object.assign(el.style, { left: `${a.left}px`, top: `${a.top}px`, width: `${a.width}px`, height: `${a.height}px` });
+}
+
+// Choose the arrangement for the page's width; never while a block is held (it would jump away).
+function fit() {
+  if (!blocks.length || !wrap.clientWidth) return;
+  if (drag || pick) { refit = true; return; }
+  refit = false;
+  const room = wrap.clientWidth;
+  const next = makeLayout(blocks, room);
+  const kindChanged = !geo || geo.kind !== next.kind || geo.width !== next.width;
+  geo = next;
+  scale = Math.min(1, room / geo.width);
+  stage.dataset.layout = geo.kind;
+  stage.style.width = `${geo.width}px`;
+  stage.style.height = `${geo.height}px`;
+  stage.style.transform = scale < 1 ? `scale(${scale})` : "";
+  wrap.style.height = `${geo.height * scale}px`;
+  for (const [name, el] of Object.entries(areaEls)) box(el, geo.areas[name]);
+  box(els.target, geo.target);
+  const o = geo.overlay;
+  Object.assign(els.overlay.style, {
+    left: `${o.left * scale}px`, top: `${o.top * scale}px`, width: `${o.width * scale}px`, height: `${o.height * scale}px`,
+  });
+  for (const el of blockEls.values()) el.style.height = `${geo.blockH}px`;
+  if (kindChanged && view) drawTarget(view.trial && view.trial.target);
+  if (shown) layout(shown);
+}
+window.addEventListener("resize", fit);
 
 function buildBlocks(task) {
   blocks = task.blocks;
@@ -54,9 +104,12 @@ function buildBlocks(task) {
     el.dataset.block = String(b.id);
     el.style.width = `${blockWidth(b.units)}px`;
     el.style.background = b.color;
+    el.style.color = textOn(b.color);
     el.textContent = `${b.id}`;
-    el.title = `block ${b.id} (${b.size})`;
+    el.setAttribute("role", "button");
+    el.tabIndex = -1;
     el.addEventListener("pointerdown", (e) => onPress(e, b.id));
+    el.addEventListener("focus", () => { focusId = b.id; tabStops(); });
     stage.appendChild(el);
     blockEls.set(b.id, el);
   }
@@ -64,28 +117,124 @@ function buildBlocks(task) {
 
 function drawTarget(order) {
   els.target.querySelectorAll(".block").forEach((n) => n.remove());
-  if (!order) return;
+  if (!order || !geo) return;
+  const t = { ...geo.target, left: 0, top: 0 };
   order.forEach((id, h) => {
     const b = blocks[id];
     const el = document.createElement("div");
     el.className = "block fixed";
-    el.style.width = `${blockWidth(b.units)}px`;
+    el.dataset.block = String(id);
+    const w = blockWidth(b.units);
+    el.style.width = `${w}px`;
+    el.style.height = `${geo.blockH}px`;
     el.style.background = b.color;
+    el.style.color = textOn(b.color);
     el.textContent = `${id}`;
-    el.style.left = `${(170 - blockWidth(b.units)) / 2}px`;
-    el.style.top = `${380 - (h + 1) * 36}px`;
+    el.setAttribute("aria-hidden", "true");
+    const pos = stackSlot(geo, t, h, w);
+    place(el, pos);
     els.target.appendChild(el);
   });
+  els.target.setAttribute("aria-label", `The tower to build, bottom to top: blocks ${order.join(", ")}`);
 }
 
 function layout(state) {
+  shown = state;
   for (const b of blocks) {
     const el = blockEls.get(b.id);
-    el.classList.remove("dragging", "robot");
-    place(el, slot(state, b.id, areaOf(state, b.id), blocks));
+    el.classList.remove("dragging", "robot", "picked");
+    const area = areaOf(state, b.id);
+    place(el, slot(geo, state, b.id, area, blocks));
+    const movable = view && view.trial && (view.trial.legal_drops || {})[String(b.id)];
+    el.setAttribute("aria-label", `Block ${b.id}, ${b.size}, in ${AREA_NAME[area]}`
+      + (movable && !movable.length ? " (under another block: it cannot move)" : ""));
   }
 }
 
+// ---- the meter, the idle countdown, messages ---------------------------------------------------
+
+function meter(value, { projected = false } = {}) {
+  const limit = view ? view.task.exhaustion_limit : 100;
+  const pct = Math.max(0, Math.min(100, (100 * value) / limit));
+  els.meterFill.style.width = `${pct}%`;
+  els.meterValue.textContent = `${Math.round(Math.min(value, limit))}%`;
+  els.meter.setAttribute("aria-valuenow", String(Math.round(pct)));
+  els.meter.setAttribute("aria-valuetext", `${Math.round(pct)}%`);
+  els.meter.classList.toggle("full", pct >= 100);
+  els.meter.classList.toggle("projected", projected);
+  if (!projected) els.meterValue.dataset.value = String(value);
+}
+
+// While a block is held: the server's level plus rate x the time held so far, at most the cap.
+function projectMeter(heldMs) {
+  const t = view.task;
+  const charged = Math.min(Math.max(0, heldMs), t.drag_cap_ms);
+  const value = view.trial.exhaustion + (t.exhaustion_rate * charged) / 1000;
+  meter(value, { projected: true });
+  if (value >= t.exhaustion_limit) els.turn.textContent = "Exhaustion 100%: when you let go, the tower starts over.";
+}
+
+function startIdle() {
+  stopIdle();
+  const ms = view.task.idle_timeout_ms;
+  idle = { ms, deadline: performance.now() + ms, timer: setTimeout(onIdle, ms), ticker: setInterval(countdown, 100) };
+  els.idle.classList.add("on");
+  countdown();
+}
+
+function countdown() {
+  if (!idle) return;
+  const left = Math.max(0, idle.deadline - performance.now());
+  els.idleText.textContent = `Robot moves in ${Math.ceil(left / 1000)} s`;
+  els.idleFill.style.width = `${(100 * left) / idle.ms}%`;
+}
+
+function stopIdle() {
+  if (idle) {
+    clearTimeout(idle.timer);
+    clearInterval(idle.ticker);
+    idle = null;
+  }
+  els.idle.classList.remove("on");
+}
+
+function say(text) {
+  els.feedback.textContent = text || "";
+}
+
+function pct(x) {
+  return `${(Math.round(x * 10) / 10).toFixed(1)}%`;
+}
+
+// Why a released block went back (null: it did not; the server may still find the move idle).
+function whyBack(d, area, pointerArea) {
+  const from = areaOf(view.trial.state, d.block);
+  const size = blocks[d.block].size;
+  if (d.cancelled) return "The drag was interrupted (the browser took the pointer away).";
+  if (pointerArea && pointerArea !== area && d.drops.includes(pointerArea)) {
+    return `You let go before the block reached ${AREA_NAME[pointerArea]}: a ${size} block moves slowly, so hold it until it is there.`;
+  }
+  if (!area) return "You let go outside the storage, prep and table areas.";
+  if (area === from) return `You let go over ${AREA_NAME[from]}, where the block already was.`;
+  if (from === "storage" && area === "table") return "A block goes from storage to prep first, then onto the table.";
+  if (from === "table" && area === "storage") return "A block from the table goes back to prep first.";
+  return `Block ${d.block} cannot go to ${AREA_NAME[area]} now.`;
+}
+
+function explain(next, block, to, why) {
+  const human = (next.events || []).find((e) => e.actor === "human");
+  const robot = (next.events || []).find((e) => e.actor === "robot");
+  if (!human || block === null) { say(""); return; }
+  const cost = human.exhaustion_added || 0;
+  let text;
+  if (human.action === "idle") {
+    text = `Block ${block} went back: ${why || "it was not dropped on a highlighted area."} That cost ${pct(cost)} exhaustion and used up this move.`;
+  } else {
+    text = `You moved block ${block} to ${AREA_NAME[human.to]} (exhaustion +${pct(cost)}).`;
+  }
+  if (robot && robot.void) text += " The robot's move could not be made after yours.";
+  say(text);
+}
 
 function outcomeText(prev) {
   if (!prev) return "";
@@ -93,23 +242,42 @@ function outcomeText(prev) {
   return `${built} Points: ${prev.reward}. Exhaustion at the end: ${Math.round(prev.exhaustion || 0)}%. `;
 }
 
-function render(v) {
+function startLabel(t, count) {
+  if (t.label) return `Start ${t.label.replace(/^Practice\b/, "practice tower").replace(/^Trial\b/, "tower")}`;
+  return `Start ${t.practice ? "practice tower" : "tower"} ${t.number} of ${count}`;
+}
+
+// ---- rendering the server's view ---------------------------------------------------------------
+
+function render(v, { restarted = false } = {}) {
   view = v;
   if (!blocks.length) buildBlocks(v.task);
-  fit();
-  clearTimeout(idleTimer);
-  const t = v.trial;
+  showTeammate(v);
+  stopIdle();
+  drag = null;
+  pick = null;
+  clearHighlights();
   hideOverlay();
-  if (partOver(v, outcomeText(v.previous_trial))) return;
-  const label = t.practice ? "practice tower" : "tower";
-  els.progress.textContent = `${t.practice ? "Practice" : "Tower"} ${t.number} of ${v.trial_count}`;
+  fit();
+  const restartText = "You reached 100% exhaustion, so the tower started over: every block is back in storage and the meter is back at 0%. ";
+  if (partOver(v, (restarted ? restartText : "") + outcomeText(v.previous_trial))) {
+    els.score.textContent = "";
+    els.overlayButton.focus();
+    return;
+  }
+  const t = v.trial;
+  els.progress.textContent = t.label || `${t.practice ? "Practice" : "Tower"} ${t.number} of ${v.trial_count}`;
   drawTarget(t.target);
   if (v.status === "ready") {
     layout({ storage: blocks.map((b) => b.id), prep: [], table: [] });
     meter(0);
-    showOverlay(outcomeText(v.previous_trial) + "Build the tower shown on the right, bottom block first.", `Start ${label} ${t.number} of ${v.trial_count}`);
+    els.score.textContent = "";
+    say("");
+    showOverlay((restarted ? restartText : "") + outcomeText(v.previous_trial)
+      + "Build the tower shown beside the table, bottom block first.", startLabel(t, v.trial_count));
     els.turn.textContent = "";
     setPhase("ready");
+    els.overlayButton.focus();
     return;
   }
   layout(t.state);
@@ -117,164 +285,343 @@ function render(v) {
   els.score.textContent = `Points so far: ${t.reward} · Restarts: ${t.restarts}`;
   document.body.dataset.step = String(t.step_index);
   if (t.pending) {
-    // A step was under way when the page was left (a refresh): end it without a move.
-    setPhase("busy");
-    send(api.drop(sid, t.step_index, t.pending.block, null));
+    resumeLostStep(t);
     return;
   }
-  els.turn.textContent = "Drag a block. If you wait, the robot moves on its own.";
+  if (restarted) {
+    // An event, not a line below the fold: the idle countdown waits until it is dismissed.
+    els.turn.textContent = "The tower starts over.";
+    const shownNow = notice(restartText, "Continue");
+    els.overlayButton.focus();
+    shownNow.then(() => {
+      if (view !== v) return;
+      yourTurn();
+      focusBlock(focusId);
+    });
+    return;
+  }
+  yourTurn();
+}
+
+function yourTurn() {
+  els.turn.textContent = "Your turn: drag a block.";
   setPhase("input");
-  idleTimer = setTimeout(onIdle, v.task.idle_timeout_ms);
+  tabStops();
+  startIdle();
+  if (boardHasFocus()) focusBlock(focusId); // focus stays on the board after a move
 }
 
-function meter(value) {
-  const pct = Math.max(0, Math.min(100, value));
-  els.meterFill.style.width = `${pct}%`;
-  els.meterValue.textContent = `${Math.round(value)}%`;
-  els.meterValue.dataset.value = String(value);
+// ---- a time step -------------------------------------------------------------------------------
+
+function beginStep(block) {
+  const s = { index: view.trial.step_index, block, robot: null, own: null };
+  s.pressed = api.press(sid, s.index, block);
+  s.robotDone = s.pressed.then((r) => animateRobot(s, r.robot), () => undefined);
+  return s;
 }
 
-// Moves a block's element to `to` at `speed` px/s; resolves when it gets there.
-function glide(el, to, speed) {
-  return new Promise((resolve) => {
-    let last = performance.now();
-    const tick = (now) => {
-      const dt = (now - last) / 1000;
-      last = now;
-      const p = el._pos;
-      const dx = to.x - p.x, dy = to.y - p.y;
-      const dist = Math.hypot(dx, dy);
-      const step = speed * dt;
-      if (dist <= step) { place(el, to); resolve(); return; }
-      place(el, { x: p.x + (dx / dist) * step, y: p.y + (dy / dist) * step });
-      requestAnimationFrame(tick);
-    };
-    requestAnimationFrame(tick);
-  });
-}
-
-function animateRobot(plan) {
-  if (!plan || plan.block === null || plan.block === undefined) return Promise.resolve();
+function animateRobot(s, plan) {
+  if (!plan || plan.block === null || plan.block === undefined || s.over) return undefined;
   const el = blockEls.get(plan.block);
   el.classList.add("robot");
-  const to = landing(view.trial.state, plan.block, plan.to, blocks);
-  return glide(el, to, view.task.speed_cap / blocks[plan.block].units);
+  const to = landing(geo, view.trial.state, plan.block, plan.to, blocks);
+  s.robot = glide(el, to, view.task.speed_cap / blocks[plan.block].units, place);
+  if (s.replied) s.robot.hurry();
+  return s.robot.done;
 }
 
-async function send(promise) {
+// Sends the drop at once (after the press, which is normally long answered), then shows the reply
+// when the animations are over. `extra`: held_ms and input for the server; `hurry`: cut the
+// robot's animation short when the reply comes (not for the idle timeout: nobody waits then).
+async function finishStep(s, to, extra, { hurry = true, why = null } = {}) {
+  setPhase("busy");
+  let next;
   try {
-    const next = await promise;
-    const restarted = (next.events || []).some((e) => e.action === "restart");
-    render(next);
-    if (restarted) showError("You reached 100% exhaustion: the tower starts over.");
-    else showError("");
+    await s.pressed;
+    const reply = api.drop(sid, s.index, s.block, to, extra);
+    reply.then(() => {
+      s.replied = true;
+      if (hurry && s.robot) s.robot.hurry();
+      if (s.own) s.own.hurry(0.1);
+    }, () => undefined);
+    next = await reply;
+    await s.robotDone;
+    if (s.own) await s.own.done;
   } catch (err) {
-    if (err.body && err.body.state) render(err.body.state);
-    else showError(err.message);
+    s.over = true;
+    if (s.robot) s.robot.stop();
+    if (s.own) s.own.stop();
+    fail(err);
+    return;
   }
+  s.over = true;
+  const restarted = (next.events || []).some((e) => e.action === "restart");
+  render(next, { restarted });
+  explain(next, s.block, to, why);
+  if (extra.input === "keyboard" && s.block !== null) focusBlock(s.block);
+}
+
+function fail(err) {
+  if (err.body && err.body.state) {
+    render(err.body.state);
+    showError(err.body.detail || "");
+  } else {
+    showError(err.message);
+  }
+}
+
+// A step was under way when the page was left (a reload): end it without a move, at no cost.
+function resumeLostStep(t) {
+  setPhase("busy");
+  els.turn.textContent = "…";
+  const s = { index: t.step_index, block: t.pending.block, pressed: Promise.resolve(), robotDone: Promise.resolve() };
+  finishStep(s, null, { input: "resume" }).then(() => {
+    if (t.pending.block !== null) say(`Your last move was interrupted when the page was reloaded: block ${t.pending.block} went back, at no cost.`);
+  });
 }
 
 async function onIdle() {
   if (phase !== "input") return;
   if (document.hidden) {
     // Nobody is looking: do not let the robot play on alone; wait for the participant to return.
-    idleTimer = setTimeout(onIdle, view.task.idle_timeout_ms);
+    startIdle();
     return;
   }
+  stopIdle();
   setPhase("step");
-  const step = view.trial.step_index;
   els.turn.textContent = "The robot is moving…";
-  try {
-    const pressed = await api.press(sid, step, null);
-    await animateRobot(pressed.robot);
-    setPhase("busy");
-    await send(api.drop(sid, step, null, null));
-  } catch (err) {
-    if (err.body && err.body.state) render(err.body.state);
-    else showError(err.message);
-  }
+  say("");
+  const s = beginStep(null);
+  await finishStep(s, null, {}, { hurry: false });
 }
 
+// ---- pointer drags -----------------------------------------------------------------------------
+
 function stagePoint(e) {
-  const box = stage.getBoundingClientRect();
-  return { x: (e.clientX - box.left) / scale, y: (e.clientY - box.top) / scale };
+  const r = stage.getBoundingClientRect();
+  return { x: (e.clientX - r.left) / scale, y: (e.clientY - r.top) / scale };
+}
+
+function highlight(drops) {
+  for (const area of drops) areaEls[area].classList.add("drop-ok");
+}
+
+function clearHighlights() {
+  for (const el of Object.values(areaEls)) {
+    el.classList.remove("drop-ok", "choice");
+    el.removeAttribute("tabindex");
+    el.removeAttribute("role");
+    el.removeAttribute("aria-label");
+  }
 }
 
 function onPress(e, block) {
-  if (phase !== "input") return;
-  const drops = view.trial.legal_drops[String(block)] || [];
-  if (!drops.length) return; // under another block on the table: it cannot move
+  if (phase !== "input" || !e.isPrimary || (e.pointerType === "mouse" && e.button !== 0)) return;
   e.preventDefault();
-  clearTimeout(idleTimer);
+  const drops = view.trial.legal_drops[String(block)] || [];
+  if (!drops.length) {
+    say(`Block ${block} is under another block: only the top block of the table can move.`);
+    return;
+  }
+  stopIdle();
   setPhase("step");
+  say("");
   const el = blockEls.get(block);
-  el.setPointerCapture(e.pointerId);
+  try { el.setPointerCapture(e.pointerId); } catch { /* the pointer is gone already: pointerup follows */ }
   el.classList.add("dragging");
   const p = stagePoint(e);
-  const step = view.trial.step_index;
-  drag = { block, el, step, drops, offset: { x: p.x - el._pos.x, y: p.y - el._pos.y },
-           target: { ...el._pos }, speed: view.task.speed_cap / blocks[block].units, done: false };
-  for (const area of drops) document.getElementById(`area-${area}`).classList.add("drop-ok");
-  els.turn.textContent = "Drop the block on a highlighted area.";
-  const pressed = api.press(sid, step, block);
-  drag.robot = pressed.then((r) => animateRobot(r.robot));
-  drag.pressed = pressed;
-  follow(drag);
-  el.onpointermove = (ev) => {
-    const q = stagePoint(ev);
-    drag.target = { x: q.x - drag.offset.x, y: q.y - drag.offset.y };
+  const d = {
+    block, el, drops, pointerId: e.pointerId, downAt: performance.now(), done: false, cancelled: false,
+    offset: { x: p.x - el._pos.x, y: p.y - el._pos.y }, target: { ...el._pos }, pointer: p,
+    speed: view.task.speed_cap / blocks[block].units,
   };
-  el.onpointerup = () => release(drag);
-  el.onpointercancel = () => release(drag);
+  d.step = beginStep(block);
+  drag = d;
+  highlight(drops);
+  els.turn.textContent = "Drop the block on a highlighted area.";
+  follow(d);
+  // On the window, not the block: a block that lags behind the pointer is not under it, and a
+  // pointer capture the browser refused or dropped must not strand a drag in the air.
+  const move = (ev) => {
+    if (ev.pointerId !== d.pointerId) return;
+    const q = stagePoint(ev);
+    if (!Number.isFinite(q.x) || !Number.isFinite(q.y)) return;
+    d.pointer = q;
+    const w = blockWidth(blocks[block].units);
+    d.target = {
+      x: Math.max(-w / 2, Math.min(geo.width - w / 2, q.x - d.offset.x)),
+      y: Math.max(-geo.blockH / 2, Math.min(geo.height - geo.blockH / 2, q.y - d.offset.y)),
+    };
+  };
+  const up = (ev) => { if (ev.pointerId === d.pointerId) { move(ev); release(d); } };
+  const cancel = (ev) => { if (!ev.pointerId || ev.pointerId === d.pointerId) { d.cancelled = true; release(d); } };
+  d.unlisten = () => {
+    window.removeEventListener("pointermove", move);
+    window.removeEventListener("pointerup", up);
+    window.removeEventListener("pointercancel", cancel);
+    window.removeEventListener("blur", cancel);
+  };
+  window.addEventListener("pointermove", move);
+  window.addEventListener("pointerup", up);
+  window.addEventListener("pointercancel", cancel);
+  window.addEventListener("blur", cancel); // the window lost focus mid-drag (another app, a dialog)
 }
 
-// The dragged block chases the pointer, at most `speed` px/s (a big block lags behind).
+// The held block chases the pointer at most `speed` px/s (a big block lags behind), and goes on
+// gliding on animation frames after the pointer stops, until it reaches it.
 function follow(d) {
   let last = performance.now();
-  const tick = (now) => {
+  const tick = () => {
     if (d.done) return;
-    // A frame's timestamp can precede the performance.now() taken before it: never a negative
-    // step (which would move the block away, and at zero distance divide 0 by 0 into NaN).
-    const dt = Math.max(0, Math.min(0.05, (now - last) / 1000));
-    last = Math.max(last, now);
-    const p = d.el._pos;
-    const dx = d.target.x - p.x, dy = d.target.y - p.y;
-    const dist = Math.hypot(dx, dy);
-    const step = d.speed * dt;
-    if (dist <= step || dist === 0) place(d.el, d.target);
-    else place(d.el, { x: p.x + (dx / dist) * step, y: p.y + (dy / dist) * step });
-    d.el.dataset.lag = String(Math.round(Math.max(0, dist - step)));
+    const now = performance.now();
+    const dt = Math.max(0, now - last) / 1000;
+    last = now;
+    const p = stepToward(d.el._pos, d.target, d.speed * dt);
+    place(d.el, p);
+    d.el.dataset.lag = String(Math.round(distance(p, d.target)));
+    projectMeter(now - d.downAt);
     requestAnimationFrame(tick);
   };
   requestAnimationFrame(tick);
 }
 
-async function release(d) {
+function release(d) {
   if (!d || d.done) return;
   d.done = true;
-  d.el.onpointermove = d.el.onpointerup = d.el.onpointercancel = null;
-  document.querySelectorAll(".area.drop-ok").forEach((a) => a.classList.remove("drop-ok"));
+  const heldMs = Math.round(performance.now() - d.downAt);
+  d.unlisten();
+  try { if (d.el.hasPointerCapture(d.pointerId)) d.el.releasePointerCapture(d.pointerId); } catch { /* gone */ }
+  clearHighlights();
   const w = blockWidth(blocks[d.block].units);
-  const area = areaAt(d.el._pos.x + w / 2, d.el._pos.y + 17);
-  const to = area && d.drops.includes(area) ? area : null; // an illegal drop returns the block
-  setPhase("busy");
+  const area = areaAt(geo, d.el._pos.x + w / 2, d.el._pos.y + geo.blockH / 2);
+  const pointerArea = areaAt(geo, d.pointer.x, d.pointer.y);
+  const from = areaOf(view.trial.state, d.block);
+  const to = !d.cancelled && area && area !== from && d.drops.includes(area) ? area : null;
+  const why = to ? null : whyBack(d, area, pointerArea);
+  d.el.dataset.lag = "0";
+  d.el.classList.remove("dragging");
+  const home = to ? landing(geo, view.trial.state, d.block, to, blocks) : slot(geo, view.trial.state, d.block, from, blocks);
+  d.step.own = glide(d.el, home, Math.max(d.speed * 2, distance(d.el._pos, home) / 0.25), place);
+  projectMeter(heldMs);
   els.turn.textContent = "…";
-  try {
-    await d.pressed;
-    await d.robot;
-  } catch (err) {
-    if (err.body && err.body.state) { render(err.body.state); return; }
-    showError(err.message);
+  if (refit) fit();
+  finishStep(d.step, to, { input: "pointer", held_ms: heldMs }, { why });
+}
+
+// ---- the keyboard ------------------------------------------------------------------------------
+
+// Board order: storage by id, then prep by id, then the table bottom to top.
+function boardOrder() {
+  const s = shown || { storage: blocks.map((b) => b.id), prep: [], table: [] };
+  return [...s.storage, ...[...s.prep].sort((p, q) => p - q), ...s.table];
+}
+
+function tabStops() {
+  const order = boardOrder();
+  if (focusId === null || !order.includes(focusId)) focusId = order[0];
+  for (const [id, el] of blockEls) el.tabIndex = id === focusId ? 0 : -1;
+}
+
+function boardHasFocus() {
+  const a = document.activeElement;
+  return a && stage.contains(a);
+}
+
+function focusBlock(id) {
+  if (id === null || id === undefined) return;
+  focusId = id;
+  tabStops();
+  blockEls.get(id).focus({ preventScroll: true });
+}
+
+function pickUp(block) {
+  const drops = view.trial.legal_drops[String(block)] || [];
+  if (!drops.length) {
+    say(`Block ${block} is under another block: only the top block of the table can move.`);
     return;
   }
-  await send(api.drop(sid, d.step, d.block, to));
+  stopIdle();
+  setPhase("step");
+  say("");
+  const el = blockEls.get(block);
+  el.classList.add("picked");
+  pick = { block, choices: drops, index: 0, step: beginStep(block) };
+  highlight(drops);
+  for (const area of drops) {
+    const a = areaEls[area];
+    a.classList.add("choice");
+    a.tabIndex = -1;
+    a.setAttribute("role", "button");
+    a.setAttribute("aria-label", `Put block ${block} in ${AREA_NAME[area]}`);
+  }
+  const names = drops.map((a) => AREA_NAME[a]).join(" or ");
+  els.turn.textContent = `Block ${block} picked up: choose ${names} with the arrow keys, then Enter.`;
+  choose(0);
 }
+
+function choose(i) {
+  const n = pick.choices.length;
+  pick.index = ((i % n) + n) % n;
+  const area = areaEls[pick.choices[pick.index]];
+  for (const a of Object.values(areaEls)) a.classList.remove("chosen");
+  area.classList.add("chosen");
+  area.tabIndex = 0;
+  area.focus({ preventScroll: true });
+}
+
+function putDown(area) {
+  const p = pick;
+  pick = null;
+  clearHighlights();
+  for (const a of Object.values(areaEls)) a.classList.remove("chosen");
+  const el = blockEls.get(p.block);
+  el.classList.remove("picked");
+  focusBlock(p.block);
+  if (area) {
+    const home = landing(geo, view.trial.state, p.block, area, blocks);
+    p.step.own = glide(el, home, view.task.speed_cap / blocks[p.block].units, place);
+  }
+  els.turn.textContent = "…";
+  if (refit) fit();
+  finishStep(p.step, area, { input: "keyboard" }, { why: area ? null : "you put it back." });
+}
+
+stage.addEventListener("keydown", (e) => {
+  const next = ["ArrowRight", "ArrowDown"].includes(e.key);
+  const prev = ["ArrowLeft", "ArrowUp"].includes(e.key);
+  const enter = e.key === "Enter" || e.key === " ";
+  if (!(next || prev || enter || e.key === "Escape" || e.key === "Home" || e.key === "End")) return;
+  e.preventDefault();
+  if (pick) {
+    if (next || prev) choose(pick.index + (next ? 1 : -1));
+    else if (enter) putDown(pick.choices[pick.index]);
+    else if (e.key === "Escape") putDown(null);
+    return;
+  }
+  const order = boardOrder();
+  const at = Math.max(0, order.indexOf(focusId));
+  if (next || prev) focusBlock(order[(at + (next ? 1 : -1) + order.length) % order.length]);
+  else if (e.key === "Home") focusBlock(order[0]);
+  else if (e.key === "End") focusBlock(order[order.length - 1]);
+  else if (enter && phase === "input" && e.target.classList.contains("block")) pickUp(Number(e.target.dataset.block));
+});
+
+// A long press on a phone opens no menu over the board.
+stage.addEventListener("contextmenu", (e) => e.preventDefault());
 
 els.overlayButton.addEventListener("click", () => {
   if (phase !== "ready" || !view) return;
   hideOverlay();
   setPhase("busy");
-  send(api.startTrial(sid, view.trial.index));
+  api.startTrial(sid, view.trial.index).then((next) => {
+    render(next);
+    if (phase === "input") focusBlock(focusId); // the board, for the keyboard (no ring for a mouse)
+  }, fail);
 });
 
-api.session(sid).then(render).catch((err) => showError(err.message));
+// While a block is picked with the keyboard, a click or tap on a highlighted area puts it there.
+for (const [name, el] of Object.entries(areaEls)) {
+  el.addEventListener("click", () => { if (pick && pick.choices.includes(name)) putDown(name); });
+}
+
+api.session(sid).then((v) => render(v)).catch(fail);
