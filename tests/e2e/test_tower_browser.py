@@ -78,3 +78,182 @@ def test_participant_builds_a_tower_by_dragging(page: Page, live_server) -> None
         f"Exhaustion at the end: {round(trial.exhaustion)}%")
     towers = {"T1": [5, 2, 1, 3, 4, 6, 0], "T2": [4, 2, 5, 1, 3, 6, 0], "T3": [2, 5, 4, 0, 6, 1, 3]}
     assert rows[-1].state_after["table"] == towers[trial.goal]
+
+
+# ---- the keyboard alone -------------------------------------------------------------------------
+
+def tab_to(page: Page, selector: str) -> None:
+    """Press Tab until ``selector`` has the focus (a keyboard user's way to a control)."""
+    page.wait_for_selector(selector)  # the page that holds it has loaded
+    for _ in range(40):
+        if page.evaluate(f"document.activeElement && document.activeElement.matches({selector!r})"):
+            return
+        page.keyboard.press("Tab")
+    raise AssertionError(f"Tab never reached {selector}")
+
+
+def focused(page: Page) -> dict:
+    return page.evaluate("""() => { const a = document.activeElement;
+      return {block: a.dataset.block ?? null, area: a.dataset.area ?? null, onBoard: document.getElementById('stage').contains(a)}; }""")
+
+
+def keyboard_move(page: Page, block: int, area: str) -> bool:
+    """Arrow keys to ``block``, Enter, arrow keys to ``area``, Enter. False when the idle timeout
+    began the step first (the pick was refused; nothing was sent for it)."""
+    for _ in range(10):
+        if focused(page)["block"] == str(block):
+            break
+        page.keyboard.press("ArrowRight")
+    assert focused(page)["block"] == str(block)
+    page.keyboard.press("Enter")
+    if not page.evaluate("!!document.querySelector('#stage > .block.picked')"):
+        return False
+    for _ in range(3):
+        if focused(page)["area"] == area:
+            break
+        page.keyboard.press("ArrowRight")
+    assert focused(page)["area"] == area
+    page.keyboard.press("Enter")
+    return True
+
+
+def test_a_tower_is_built_with_the_keyboard_alone(page: Page, live_server) -> None:
+    base, db_url = live_server
+    page.set_viewport_size({"width": 1024, "height": 640})
+    page.goto(f"{base}/s/tasc-tower?condition=effort")
+    tab_to(page, "#start")
+    page.keyboard.press("Enter")
+    page.wait_for_url("**/play/*")
+    tab_to(page, "#agree")
+    page.keyboard.press("Enter")
+    tab_to(page, "#continue")
+    page.keyboard.press("Enter")
+    sid = page.url.rsplit("/", 1)[1]
+    page.wait_for_function("document.body.dataset.phase === 'ready'")
+    assert page.evaluate("document.activeElement.id") == "overlay-button"  # the overlay takes the focus
+    page.keyboard.press("Enter")
+    intended = []
+    for _ in range(40):
+        page.wait_for_function(SETTLED)
+        if page.evaluate("document.body.dataset.phase") != "your-turn":
+            break
+        assert focused(page)["onBoard"]  # after the start, and after every move, focus is on the board
+        view = httpx.get(f"{base}/api/sessions/{sid}").json()
+        block, area = planned_move(view["trial"]["state"], view["trial"]["target"])
+        step = view["trial"]["step_index"]
+        if keyboard_move(page, block, area):
+            intended.append((block, area))
+        page.wait_for_function(f"({SETTLED}) && document.body.dataset.step !== '{step}'"
+                               " || document.body.dataset.phase === 'ready'")
+    expect(page.locator("#overlay-text")).to_contain_text("Tower built!")
+    assert page.evaluate("document.activeElement.id") == "overlay-button"
+
+    with session_factory(db_url)() as db:
+        trial = db.scalar(select(Trial).where(Trial.session_id == sid, Trial.trial_index == 0))
+        rows = db.scalars(select(Step).where(Step.session_id == sid, Step.trial_index == 0, Step.actor == "human")
+                          .order_by(Step.step_index)).all()
+    pressed = [r for r in rows if r.details["pressed_block"] is not None]
+    assert [(r.details["pressed_block"], r.details["drop"]) for r in pressed] == intended
+    assert all(r.action != "idle" and r.details["input"] == "keyboard" for r in pressed)
+    # Charged as a drag at the speed cap: distance units x 140 px / (600 / size units) px/s.
+    units = {0: 1, 1: 2, 2: 3, 3: 1, 4: 2, 5: 3, 6: 2}
+    for r in pressed:
+        distance = 2 if r.action.startswith(("place_prep", "removeblock_prep")) else 1
+        assert r.details["keyboard_ms"] == round(distance * 140 / (600 / units[r.details["pressed_block"]]) * 1000)
+        assert r.details["charged_ms"] == r.details["keyboard_ms"]
+    assert trial.status == "succeeded"
+    assert trial.exhaustion == pytest.approx(8.2 * sum(r.details["charged_ms"] for r in rows) / 1000)
+
+
+# ---- contrast -----------------------------------------------------------------------------------
+
+def srgb(css: str) -> tuple[int, int, int]:
+    r, g, b = (int(float(v)) for v in re.findall(r"[\d.]+", css)[:3])
+    return r, g, b
+
+
+def wcag_contrast(a: tuple[int, int, int], b: tuple[int, int, int]) -> float:
+    """The WCAG 2 contrast ratio (relative luminance of sRGB), written out here independently."""
+    def lum(c):
+        ch = [v / 255 for v in c]
+        lin = [v / 12.92 if v <= 0.04045 else ((v + 0.055) / 1.055) ** 2.4 for v in ch]
+        return 0.2126 * lin[0] + 0.7152 * lin[1] + 0.0722 * lin[2]
+    hi, lo = sorted((lum(a), lum(b)), reverse=True)
+    return (hi + 0.05) / (lo + 0.05)
+
+
+def test_the_wcag_formula_here_matches_known_ratios() -> None:
+    assert wcag_contrast((0, 0, 0), (255, 255, 255)) == pytest.approx(21.0)
+    assert wcag_contrast((255, 255, 255), (168, 198, 134)) == pytest.approx(1.90, abs=0.01)  # the issue's 1.9:1
+    assert wcag_contrast((118, 118, 118), (255, 255, 255)) == pytest.approx(4.54, abs=0.01)  # #767676
+
+
+def test_every_block_number_reaches_4_5_to_1(page: Page, live_server) -> None:
+    base, _ = live_server
+    page.goto(f"{base}/s/tasc-tower?condition=value")
+    through_consent(page)
+    page.wait_for_function("document.body.dataset.phase === 'ready'")
+    colours = page.evaluate("""[...document.querySelectorAll('.block')].map(b => {
+      const s = getComputedStyle(b); return [b.dataset.block, s.color, s.backgroundColor]; })""")
+    assert len(colours) == 14  # the seven blocks and the seven of the target tower
+    for block, fg, bg in colours:
+        assert wcag_contrast(srgb(fg), srgb(bg)) >= 4.5, (block, fg, bg)
+    # The rule for any colour a study may give: the better of black and white, never below 4.5.
+    checked = page.evaluate("""async () => {
+      const m = await import('/static/js/tower/contrast.js');
+      return ['#a8c686', '#f3a712', '#669bbc', 'yellow', 'navy', '#777777', '#767676', 'hsl(200 50% 50%)',
+              'rgb(0 128 255)', 'oklch(70% 0.1 150)', 'rebeccapurple', '#808080']
+        .map(c => [c, m.rgbOf(c), m.textOn(c)]); }""")
+    for colour, bg, text in checked:
+        fg = (0, 0, 0) if text == "#000000" else (255, 255, 255)
+        other = (255, 255, 255) if fg == (0, 0, 0) else (0, 0, 0)
+        assert wcag_contrast(fg, tuple(bg)) >= 4.5, colour
+        assert wcag_contrast(fg, tuple(bg)) >= wcag_contrast(other, tuple(bg)), colour
+
+
+# ---- the screen sizes ---------------------------------------------------------------------------
+
+@pytest.mark.parametrize(("width", "height", "layout"), [(390, 844, "narrow"), (1024, 640, "wide"), (1280, 800, "wide")])
+def test_the_tower_fits_the_screen_with_legible_labels(browser, live_server, tmp_path, width, height, layout) -> None:
+    base, _ = live_server
+    context = browser.new_context(viewport={"width": width, "height": height}, has_touch=width < 500,
+                                  bypass_csp=True)
+    page = context.new_page()
+    page.goto(f"{base}/s/tasc-tower?condition=value")
+    through_consent(page)
+    page.click("#overlay-button")
+    page.wait_for_function("document.body.dataset.phase === 'your-turn'")
+    page.screenshot(path=str(tmp_path / f"tower-{width}x{height}.png"))
+    fit = page.evaluate("""() => {
+      const stage = document.getElementById('stage');
+      const r = stage.getBoundingClientRect();
+      const scale = r.width / stage.offsetWidth;
+      const px = (el) => parseFloat(getComputedStyle(el).fontSize) * scale;
+      return {layout: stage.dataset.layout, scale, scrollWidth: document.documentElement.scrollWidth,
+              stageRight: r.right, stageBottom: r.bottom + window.scrollY,
+              blockFont: Math.min(...[...document.querySelectorAll('.block')].map(px)),
+              labelFont: Math.min(...[...document.querySelectorAll('.area > span, .target > span')].map(px)),
+              blocksInside: [...document.querySelectorAll('#stage .block')].every(b => {
+                const q = b.getBoundingClientRect();
+                return q.left >= r.left - 1 && q.right <= r.right + 1 && q.top >= r.top - 1 && q.bottom <= r.bottom + 1; })};
+    }""")
+    assert fit["layout"] == layout and fit["scale"] == 1  # nothing shrunk
+    assert fit["scrollWidth"] <= width  # no horizontal scrolling
+    assert fit["stageRight"] <= width and fit["stageBottom"] <= height  # the whole board in the first screen
+    assert fit["blockFont"] >= 14 and fit["labelFont"] >= 14 and fit["blocksInside"]
+    if width < 500:  # and a block is dragged by touch at that size
+        from tests.e2e.test_tower_endurance import Touch
+
+        touch = Touch(page)
+        view = httpx.get(f"{base}/api/sessions/{page.url.rsplit('/', 1)[1]}").json()
+        block, area = planned_move(view["trial"]["state"], view["trial"]["target"])
+        b = page.locator(f'#stage > .block[data-block="{block}"]').bounding_box()
+        a = page.locator(f"#area-{area}").bounding_box()
+        touch.down(b["x"] + b["width"] / 2, b["y"] + b["height"] / 2)
+        touch.move(a["x"] + a["width"] / 2, a["y"] + a["height"] / 2, steps=6)
+        page.wait_for_function(f"document.querySelector('#stage > .block[data-block=\"{block}\"]').dataset.lag === '0'",
+                               polling="raf", timeout=60_000)
+        touch.up()
+        page.wait_for_function(f"({SETTLED}) && document.body.dataset.step === '1'")
+        expect(page.locator("#feedback")).to_contain_text(f"You moved block {block} to")
+    context.close()

@@ -326,7 +326,7 @@ function animateRobot(s, plan) {
   el.classList.add("robot");
   const to = landing(geo, view.trial.state, plan.block, plan.to, blocks);
   s.robot = glide(el, to, view.task.speed_cap / blocks[plan.block].units, place);
-  if (s.replied) s.robot.hurry();
+  if (s.replied) s.robot.hurry(0.15);
   return s.robot.done;
 }
 
@@ -341,8 +341,8 @@ async function finishStep(s, to, extra, { hurry = true, why = null } = {}) {
     const reply = api.drop(sid, s.index, s.block, to, extra);
     reply.then(() => {
       s.replied = true;
-      if (hurry && s.robot) s.robot.hurry();
-      if (s.own) s.own.hurry(0.1);
+      if (hurry && s.robot) s.robot.hurry(0.15);
+      if (s.own) s.own.hurry(0.08);
     }, () => undefined);
     next = await reply;
     await s.robotDone;
@@ -358,7 +358,8 @@ async function finishStep(s, to, extra, { hurry = true, why = null } = {}) {
   const restarted = (next.events || []).some((e) => e.action === "restart");
   render(next, { restarted });
   explain(next, s.block, to, why);
-  if (extra.input === "keyboard" && s.block !== null) focusBlock(s.block);
+  // The keyboard's focus stays on the board, on the block just moved (an overlay keeps it instead).
+  if (extra.input === "keyboard" && s.block !== null && phase === "input") focusBlock(s.block);
 }
 
 function fail(err) {
