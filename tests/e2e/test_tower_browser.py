@@ -257,3 +257,109 @@ def test_the_tower_fits_the_screen_with_legible_labels(browser, live_server, tmp
         page.wait_for_function(f"({SETTLED}) && document.body.dataset.step === '1'")
         expect(page.locator("#feedback")).to_contain_text(f"You moved block {block} to")
     context.close()
+
+
+# ---- the drop at the release, the live meter, a block that went back, a restart -----------------
+
+def crawl(page: Page, speed_cap: float) -> None:
+    """Every view the page receives gets this speed cap: at 1 px/s the robot's animation of a move
+    would take minutes, so a drop sent only after it would never come."""
+    def handle(route):
+        response = route.fetch()
+        try:
+            body = response.json()
+        except ValueError:
+            route.fulfill(response=response)
+            return
+        if isinstance(body, dict) and isinstance(body.get("task"), dict):
+            body["task"]["speed_cap"] = speed_cap
+        route.fulfill(response=response, json=body)
+
+    page.route("**/api/sessions/**", handle)
+
+
+def test_the_drop_is_sent_at_release_while_the_robot_still_moves(page: Page, live_server) -> None:
+    base, db_url = live_server
+    page.set_viewport_size({"width": 1024, "height": 640})
+    crawl(page, 1)
+    page.goto(f"{base}/s/tasc-tower?condition=effort")
+    through_consent(page)
+    sid = page.url.rsplit("/", 1)[1]
+    page.click("#overlay-button")
+    page.wait_for_function("document.body.dataset.phase === 'your-turn'")
+    expect(page.locator("#idle")).to_have_class(re.compile(r"\bon\b"))  # the idle countdown shows
+    expect(page.locator("#idle-text")).to_have_text(re.compile(r"Robot moves in [123] s"))
+    block = page.locator('#stage > .block[data-block="5"]').bounding_box()
+    prep = page.locator("#area-prep").bounding_box()
+    page.mouse.move(block["x"] + 20, block["y"] + 17)
+    page.mouse.down()
+    page.mouse.move(prep["x"] + prep["width"] / 2, prep["y"] + 40, steps=4)
+    expect(page.locator("#idle")).not_to_have_class(re.compile(r"\bon\b"))  # a step is under way
+    # The robot is under way (its block marked) and the meter rises while the block is held.
+    page.wait_for_function("document.querySelector('#stage > .block.robot') !== null")
+    page.wait_for_function("Number(document.getElementById('meter').getAttribute('aria-valuenow')) >= 2")
+    with page.expect_request("**/drop") as sent:
+        page.mouse.up()  # the block crawls at 1/3 px/s: it is let go long before it reaches prep
+    body = sent.value.post_data_json
+    assert body["block"] == 5 and body["to"] is None and body["input"] == "pointer" and body["held_ms"] > 0
+    page.wait_for_function(f"({SETTLED}) && document.body.dataset.step === '1'")
+    expect(page.locator("#feedback")).to_contain_text(
+        "Block 5 went back: You let go before the block reached prep: a large block moves slowly")
+    human = steps_of_session(db_url, sid)[0]
+    d = human.details
+    assert human.action == "idle" and d["page_ms"] == body["held_ms"]
+    assert d["charged_ms"] == min(d["server_ms"], d["page_ms"], 10_000)
+    cost = 8.2 * d["charged_ms"] / 1000
+    expect(page.locator("#feedback")).to_contain_text(f"That cost {cost:.1f}% exhaustion")
+    shown = float(page.locator("#meter-value").get_attribute("data-value"))
+    assert shown == pytest.approx(cost)  # the server's value replaced the projection
+    assert page.get_attribute("#meter", "aria-valuenow") == str(round(cost))
+
+
+def steps_of_session(db_url: str, sid: str) -> list:
+    with session_factory(db_url)() as db:
+        return db.scalars(select(Step).where(Step.session_id == sid, Step.actor == "human")
+                          .order_by(Step.trial_index, Step.step_index)).all()
+
+
+def test_a_restart_is_an_overlay_and_the_idle_timeout_waits_for_it(page: Page, live_server) -> None:
+    from sqlalchemy.orm.attributes import flag_modified
+
+    base, db_url = live_server
+    page.set_viewport_size({"width": 1024, "height": 640})
+    page.goto(f"{base}/s/tasc-tower?condition=value")
+    through_consent(page)
+    sid = page.url.rsplit("/", 1)[1]
+    page.click("#overlay-button")
+    page.wait_for_function("document.body.dataset.phase === 'your-turn'")
+    with session_factory(db_url)() as db:  # as if the participant had tired to 99.5% already
+        trial = db.scalar(select(Trial).where(Trial.session_id == sid, Trial.trial_index == 0))
+        trial.task_state = {**trial.task_state, "exhaustion": 99.5}
+        flag_modified(trial, "task_state")
+        db.commit()
+    page.reload()
+    page.wait_for_function("document.body.dataset.phase === 'your-turn'")
+    expect(page.locator("#meter-value")).to_have_text("100%")
+    assert page.get_attribute("#meter", "aria-valuenow") == "100"  # 99.5 rounds to 100
+    block = page.locator('#stage > .block[data-block="0"]').bounding_box()
+    prep = page.locator("#area-prep").bounding_box()
+    page.mouse.move(block["x"] + 10, block["y"] + 10)
+    page.mouse.down()
+    page.mouse.move(prep["x"] + prep["width"] / 2, prep["y"] + 40, steps=4)
+    page.wait_for_function("document.querySelector('#stage > .block[data-block=\"0\"]').dataset.lag === '0'",
+                           polling="raf")
+    page.mouse.up()
+    page.wait_for_function("document.body.dataset.phase === 'notice'")
+    expect(page.locator("#overlay-text")).to_contain_text("You reached 100% exhaustion, so the tower started over")
+    expect(page.locator("#overlay")).to_be_visible()
+    expect(page.locator("#meter-value")).to_have_text("0%")
+    # While the notice is up, no idle countdown runs, so the robot cannot start a step alone.
+    expect(page.locator("#idle")).not_to_have_class(re.compile(r"\bon\b"))
+    assert len(steps_of_session(db_url, sid)) == 1
+    assert page.evaluate("document.activeElement.id") == "overlay-button"
+    page.keyboard.press("Enter")
+    page.wait_for_function("document.body.dataset.phase === 'your-turn'")
+    expect(page.locator("#idle")).to_have_class(re.compile(r"\bon\b"))
+    assert page.evaluate("document.getElementById('stage').contains(document.activeElement)")
+    [human] = steps_of_session(db_url, sid)
+    assert human.details["restart"] is True and human.action == "place_prep:0"

@@ -1,4 +1,5 @@
-"""Every robot decision of simulated tower trials, recomputed from the export alone.
+"""Every robot decision of simulated tower trials, and every charge to the exhaustion meter,
+recomputed from the export alone.
 
 The tower's states, moves, rewards, heuristic, effort and TASC's equations are written again here;
 V comes from pymdptoolbox's value iteration run to exact convergence (the tower MDPs reach their
@@ -184,11 +185,15 @@ def test_export_recomputes_every_tower_decision(export_dir: Path) -> None:
     for row in rows:
         trials[(row["session_id"], int(row["trial_index"]))].append(row)
     names = [name for name, _ in model.towers]
-    decisions = voids = restarts = 0
+    params = config["task"]["params"]
+    rate, limit = params["exhaustion_rate"], params.get("exhaustion_limit", 100)
+    cap_ms = round(params.get("drag_cap_s", 10) * 1000)
+    decisions = voids = restarts = charged_steps = 0
     for steps in trials.values():
         w = weights[steps[0]["condition"]]
         belief = [1 / len(names)] * len(names)
         expected_start = ((), frozenset())
+        meter = 0.0
         for k in range(0, len(steps), 2):
             human, robot = steps[k], steps[k + 1]
             assert human["actor"] == "human" and robot["actor"] == "robot"
@@ -245,7 +250,27 @@ def test_export_recomputes_every_tower_decision(export_dir: Path) -> None:
             gains = [max(0.0, b - a) for a, b in zip(model.v(s), model.v(after_h))]
             if sum(gains) > 0:
                 belief = [g / sum(gains) for g in gains]
+            # The meter: rate x the charge, the smallest of the clock (a simulation's drag_ms in
+            # place of the server's), the page's hold and the cap; nothing for the idle timeout or
+            # a step the page lost; a keyboard move as a drag at the speed cap (140 px per unit).
+            if pressed is None or details["input"] == "resume":
+                charge = 0
+            elif details["input"] == "keyboard":
+                move = human["action"].split(":")[0]
+                dist = 0 if move == "idle" else model.d_sp if move in ("place_prep", "removeblock_prep") else model.d_pt
+                charge = min(round(dist * 140 / (params["speed_cap"] / model.units[pressed]) * 1000), cap_ms)
+            else:
+                clock = details["sim_ms"] if details["sim_ms"] is not None else details["server_ms"]
+                charge = min(clock, cap_ms) if details["page_ms"] is None else min(clock, details["page_ms"], cap_ms)
+            assert details["charged_ms"] == charge and details["cap_ms"] == cap_ms
+            charged_steps += charge > 0
+            meter += rate * charge / 1000
+            assert details["exhaustion_after"] == pytest.approx(meter, abs=1e-9)
+            built = after_r[0] == goal
+            assert details["restart"] == (not built and meter >= limit)
+            if details["restart"]:
+                meter = 0.0
             restarts += details["restart"]
             expected_start = ((), frozenset()) if details["restart"] else after_r
-    assert decisions > 150
+    assert decisions > 150 and charged_steps > 100
     assert voids >= 0 and restarts >= 0
