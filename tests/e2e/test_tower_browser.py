@@ -304,13 +304,13 @@ def test_the_drop_is_sent_at_release_while_the_robot_still_moves(page: Page, liv
     assert body["block"] == 5 and body["to"] is None and body["input"] == "pointer" and body["held_ms"] > 0
     page.wait_for_function(f"({SETTLED}) && document.body.dataset.step === '1'")
     expect(page.locator("#feedback")).to_contain_text(
-        "Block 5 went back: You let go before the block reached prep: a large block moves slowly")
+        "Block 5 went back: you let go before it reached prep (a large block moves slowly).")
     human = steps_of_session(db_url, sid)[0]
     d = human.details
     assert human.action == "idle" and d["page_ms"] == body["held_ms"]
     assert d["charged_ms"] == min(d["server_ms"], d["page_ms"], 10_000)
     cost = 8.2 * d["charged_ms"] / 1000
-    expect(page.locator("#feedback")).to_contain_text(f"That cost {cost:.1f}% exhaustion")
+    expect(page.locator("#feedback")).to_contain_text(f"This move cost {cost:.1f}% exhaustion")
     shown = float(page.locator("#meter-value").get_attribute("data-value"))
     assert shown == pytest.approx(cost)  # the server's value replaced the projection
     assert page.get_attribute("#meter", "aria-valuenow") == str(round(cost))
@@ -363,3 +363,28 @@ def test_a_restart_is_an_overlay_and_the_idle_timeout_waits_for_it(page: Page, l
     assert page.evaluate("document.getElementById('stage').contains(document.activeElement)")
     [human] = steps_of_session(db_url, sid)
     assert human.details["restart"] is True and human.action == "place_prep:0"
+
+
+def test_a_reload_mid_drag_ends_that_step_at_no_cost(page: Page, live_server) -> None:
+    base, db_url = live_server
+    page.set_viewport_size({"width": 1024, "height": 640})
+    page.goto(f"{base}/s/tasc-tower?condition=value")
+    through_consent(page)
+    sid = page.url.rsplit("/", 1)[1]
+    page.click("#overlay-button")
+    page.wait_for_function("document.body.dataset.phase === 'your-turn'")
+    block = page.locator('#stage > .block[data-block="3"]').bounding_box()
+    page.mouse.move(block["x"] + 10, block["y"] + 10)
+    page.mouse.down()
+    page.mouse.move(block["x"] + 60, block["y"] + 30, steps=3)
+    for _ in range(200):  # the press has reached the server (a state, polled)
+        if httpx.get(f"{base}/api/sessions/{sid}").json()["trial"]["pending"] is not None:
+            break
+        page.wait_for_function("true", polling="raf")
+    page.reload()
+    page.mouse.up()
+    page.wait_for_function(f"({SETTLED}) && document.body.dataset.step === '1'")
+    expect(page.locator("#feedback")).to_contain_text("interrupted when the page was reloaded: block 3 went back, at no cost")
+    [human] = steps_of_session(db_url, sid)
+    assert human.action == "idle" and human.details["input"] == "resume" and human.details["charged_ms"] == 0
+    assert human.details["pressed_block"] == 3 and human.details["exhaustion_after"] == 0

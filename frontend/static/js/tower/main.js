@@ -51,6 +51,7 @@ let drag = null; // the pointer drag under way
 let pick = null; // the keyboard pick under way
 let focusId = null; // the block that holds the board's tab stop
 let refit = false;
+let overlayByKeyboard = false; // the overlay's button was last pressed with the keyboard
 
 function setPhase(p) {
   phase = p;
@@ -206,32 +207,29 @@ function pct(x) {
   return `${(Math.round(x * 10) / 10).toFixed(1)}%`;
 }
 
-// Why a released block went back (null: it did not; the server may still find the move idle).
+// Why a released block went back, in a few words (null: it did not; the server may still find
+// the move idle).
 function whyBack(d, area, pointerArea) {
   const from = areaOf(view.trial.state, d.block);
-  const size = blocks[d.block].size;
-  if (d.cancelled) return "The drag was interrupted (the browser took the pointer away).";
+  if (d.cancelled) return "the drag was interrupted.";
   if (pointerArea && pointerArea !== area && d.drops.includes(pointerArea)) {
-    return `You let go before the block reached ${AREA_NAME[pointerArea]}: a ${size} block moves slowly, so hold it until it is there.`;
+    return `you let go before it reached ${AREA_NAME[pointerArea]} (a ${blocks[d.block].size} block moves slowly).`;
   }
-  if (!area) return "You let go outside the storage, prep and table areas.";
-  if (area === from) return `You let go over ${AREA_NAME[from]}, where the block already was.`;
-  if (from === "storage" && area === "table") return "A block goes from storage to prep first, then onto the table.";
-  if (from === "table" && area === "storage") return "A block from the table goes back to prep first.";
-  return `Block ${d.block} cannot go to ${AREA_NAME[area]} now.`;
+  if (!area) return "you let go outside the areas.";
+  if (area === from) return "you let go where it already was.";
+  if (from === "storage" && area === "table") return "it goes from storage to prep first.";
+  if (from === "table" && area === "storage") return "it goes from the table to prep first.";
+  return `it cannot go to ${AREA_NAME[area]} now.`;
 }
 
 function explain(next, block, to, why) {
   const human = (next.events || []).find((e) => e.actor === "human");
   const robot = (next.events || []).find((e) => e.actor === "robot");
   if (!human || block === null) { say(""); return; }
-  const cost = human.exhaustion_added || 0;
-  let text;
-  if (human.action === "idle") {
-    text = `Block ${block} went back: ${why || "it was not dropped on a highlighted area."} That cost ${pct(cost)} exhaustion and used up this move.`;
-  } else {
-    text = `You moved block ${block} to ${AREA_NAME[human.to]} (exhaustion +${pct(cost)}).`;
-  }
+  const cost = pct(human.exhaustion_added || 0);
+  let text = human.action === "idle"
+    ? `Block ${block} went back: ${why || "it was not dropped on a highlighted area."} This move cost ${cost} exhaustion.`
+    : `You moved block ${block} to ${AREA_NAME[human.to]} (exhaustion +${cost}).`;
   if (robot && robot.void) text += " The robot's move could not be made after yours.";
   say(text);
 }
@@ -296,7 +294,7 @@ function render(v, { restarted = false } = {}) {
     shownNow.then(() => {
       if (view !== v) return;
       yourTurn();
-      focusBlock(focusId);
+      if (overlayByKeyboard) focusBlock(focusId); // dismissed by the keyboard: go on on the board
     });
     return;
   }
@@ -610,13 +608,15 @@ stage.addEventListener("keydown", (e) => {
 // A long press on a phone opens no menu over the board.
 stage.addEventListener("contextmenu", (e) => e.preventDefault());
 
-els.overlayButton.addEventListener("click", () => {
+// Registered before any notice(): it sees every press of the overlay's button first.
+els.overlayButton.addEventListener("click", (e) => {
+  overlayByKeyboard = e.detail === 0; // a click from Enter or Space counts no mouse clicks
   if (phase !== "ready" || !view) return;
   hideOverlay();
   setPhase("busy");
   api.startTrial(sid, view.trial.index).then((next) => {
     render(next);
-    if (phase === "input") focusBlock(focusId); // the board, for the keyboard (no ring for a mouse)
+    if (overlayByKeyboard && phase === "input") focusBlock(focusId); // the keyboard goes on on the board
   }, fail);
 });
 
