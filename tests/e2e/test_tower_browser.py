@@ -310,7 +310,7 @@ def test_the_drop_is_sent_at_release_while_the_robot_still_moves(page: Page, liv
     assert human.action == "idle" and d["page_ms"] == body["held_ms"]
     assert d["charged_ms"] == min(d["server_ms"], d["page_ms"], 10_000)
     cost = 8.2 * d["charged_ms"] / 1000
-    expect(page.locator("#feedback")).to_contain_text(f"This move cost {cost:.1f}% exhaustion")
+    expect(page.locator("#feedback")).to_contain_text(f"This move cost {cost:.1f}%.")
     shown = float(page.locator("#meter-value").get_attribute("data-value"))
     assert shown == pytest.approx(cost)  # the server's value replaced the projection
     assert page.get_attribute("#meter", "aria-valuenow") == str(round(cost))

@@ -47,7 +47,7 @@ function wide(n, widest) {
 }
 
 function narrow(n, widest, width) {
-  const blockH = 30;
+  const blockH = 28;
   const half = (width - 8 - 10) / 2;
   const stackH = 16 + n * (blockH + 2);
   const cols = Math.max(1, Math.floor((width - 8 - 8) / (widest + 8)));

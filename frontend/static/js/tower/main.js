@@ -228,7 +228,7 @@ function explain(next, block, to, why) {
   if (!human || block === null) { say(""); return; }
   const cost = pct(human.exhaustion_added || 0);
   let text = human.action === "idle"
-    ? `Block ${block} went back: ${why || "it was not dropped on a highlighted area."} This move cost ${cost} exhaustion.`
+    ? `Block ${block} went back: ${why || "it was not dropped on a highlighted area."} This move cost ${cost}.`
     : `You moved block ${block} to ${AREA_NAME[human.to]} (exhaustion +${cost}).`;
   if (robot && robot.void) text += " The robot's move could not be made after yours.";
   say(text);
