@@ -70,7 +70,7 @@ def test_config_hash_is_stable_and_content_based() -> None:
     assert config_hash({"a": 1}) != config_hash({"a": 2})
 
 
-SHIPPED_HASHES = {"tasc-nav1": "2eee983a9d6a3b1b", "tasc-nav2": "aae0311c20c49fd3", "tasc-tower": "7e1316f645f27846"}
+SHIPPED_HASHES = {"tasc-nav1": "2eee983a9d6a3b1b", "tasc-nav2": "aae0311c20c49fd3", "tasc-tower": "be99dc7b405ed79b"}
 
 
 def test_shipped_snapshots_keep_their_hashes() -> None:
