@@ -435,6 +435,7 @@ function onPress(e, block) {
     speed: view.task.speed_cap / blocks[block].units,
   };
   d.step = beginStep(block);
+  el.dataset.lag = "0";
   drag = d;
   highlight(drops);
   els.turn.textContent = "Drop the block on a highlighted area.";
@@ -451,6 +452,8 @@ function onPress(e, block) {
       x: Math.max(-w / 2, Math.min(geo.width - w / 2, q.x - d.offset.x)),
       y: Math.max(-geo.blockH / 2, Math.min(geo.height - geo.blockH / 2, q.y - d.offset.y)),
     };
+    // The lag is true at once, not only from the next frame on: "0" means the block is there.
+    el.dataset.lag = String(Math.round(distance(el._pos, d.target)));
   };
   const up = (ev) => { if (ev.pointerId === d.pointerId) { move(ev); release(d); } };
   const cancel = (ev) => { if (!ev.pointerId || ev.pointerId === d.pointerId) { d.cancelled = true; release(d); } };
