@@ -48,11 +48,6 @@ PHASE = "document.body.dataset.phase"
 # Each is reported as an expected failure; delete an entry once its owner's fix has merged (the
 # test warns about entries that no longer fail).
 KNOWN: dict[tuple[str, str, str], str] = {
-    **{("tasc-tower", page, "390x844"): (
-        "TOWER (tower.css, tower/main.js fit()): the stage is scaled to 0.44 on a 390 px phone, so "
-        "the area labels and the overlay's text and button are drawn at 6.4 px and the block numbers "
-        "at 5.2 px (#stage span, #stage > .block, #overlay-text, #overlay-button), issue 8 point 12")
-       for page in ("task-ready", "task-your-turn", "task-after-trial", "task-part-over")},
 }
 
 

@@ -143,8 +143,10 @@ def test_a_tower_is_built_with_the_keyboard_alone(page: Page, live_server) -> No
         step = view["trial"]["step_index"]
         if keyboard_move(page, block, area):
             intended.append((block, area))
+        # The next step, or the trial's end: the next trial's start, or (after the practice) the
+        # overlay that leads to the practice-over page.
         page.wait_for_function(f"({SETTLED}) && document.body.dataset.step !== '{step}'"
-                               " || document.body.dataset.phase === 'ready'")
+                               " || ['ready', 'page'].includes(document.body.dataset.phase)")
     expect(page.locator("#overlay-text")).to_contain_text("Tower built!")
     assert page.evaluate("document.activeElement.id") == "overlay-button"
 
