@@ -116,6 +116,34 @@ def test_a_wrong_age_keeps_what_was_typed_and_says_what_to_enter(client, db_url,
     assert ok.status_code == 303 and {r.item_id: r.value for r in responses_of(db_url, sid)}["age"] == 18
 
 
+@pytest.mark.parametrize(("study", "kind", "answers"), [
+    ("tasc-nav1", "demographics", {"age": "--30", "gender": "1"}),     # two minus signs
+    ("tasc-nav1", "demographics", {"age": "1" * 4301, "gender": "1"}),  # int() refuses > 4,300 digits
+    ("tasc-nav1", "demographics", {"age": "30", "gender": "-" * 2 + "1"}),
+    ("tasc-nav2", "post_study", {"choice": "--1"}),
+    ("tasc-nav1", "questionnaire", {"mr1": "9" * 5000}),
+])
+def test_a_number_no_one_could_mean_is_a_friendly_refusal_not_a_crash(client, db_url, study, kind, answers) -> None:
+    sid, index = session_on(client, db_url, study, kind)
+    page = client.post(f"/play/{sid}/pages/{index}", data=answers)
+    assert page.status_code == 422 and page.headers["content-type"].startswith("text/html")
+    api = client.post(f"/api/sessions/{sid}/pages/{index}", json={"answers": answers})
+    assert api.status_code == 422 and "Please" in api.json()["detail"]
+    assert responses_of(db_url, sid) == []
+
+
+@pytest.mark.parametrize(("study", "kind", "answers"), [
+    ("tasc-nav2", "post_study", {"choice": "1", "agree": "yes"}),
+    ("tasc-nav1", "demographics", {"age": "30", "gender": "1", "zzz": "x"}),
+    ("tasc-nav1", "consent", {"agree": "yes", "age": "30"}),
+])
+def test_a_field_the_page_does_not_ask_is_refused_on_every_page(client, db_url, study, kind, answers) -> None:
+    sid, index = session_on(client, db_url, study, kind)
+    refused = client.post(f"/api/sessions/{sid}/pages/{index}", json={"answers": answers})
+    assert refused.status_code == 422 and "This page asks no question called" in refused.json()["detail"]
+    assert responses_of(db_url, sid) == []
+
+
 def test_demographics_may_be_skipped_unless_required(settings, client, catalog, db_url) -> None:
     sid, index = session_on(client, db_url, "tasc-nav1", "demographics")
     assert client.post(f"/play/{sid}/pages/{index}", data={}, follow_redirects=False).status_code == 303

@@ -120,15 +120,16 @@ def test_a_keyboard_move_is_charged_the_drag_at_the_speed_cap(client, db_url, cl
     # long the participant took to choose the area.
     view = drag(client, sid, clock, 0, 5, "prep", 5000, input="keyboard")
     assert view["trial"]["exhaustion"] == pytest.approx(RATE * 1.4)
-    # Block 3 is small (1 unit): storage to prep is 2 x 140 px at 600 px/s = 0.4667 s -> 467 ms.
+    # Block 3 is small (1 unit): storage to prep is 2 x 140 px at 600 px/s = 0.4667 s -> 467 ms,
+    # but the step took 300 ms by the server's clock: a keyboard move costs no more than that.
     view = drag(client, sid, clock, 1, 3, "prep", 300, input="keyboard")
-    assert view["trial"]["exhaustion"] == pytest.approx(RATE * (1.4 + 0.467))
+    assert view["trial"]["exhaustion"] == pytest.approx(RATE * (1.4 + 0.3))
     # Escape puts the block back: no carry, no charge.
     view = drag(client, sid, clock, 2, 3, None, 2000, input="keyboard")
-    assert view["trial"]["exhaustion"] == pytest.approx(RATE * (1.4 + 0.467))
+    assert view["trial"]["exhaustion"] == pytest.approx(RATE * (1.4 + 0.3))
     human = [r for r in steps_of(db_url, sid) if r.actor == "human"]
     assert [h.details["keyboard_ms"] for h in human] == [1400, 467, 0]
-    assert [h.details["charged_ms"] for h in human] == [1400, 467, 0]
+    assert [h.details["charged_ms"] for h in human] == [1400, 300, 0]
     assert [h.details["server_ms"] for h in human] == [5000, 300, 2000]
     assert [h.details["input"] for h in human] == ["keyboard"] * 3
 
@@ -143,6 +144,18 @@ def test_a_lost_step_and_the_idle_timeout_charge_nothing(client, db_url, clock) 
     human = [r for r in steps_of(db_url, sid) if r.actor == "human"]
     assert [(h.details["input"], h.details["server_ms"], h.details["charged_ms"]) for h in human] == [
         ("resume", 3_600_000, 0), ("pointer", 3000, 0)]
+
+
+def test_a_lost_step_moves_nothing(client, db_url, clock) -> None:
+    # "resume" charges nothing, so it may not carry a move: a free move otherwise.
+    sid, _ = start(client, simulated=False)
+    assert client.post(f"/api/sessions/{sid}/press", json={"step_index": 0, "block": 2}).status_code == 200
+    clock.now += 9000
+    r = client.post(f"/api/sessions/{sid}/drop", json={"step_index": 0, "block": 2, "to": "prep", "input": "resume"})
+    assert r.status_code == 422 and "'to' must be null" in r.json()["detail"]
+    assert steps_of(db_url, sid) == []
+    view = client.post(f"/api/sessions/{sid}/drop", json={"step_index": 0, "block": 2, "to": "prep"}).json()
+    assert view["trial"]["exhaustion"] == pytest.approx(RATE * 9.0)  # the honest drop, by the clock
 
 
 def test_a_simulation_client_gives_the_drag_time_and_the_cap_still_holds(client, db_url, clock) -> None:

@@ -162,7 +162,8 @@ def test_a_tower_is_built_with_the_keyboard_alone(page: Page, live_server) -> No
     for r in pressed:
         distance = 2 if r.action.startswith(("place_prep", "removeblock_prep")) else 1
         assert r.details["keyboard_ms"] == round(distance * 140 / (600 / units[r.details["pressed_block"]]) * 1000)
-        assert r.details["charged_ms"] == r.details["keyboard_ms"]
+        # ... but never more than the step took on the server's clock.
+        assert r.details["charged_ms"] == min(r.details["keyboard_ms"], r.details["server_ms"])
     assert trial.status == "succeeded"
     assert trial.exhaustion == pytest.approx(8.2 * sum(r.details["charged_ms"] for r in rows) / 1000)
 

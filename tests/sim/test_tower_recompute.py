@@ -252,15 +252,16 @@ def test_export_recomputes_every_tower_decision(export_dir: Path) -> None:
                 belief = [g / sum(gains) for g in gains]
             # The meter: rate x the charge, the smallest of the clock (a simulation's drag_ms in
             # place of the server's), the page's hold and the cap; nothing for the idle timeout or
-            # a step the page lost; a keyboard move as a drag at the speed cap (140 px per unit).
+            # a step the page lost; a keyboard move as a drag at the speed cap (140 px per unit), at most
+            # the clock.
+            clock = details["sim_ms"] if details["sim_ms"] is not None else details["server_ms"]
             if pressed is None or details["input"] == "resume":
                 charge = 0
             elif details["input"] == "keyboard":
                 move = human["action"].split(":")[0]
                 dist = 0 if move == "idle" else model.d_sp if move in ("place_prep", "removeblock_prep") else model.d_pt
-                charge = min(round(dist * 140 / (params["speed_cap"] / model.units[pressed]) * 1000), cap_ms)
+                charge = min(round(dist * 140 / (params["speed_cap"] / model.units[pressed]) * 1000), clock, cap_ms)
             else:
-                clock = details["sim_ms"] if details["sim_ms"] is not None else details["server_ms"]
                 charge = min(clock, cap_ms) if details["page_ms"] is None else min(clock, details["page_ms"], cap_ms)
             assert details["charged_ms"] == charge and details["cap_ms"] == cap_ms
             charged_steps += charge > 0

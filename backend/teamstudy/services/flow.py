@@ -5,6 +5,7 @@ stale or repeated submission cannot skip ahead or go back.
 
 from __future__ import annotations
 
+import re
 from typing import Any
 
 from sqlalchemy.orm import Session
@@ -36,9 +37,14 @@ class _NotAWholeNumber(ValueError):
     pass
 
 
+WHOLE_NUMBER = re.compile(r"\s*-?[0-9]{1,9}\s*", re.ASCII)
+
+
 def _int_in(raw: str, low: int, high: int) -> int:
     """``raw`` as a whole number from ``low`` to ``high``; _NotAWholeNumber otherwise."""
-    if not (raw.isascii() and raw.strip().lstrip("-").isdigit()):  # int() also reads "٣٠" and "１"
+    # ASCII digits only (int() also reads "٣٠" and "１"), at most 9 of them (int() refuses over
+    # 4,300 digits with a ValueError), one optional minus sign.
+    if WHOLE_NUMBER.fullmatch(raw) is None:
         raise _NotAWholeNumber(raw)
     value = int(raw)
     if not low <= value <= high:
@@ -49,6 +55,12 @@ def _int_in(raw: str, low: int, high: int) -> int:
 # How the error names an answer to the participant.
 ANSWER_NAMES = {"why": "explaining your choice", "gender_text": "in the self-description"}
 AGE_RANGE = (18, 120)
+# The fields each fixed form page asks (the questionnaire's are its items); any other is refused,
+# as on the questionnaire, so that the API and the forms store only what was asked.
+PAGE_FIELDS = {
+    "consent": {"agree"}, "post_study": {"choice", "why"}, "demographics": {"age", "gender", "gender_text"},
+    "instructions": set(), "practice_over": set(), "new_teammate": set(),
+}
 AGE_MESSAGE = f"Please enter your age as a number from {AGE_RANGE[0]} to {AGE_RANGE[1]}."
 
 
@@ -173,6 +185,10 @@ def _answers_for(config: StudyConfig, page: dict[str, Any], answers: dict[str, s
     kind = page["kind"]
     _check_sizes(answers)
     given = _given(answers)
+    if kind in PAGE_FIELDS:
+        unknown = sorted(set(given) - PAGE_FIELDS[kind])
+        if unknown:
+            raise InvalidRequest(f"This page asks no question called {', '.join(unknown)}.")
     if kind == "consent":
         if given.get("agree") != "yes":
             raise InvalidRequest("To take part, please press the button that says you agree; to "

@@ -121,6 +121,10 @@ def drop(
         raise InvalidRequest("held_ms is the hold of a pointer drag: it needs a pressed block and input 'pointer'")
     if input == "keyboard" and block is None:
         raise InvalidRequest("a keyboard drop needs the block that was picked")
+    if input == "resume" and to is not None:
+        # A resumed step is the page ending a step it lost (a reload): it moves nothing, so it
+        # charges nothing; a move under that name would be a free move.
+        raise InvalidRequest("a resumed step (input 'resume') ends without a move: 'to' must be null")
     task, pacing, spec = runtime.task, runtime.task.pacing, runtime.task.spec  # type: ignore[union-attr]
     state = tower_state(trial)
     human_action = _human_action(runtime, state, block, to)

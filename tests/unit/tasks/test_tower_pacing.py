@@ -51,13 +51,14 @@ def test_a_keyboard_move_is_priced_as_a_drag_at_the_speed_cap(units, distance, s
     assert keyboard_ms(units, distance, speed_cap) == ms
 
 
-def test_a_keyboard_move_ignores_the_clocks_but_not_the_cap() -> None:
-    def keys(by_keys, cap_ms=10_000):
-        return charge_drag(pressed=True, input="keyboard", server_ms=9000, page_ms=None, sim_ms=None,
+def test_a_keyboard_move_is_charged_its_price_at_most_the_clock_and_the_cap() -> None:
+    def keys(by_keys, cap_ms=10_000, server_ms=9000):
+        return charge_drag(pressed=True, input="keyboard", server_ms=server_ms, page_ms=None, sim_ms=None,
                            keyboard_ms=by_keys, cap_ms=cap_ms)
 
     assert keys(1400).charged_ms == 1400
     assert keys(1400, cap_ms=1000).charged_ms == 1000
+    assert keys(1400, server_ms=100).charged_ms == 100  # a quick step costs no more than it took
     assert keys(1400).to_json() == {"input": "keyboard", "server_ms": 9000, "page_ms": None,
                                     "sim_ms": None, "keyboard_ms": 1400, "cap_ms": 10_000,
                                     "charged_ms": 1400}

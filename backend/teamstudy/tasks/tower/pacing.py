@@ -117,7 +117,8 @@ def charge_drag(
       time the page reports, and the cap. The server's clock alone would charge network delays and
       outages; the page's alone could be anything; a page that reports nothing is charged by the
       server's clock.
-    - A keyboard move charges ``keyboard_ms`` (see that function), at most the cap.
+    - A keyboard move charges ``keyboard_ms`` (see that function), but never more than the press to
+      drop time (the same clock as a drag) nor the cap: a keyboard is never dearer than a drag.
     - A step the page lost (a reload while a block was held) charges nothing: its hold is unknown
       and the reload is no effort.
 
@@ -129,7 +130,7 @@ def charge_drag(
     if not pressed or input == "resume":
         charged = 0
     elif input == "keyboard":
-        charged = min(keyboard_ms or 0, cap_ms)
+        charged = min(keyboard_ms or 0, clock, cap_ms)
     else:
         charged = min(clock, cap_ms) if page_ms is None else min(clock, page_ms, cap_ms)
     return DragCharge(input=input, server_ms=server_ms, page_ms=page_ms, sim_ms=sim_ms,
