@@ -12,6 +12,7 @@ location (``located_problems``), so that the loader can report each at its line.
 
 from __future__ import annotations
 
+import unicodedata
 from typing import Annotated, Any, Literal
 from urllib.parse import parse_qs, urlencode, urlsplit
 
@@ -93,6 +94,28 @@ class Robot(StrictModel):
 
     name: str = Field(min_length=1, max_length=MAX_ROBOT_NAME, pattern=r"^[^\x00-\x1f\x7f-\x9f]+$")
     color: str = Field(pattern=r"^#[0-9a-fA-F]{6}$", description="#rrggbb")
+
+    @field_validator("name")
+    @classmethod
+    def _a_name_a_participant_can_read(cls, name: str) -> str:
+        """A name shows as written: no invisible or direction-changing characters (format
+        characters such as U+200B and U+202E), no space at either end, not blank."""
+        for ch in name:
+            if unicodedata.category(ch) in ("Cf", "Zl", "Zp"):
+                raise ValueError(f"a robot's name may not hold the invisible character U+{ord(ch):04X}")
+        if name != name.strip() or not name.strip():
+            raise ValueError("a robot's name may not be blank or begin or end with a space")
+        return name
+
+
+def robot_name_key(name: str) -> str:
+    """Two names a participant could not tell apart have one key (letter case, compatibility
+    forms such as a no-break space, runs of spaces)."""
+    return " ".join(unicodedata.normalize("NFKC", name).casefold().split())
+
+
+#: The last answer of a preference question built from the robots' names.
+NO_PREFERENCE = "No preference"
 
 
 #: The robots a study without ``conditions[].robot`` shows, by the position in which the
@@ -231,6 +254,15 @@ class PostStudy(StrictModel):
     choices: list[str] | None = Field(None, min_length=2)
     # The choice must be made before the page is accepted; "Why?" is always optional.
     required: bool = True
+
+    @field_validator("choices")
+    @classmethod
+    def _choices_a_participant_can_tell_apart(cls, choices: list[str] | None) -> list[str] | None:
+        keys = [robot_name_key(c) for c in choices or []]
+        twice = sorted({c for c, k in zip(choices or [], keys) if keys.count(k) > 1})
+        if twice:
+            raise ValueError(f"the same answer is listed twice: {', '.join(twice)}")
+        return choices
 
 
 class Demographics(StrictModel):
@@ -442,8 +474,11 @@ def _robot_problems(conditions: list[Condition]) -> list[tuple[Location, str]]:
                                   "name one for every condition, or for none (then they are "
                                   "named by position)")]
     robots = [c.robot for c in conditions if c.robot is not None]
-    return (_repeats("robot name", [r.name.casefold() for r in robots], "conditions",
-                     prefix=("conditions",), suffix=("robot", "name"))
+    taken = [(("conditions", k, "robot", "name"), f"a robot may not be called “{r.name}”: it is an "
+              "answer of the preference question") for k, r in enumerate(robots)
+             if robot_name_key(r.name) == robot_name_key(NO_PREFERENCE)]
+    return (taken + _repeats("robot name", [robot_name_key(r.name) for r in robots], "conditions",
+                             prefix=("conditions",), suffix=("robot", "name"))
             + _repeats("robot colour", [r.color.lower() for r in robots], "conditions",
                        prefix=("conditions",), suffix=("robot", "color")))
 

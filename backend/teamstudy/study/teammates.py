@@ -8,11 +8,10 @@ condition (``conditions[].robot``) gets those, whatever the order.
 
 from __future__ import annotations
 
-from teamstudy.study.schema import DEFAULT_ROBOTS, Robot, StudyConfig
+from teamstudy.study.schema import DEFAULT_ROBOTS, NO_PREFERENCE, Robot, StudyConfig
 
 __all__ = ["NO_PREFERENCE", "preference_choices", "robot_at", "teammates"]
 
-NO_PREFERENCE = "No preference"
 
 
 def robot_at(position: int) -> Robot:

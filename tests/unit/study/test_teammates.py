@@ -82,3 +82,18 @@ def test_an_old_snapshot_without_the_new_keys_reads_with_their_defaults() -> Non
     assert old.devices == ["desktop", "phone"] and old.recruitment.prolific_code == "TEAMSTUDY"
     assert preference_choices(old, ["value", "legibility"]) == ["The first robot", "The second robot", "No preference"]
     assert all(old.questionnaire.is_required(i) for i in old.questionnaire.items)
+
+
+def test_fixed_preference_answers_a_participant_can_tell_apart() -> None:
+    import pydantic
+
+    from teamstudy.study.schema import PostStudy
+    from teamstudy.tasks.tower.params import TowerPacingParams
+
+    assert PostStudy(choices=["Robot A", "Robot B"]).choices == ["Robot A", "Robot B"]
+    with pytest.raises(pydantic.ValidationError, match="the same answer is listed twice: Robot A"):
+        PostStudy(choices=["Robot A", "robot\u00a0a"])
+    # A cap under 0.1 s would round a move's charge to nothing.
+    assert TowerPacingParams(drag_cap_s=0.1).pacing().cap_ms == 100
+    with pytest.raises(pydantic.ValidationError):
+        TowerPacingParams(drag_cap_s=0.0001)

@@ -66,7 +66,7 @@ class TowerPacingParams(TaskParams):
     )
     speed_cap: Positive = TowerPacing.speed_cap
     step_cap: int = Field(TowerPacing.step_cap, ge=1)
-    drag_cap_s: Annotated[FiniteFloat, Field(gt=0, le=MAX_DRAG_CAP_S)] = TowerPacing.drag_cap_s
+    drag_cap_s: Annotated[FiniteFloat, Field(ge=0.1, le=MAX_DRAG_CAP_S)] = TowerPacing.drag_cap_s
 
     def pacing(self) -> TowerPacing:
         return TowerPacing(
