@@ -21,7 +21,6 @@ from __future__ import annotations
 
 import os
 import sys
-import warnings
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -69,7 +68,7 @@ def _verdict(audit: PageAudit, study: str) -> None:
     known = sorted({f.key for f in found})
     stale = [k for k in KNOWN if k[0] == study and k not in known]
     if stale:
-        warnings.warn(f"these KNOWN entries no longer fail, remove them: {stale}", stacklevel=1)
+        pytest.fail(f"these KNOWN entries no longer fail, remove them: {stale}")
     if known:
         pytest.xfail("; ".join(f"{k}: {KNOWN[k]}" for k in known))
 

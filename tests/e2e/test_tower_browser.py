@@ -18,12 +18,21 @@ from tests.e2e.test_nav1_browser import through_consent
 SETTLED = "['your-turn', 'ready', 'completed', 'notice', 'page'].includes(document.body.dataset.phase)"
 
 
-def drag_block(page: Page, block: int, area: str) -> None:
-    el = page.locator(f'#stage > .block[data-block="{block}"]')
-    box = el.bounding_box()
+def drag_block(page: Page, block: int, area: str) -> bool:
+    """Drag ``block`` onto ``area`` and hold until it gets there; False when the robot's idle step
+    began before the press (a busy machine can take 3 s between two actions), so nothing was
+    dragged and the caller waits for the next turn."""
+    selector = f'#stage > .block[data-block="{block}"]'
+    box = page.locator(selector).bounding_box()
     target = page.locator(f"#area-{area}").bounding_box()
     page.mouse.move(box["x"] + box["width"] / 2, box["y"] + box["height"] / 2)
     page.mouse.down()
+    # The press either starts this drag or finds the idle step under way (a state, either way).
+    page.wait_for_function(f"document.querySelector('{selector}').classList.contains('dragging')"
+                           " || document.body.dataset.phase !== 'your-turn'")
+    if not page.evaluate(f"document.querySelector('{selector}').classList.contains('dragging')"):
+        page.mouse.up()
+        return False
     page.mouse.move(target["x"] + target["width"] / 2, target["y"] + target["height"] / 2, steps=12)
     # A big block lags behind the pointer (its speed is capped); hold on until it arrives.
     page.wait_for_function(
@@ -31,6 +40,7 @@ def drag_block(page: Page, block: int, area: str) -> None:
         polling="raf", timeout=90_000,  # a state, not a duration: frames come slowly on a busy machine
     )
     page.mouse.up()
+    return True
 
 
 def test_participant_builds_a_tower_by_dragging(page: Page, live_server) -> None:
@@ -51,8 +61,8 @@ def test_participant_builds_a_tower_by_dragging(page: Page, live_server) -> None
         assert shown == pytest.approx(view["trial"]["exhaustion"])  # the page shows the server's value
         block, area = planned_move(view["trial"]["state"], view["trial"]["target"])
         step = view["trial"]["step_index"]
-        drag_block(page, block, area)
-        intended.append((block, area))
+        if drag_block(page, block, area):
+            intended.append((block, area))
         page.wait_for_function(f"({SETTLED}) && document.body.dataset.step !== '{step}'"
                                " || ['ready', 'page'].includes(document.body.dataset.phase)")
     expect(page.locator("#overlay-text")).to_contain_text("Tower built!")

@@ -276,6 +276,7 @@ function askPrediction(v) {
 if (predictionForm) {
   predictionForm.addEventListener("submit", (event) => {
     event.preventDefault();
+    if (busy || !view || !view.trial || view.trial.awaiting_prediction == null) return; // sent once
     const data = new FormData(predictionForm);
     const goal = data.get("goal");
     const confidence = Number(data.get("confidence"));

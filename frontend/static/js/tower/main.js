@@ -252,6 +252,7 @@ function render(v, { restarted = false } = {}) {
   if (!blocks.length) buildBlocks(v.task);
   showTeammate(v);
   stopIdle();
+  if (drag && !drag.done) { drag.done = true; if (drag.unlisten) drag.unlisten(); } // a reply never strands a drag's listeners
   drag = null;
   pick = null;
   clearHighlights();
