@@ -66,6 +66,11 @@ def test_participant_builds_a_tower_by_dragging(page: Page, live_server) -> None
         page.wait_for_function(f"({SETTLED}) && document.body.dataset.step !== '{step}'"
                                " || ['ready', 'page'].includes(document.body.dataset.phase)")
     expect(page.locator("#overlay-text")).to_contain_text("Tower built!")
+    # Under the "part finished" overlay the board shows the tower the last step built, bottom first.
+    on_table = page.evaluate("""[...document.querySelectorAll('#stage > .block')]
+        .filter((b) => b.getAttribute('aria-label').includes('in the table'))
+        .sort((a, b) => parseFloat(b.style.top) - parseFloat(a.style.top)).map((b) => Number(b.dataset.block))""")
+    assert on_table == view["trial"]["target"]
 
     with session_factory(db_url)() as db:
         trial = db.scalar(select(Trial).where(Trial.session_id == sid, Trial.trial_index == 0))

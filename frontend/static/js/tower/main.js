@@ -355,10 +355,24 @@ async function finishStep(s, to, extra, { hurry = true, why = null } = {}) {
   }
   s.over = true;
   const restarted = (next.events || []).some((e) => e.action === "restart");
+  // The step that ends a part leaves the board as it is under the "part finished" overlay (the
+  // next view holds no tower): show the tower as the step left it, not as it was before.
+  if (next.status === "page" || next.status === "completed") layout(afterEvents(view.trial.state, next.events || []));
   render(next, { restarted });
   explain(next, s.block, to, why);
   // The keyboard's focus stays on the board, on the block just moved (an overlay keeps it instead).
   if (extra.input === "keyboard" && s.block !== null && phase === "input") focusBlock(s.block);
+}
+
+// The tower after a step's moves (the server's events: the participant's, then the robot's unless void).
+function afterEvents(state, events) {
+  const next = { storage: [...state.storage], prep: [...state.prep], table: [...state.table] };
+  for (const e of events) {
+    if (e.block === null || e.block === undefined || e.void || !e.to) continue;
+    for (const area of Object.keys(next)) next[area] = next[area].filter((b) => b !== e.block);
+    next[e.to].push(e.block);
+  }
+  return next;
 }
 
 function fail(err) {
