@@ -107,6 +107,29 @@ class Robot(StrictModel):
             raise ValueError("a robot's name may not be blank or begin or end with a space")
         return name
 
+    @field_validator("color")
+    @classmethod
+    def _a_colour_that_shows_on_the_page(cls, color: str) -> str:
+        """The colour marks the robot's badge and the title bar on a white page: at least 3:1
+        against white, WCAG's rule for a non-text mark, so that it can be seen and told apart."""
+        ratio = contrast_with_white(color)
+        if ratio < 3.0:
+            raise ValueError(f"the robot colour {color} is too light to see on the white page "
+                             f"({ratio:.1f}:1 against white; at least 3:1 is needed)")
+        return color
+
+
+def contrast_with_white(color: str) -> float:
+    """WCAG 2's contrast ratio of ``#rrggbb`` against white: 1.05 / (L + 0.05), L the relative
+    luminance of the sRGB colour."""
+    def linear(channel: int) -> float:
+        c = channel / 255
+        return c / 12.92 if c <= 0.04045 else ((c + 0.055) / 1.055) ** 2.4
+
+    r, g, b = (int(color[i:i + 2], 16) for i in (1, 3, 5))
+    luminance = 0.2126 * linear(r) + 0.7152 * linear(g) + 0.0722 * linear(b)
+    return 1.05 / (luminance + 0.05)
+
 
 def robot_name_key(name: str) -> str:
     """Two names a participant could not tell apart have one key (letter case, compatibility

@@ -97,3 +97,15 @@ def test_fixed_preference_answers_a_participant_can_tell_apart() -> None:
     assert TowerPacingParams(drag_cap_s=0.1).pacing().cap_ms == 100
     with pytest.raises(pydantic.ValidationError):
         TowerPacingParams(drag_cap_s=0.0001)
+
+
+def test_a_robot_colour_must_show_on_the_white_page() -> None:
+    from teamstudy.study.schema import Robot, contrast_with_white
+
+    # Hand-computed: #767676 is the classic 4.54:1 grey; #949494 is 3.03:1; #959595 is 2.99:1.
+    assert contrast_with_white("#767676") == pytest.approx(4.54, abs=0.01)
+    assert contrast_with_white("#000000") == pytest.approx(21.0)
+    assert Robot(name="Robot Grey", color="#949494").color == "#949494"
+    with pytest.raises(ValidationError, match="too light to see on the white page"):
+        Robot(name="Robot Yellow", color="#959595")
+    assert all(contrast_with_white(r.color) >= 4.5 for r in DEFAULT_ROBOTS)

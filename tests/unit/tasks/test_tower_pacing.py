@@ -77,3 +77,27 @@ def test_the_drag_cap_defaults_to_ten_seconds_and_is_checked() -> None:
             TowerPacingParams.model_validate({"drag_cap_s": bad})
     shipped = TowerPacing.from_params(load_study(REPO_ROOT / "studies" / "tasc-tower.yaml").task.params)
     assert shipped.drag_cap_s == 10.0
+
+
+def test_the_shipped_instructions_name_every_legal_move_and_the_study_s_own_times() -> None:
+    """Issue 8 point 4: the participant is told every move the rules allow (prep -> storage was
+    missing), and the times the instructions give are the study's own."""
+    from teamstudy.core.settings import REPO_ROOT
+    from teamstudy.study.loader import load_study
+    from teamstudy.tasks.tower.rules import MOVE_AREAS
+
+    study = load_study(REPO_ROOT / "studies" / "tasc-tower.yaml")
+    text = " ".join(study.instructions)
+    # How the instructions word each move of the rules (from -> to).
+    wording = {
+        ("storage", "prep"): "storage to prep",
+        ("prep", "table"): "prep onto the top of the table",
+        ("table", "prep"): "the top block of the table back to prep",
+        ("prep", "storage"): "prep back to storage",
+    }
+    assert set(wording) == set(MOVE_AREAS.values())
+    for move in MOVE_AREAS.values():
+        assert wording[move] in text, move
+    params = study.task.params
+    assert f"wait for {params['idle_timeout_s']} seconds" in text
+    assert f"at most {params['drag_cap_s']} seconds per move" in text
