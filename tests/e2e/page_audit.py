@@ -15,7 +15,6 @@ which refuses inline scripts and eval, does not stop it) once per document.
 
 from __future__ import annotations
 
-import time
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -23,7 +22,7 @@ from typing import Any
 from axe_playwright_python.base import AXE_SCRIPT
 from playwright.sync_api import Page
 
-__all__ = ["SIZES", "PHONE", "AXE_TAGS", "Finding", "PageAudit", "ParticipantApi", "settle", "until"]
+__all__ = ["SIZES", "PHONE", "AXE_TAGS", "Finding", "PageAudit", "ParticipantApi", "settle"]
 
 #: name -> viewport: a laptop, a small laptop (or a browser window not maximised), a phone.
 SIZES: dict[str, dict[str, int]] = {
@@ -71,16 +70,6 @@ SMALL_TEXT = """(smallest) => {
   }
   return [...found.values()].slice(0, 6);
 }"""
-
-
-def until(page: Page, expression: str, timeout: float = 60.0) -> None:
-    """Wait until ``expression`` is true in the page: a state, polled (page.evaluate works under
-    the Content-Security-Policy, which refuses the eval that wait_for_function polls with)."""
-    deadline = time.monotonic() + timeout
-    while not page.evaluate(expression):
-        if time.monotonic() > deadline:
-            raise AssertionError(f"timed out waiting for {expression} on {page.url}")
-        time.sleep(0.03)
 
 
 def settle(page: Page) -> None:

@@ -14,7 +14,8 @@ import pytest
 from playwright.sync_api import BrowserContext, Page, expect
 
 from tests.conftest import free_port, start_server, stop_server
-from tests.e2e.test_nav1_browser import play_trial_by_clicking, start_label, through_consent, trial_label, until
+from tests.e2e.participant import through_consent, until
+from tests.e2e.test_nav1_browser import play_trial_by_clicking, start_label, trial_label
 
 TOKEN = "csp-token"
 SANDBOX = "https://workersandbox.mturk.com"

@@ -32,15 +32,13 @@ from playwright.sync_api import Browser, BrowserContext, Page, expect
 from teamstudy.sim.form_answers import answer_form
 from teamstudy.sim.tower_human import planned_move
 from tests.conftest import STUDIES, free_port, start_server, stop_server
-from tests.e2e.page_audit import PHONE, SIZES, PageAudit, ParticipantApi, settle, until
+from tests.e2e.page_audit import PHONE, SIZES, PageAudit, ParticipantApi, settle
+from tests.e2e.participant import SETTLED, until
 from tests.e2e.test_nav1_browser import shortest_path_step
 from tests.e2e.test_tower_browser import drag_block
 
 SANDBOX = "https://workersandbox.mturk.com"
 STUDY_IDS = sorted(yaml.safe_load(p.read_text())["id"] for p in STUDIES.glob("*.yaml"))
-# A task page at rest: waiting for the participant, between trials, or showing a notice.
-SETTLED = ("['your-turn', 'predict', 'ready', 'completed', 'page', 'notice']"
-           ".includes(document.body.dataset.phase)")
 PHASE = "document.body.dataset.phase"
 
 # Problems this harness found in pages that other branches own, as (study, page, size) -> reason.

@@ -17,7 +17,6 @@ from teamstudy.core.settings import REPO_ROOT
 from teamstudy.db.engine import session_factory
 from teamstudy.db.models import Response, StudySession
 from tests.conftest import free_port, start_server, stop_server
-from tests.e2e.test_nav1_browser import until
 
 SIZES = {"phone": (390, 844), "small-laptop": (1024, 640), "laptop": (1280, 800)}
 PHONE = {"viewport": {"width": 390, "height": 844}, "is_mobile": True, "has_touch": True,

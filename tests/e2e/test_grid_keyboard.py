@@ -12,18 +12,10 @@ from sqlalchemy import select
 
 from teamstudy.db.engine import session_factory
 from teamstudy.db.models import Step, Trial
-from tests.e2e.test_nav1_browser import SETTLED, shortest_path_step, until
+from tests.e2e.participant import SETTLED, tab_to, until
+from tests.e2e.test_nav1_browser import shortest_path_step
 
 ARROW = {(1, 0): "ArrowRight", (-1, 0): "ArrowLeft", (0, 1): "ArrowDown", (0, -1): "ArrowUp"}
-
-
-def tab_to(page: Page, selector: str, presses: int = 40) -> None:
-    """Press Tab until the element matching ``selector`` has the focus."""
-    for _ in range(presses):
-        if page.evaluate(f"document.activeElement && document.activeElement.matches({selector!r})"):
-            return
-        page.keyboard.press("Tab")
-    raise AssertionError(f"Tab never reached {selector}")
 
 
 def keys_for(cursor: tuple[int, int], target: tuple[int, int]) -> list[str]:

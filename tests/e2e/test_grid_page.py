@@ -12,7 +12,8 @@ import pytest
 from playwright.sync_api import Page, Route, expect
 
 from tests.e2e.screen import contrast, css_rgb, hex_rgb, inside_viewport, overlaps, pixels, scrolls_sideways
-from tests.e2e.test_nav1_browser import SETTLED, shortest_path_step, through_consent, until
+from tests.e2e.participant import SETTLED, through_consent, until
+from tests.e2e.test_nav1_browser import shortest_path_step
 
 SIZES = [{"width": 1280, "height": 800}, {"width": 1024, "height": 640}, {"width": 390, "height": 844}]
 SIZE_IDS = ["1280x800", "1024x640", "390x844"]

@@ -18,7 +18,8 @@ from teamstudy.db.models import Step, Trial
 from tests.conftest import STUDIES, free_port, start_server, stop_server
 from tests.e2e.screen import hex_rgb, pixels, scrolls_sideways
 from tests.e2e.test_grid_page import SIZE_IDS, SIZES, cell_point
-from tests.e2e.test_nav1_browser import play_trial_by_clicking, through_consent, until
+from tests.e2e.participant import through_consent, until
+from tests.e2e.test_nav1_browser import play_trial_by_clicking
 
 WIDTH, HEIGHT = 12, 8
 OBSTACLES = [[11, 7], [0, 7], [11, 0], [5, 3], [6, 3]]  # the four corners but the start's, and a wall

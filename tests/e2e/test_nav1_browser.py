@@ -2,40 +2,15 @@
 
 from __future__ import annotations
 
-import time
 from collections import deque
 
 import httpx
-from playwright.sync_api import Error as PlaywrightError
 from playwright.sync_api import Page, expect
 from sqlalchemy import select
 
 from teamstudy.db.engine import session_factory
 from teamstudy.db.models import Step, Trial
-
-SETTLED = "['your-turn', 'ready', 'completed', 'page', 'predict'].includes(document.body.dataset.phase)"
-
-
-def until(page: Page, expression: str, timeout: float = 30.0) -> None:
-    """Wait until ``expression`` is true in the page (a state, polled). Playwright's
-    wait_for_function polls with eval(), which the pages' Content-Security-Policy refuses;
-    page.evaluate goes through the debugger, so this works with the policy enforced too."""
-    deadline = time.monotonic() + timeout
-    while not _evaluate_across_navigation(page, expression):
-        if time.monotonic() > deadline:
-            raise AssertionError(f"timed out waiting for {expression}")
-        time.sleep(0.05)
-
-
-def _evaluate_across_navigation(page: Page, expression: str) -> object:
-    """The expression's value, or None while a navigation replaces the page (a form posted with the
-    keyboard: the old document may go away while it is read)."""
-    try:
-        return page.evaluate(expression)
-    except PlaywrightError as err:
-        if "Execution context was destroyed" in str(err) or "navigat" in str(err):
-            return None
-        raise
+from tests.e2e.participant import SETTLED, through_consent, until
 
 
 def trial_label(view: dict) -> str:
@@ -51,13 +26,7 @@ def start_label(label: str) -> str:
     return f"Start {label[0].lower()}{label[1:]}"
 
 
-def through_consent(page: Page) -> None:
-    """Start, agree, read the instructions: the task page follows."""
-    page.click("#start")
-    page.wait_for_url("**/play/*")
-    expect(page.get_by_role("heading", name="Consent to take part")).to_be_visible()
-    page.click("#agree")
-    page.click("#continue")
+
 
 
 def shortest_path_step(view: dict) -> dict:

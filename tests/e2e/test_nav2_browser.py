@@ -12,7 +12,7 @@ from teamstudy.db.engine import session_factory
 from teamstudy.db.models import Prediction, Trial
 from tests.e2e.screen import inside_viewport, overlaps, scrolls_sideways
 from tests.e2e.test_grid_page import SIZE_IDS, SIZES, open_task
-from tests.e2e.test_nav1_browser import until
+from tests.e2e.participant import until
 
 
 @pytest.mark.parametrize("size", SIZES, ids=SIZE_IDS)

@@ -13,10 +13,8 @@ from sqlalchemy import select
 from teamstudy.db.engine import session_factory
 from teamstudy.db.models import Step, Trial
 from teamstudy.sim.tower_human import planned_move
-from tests.e2e.test_nav1_browser import through_consent
-
-SETTLED = "['your-turn', 'ready', 'completed', 'notice', 'page'].includes(document.body.dataset.phase)"
-
+from tests.e2e.participant import SETTLED, tab_to, through_consent
+from tests.e2e.screen import contrast, css_rgb
 
 def drag_block(page: Page, block: int, area: str) -> bool:
     """Drag ``block`` onto ``area`` and hold until it gets there; False when the robot's idle step
@@ -97,16 +95,6 @@ def test_participant_builds_a_tower_by_dragging(page: Page, live_server) -> None
 
 # ---- the keyboard alone -------------------------------------------------------------------------
 
-def tab_to(page: Page, selector: str) -> None:
-    """Press Tab until ``selector`` has the focus (a keyboard user's way to a control)."""
-    page.wait_for_selector(selector)  # the page that holds it has loaded
-    for _ in range(40):
-        if page.evaluate(f"document.activeElement && document.activeElement.matches({selector!r})"):
-            return
-        page.keyboard.press("Tab")
-    raise AssertionError(f"Tab never reached {selector}")
-
-
 def focused(page: Page) -> dict:
     return page.evaluate("""() => { const a = document.activeElement;
       return {block: a.dataset.block ?? null, area: a.dataset.area ?? null, onBoard: document.getElementById('stage').contains(a)}; }""")
@@ -185,25 +173,10 @@ def test_a_tower_is_built_with_the_keyboard_alone(page: Page, live_server) -> No
 
 # ---- contrast -----------------------------------------------------------------------------------
 
-def srgb(css: str) -> tuple[int, int, int]:
-    r, g, b = (int(float(v)) for v in re.findall(r"[\d.]+", css)[:3])
-    return r, g, b
-
-
-def wcag_contrast(a: tuple[int, int, int], b: tuple[int, int, int]) -> float:
-    """The WCAG 2 contrast ratio (relative luminance of sRGB), written out here independently."""
-    def lum(c):
-        ch = [v / 255 for v in c]
-        lin = [v / 12.92 if v <= 0.04045 else ((v + 0.055) / 1.055) ** 2.4 for v in ch]
-        return 0.2126 * lin[0] + 0.7152 * lin[1] + 0.0722 * lin[2]
-    hi, lo = sorted((lum(a), lum(b)), reverse=True)
-    return (hi + 0.05) / (lo + 0.05)
-
-
-def test_the_wcag_formula_here_matches_known_ratios() -> None:
-    assert wcag_contrast((0, 0, 0), (255, 255, 255)) == pytest.approx(21.0)
-    assert wcag_contrast((255, 255, 255), (168, 198, 134)) == pytest.approx(1.90, abs=0.01)  # the issue's 1.9:1
-    assert wcag_contrast((118, 118, 118), (255, 255, 255)) == pytest.approx(4.54, abs=0.01)  # #767676
+def test_the_wcag_formula_of_the_tests_matches_known_ratios() -> None:
+    assert contrast((0, 0, 0), (255, 255, 255)) == pytest.approx(21.0)
+    assert contrast((255, 255, 255), (168, 198, 134)) == pytest.approx(1.90, abs=0.01)  # the issue's 1.9:1
+    assert contrast((118, 118, 118), (255, 255, 255)) == pytest.approx(4.54, abs=0.01)  # #767676
 
 
 def test_every_block_number_reaches_4_5_to_1(page: Page, live_server) -> None:
@@ -215,7 +188,7 @@ def test_every_block_number_reaches_4_5_to_1(page: Page, live_server) -> None:
       const s = getComputedStyle(b); return [b.dataset.block, s.color, s.backgroundColor]; })""")
     assert len(colours) == 14  # the seven blocks and the seven of the target tower
     for block, fg, bg in colours:
-        assert wcag_contrast(srgb(fg), srgb(bg)) >= 4.5, (block, fg, bg)
+        assert contrast(css_rgb(fg), css_rgb(bg)) >= 4.5, (block, fg, bg)
     # The rule for any colour a study may give: the better of black and white, never below 4.5.
     checked = page.evaluate("""async () => {
       const m = await import('/static/js/tower/contrast.js');
@@ -225,8 +198,8 @@ def test_every_block_number_reaches_4_5_to_1(page: Page, live_server) -> None:
     for colour, bg, text in checked:
         fg = (0, 0, 0) if text == "#000000" else (255, 255, 255)
         other = (255, 255, 255) if fg == (0, 0, 0) else (0, 0, 0)
-        assert wcag_contrast(fg, tuple(bg)) >= 4.5, colour
-        assert wcag_contrast(fg, tuple(bg)) >= wcag_contrast(other, tuple(bg)), colour
+        assert contrast(fg, tuple(bg)) >= 4.5, colour
+        assert contrast(fg, tuple(bg)) >= contrast(other, tuple(bg)), colour
 
 
 # ---- the screen sizes ---------------------------------------------------------------------------

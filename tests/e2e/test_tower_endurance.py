@@ -3,10 +3,12 @@ stopped and held while a heavy block catches up, let go while it still lags, hel
 is full; after every one the page shows the server's state with every block at a finite position,
 and at the end the stored steps are exactly the drags made, in order, each charged by the rule.
 
-The study is the shipped tower with a faster speed cap (4800 px/s for a small block, 1600 for a large one), a long idle
-timeout (no step may start by itself between two drags), a faster meter (so that a held block
-reaches 100% within the 10 s cap) and a shorter step cap (so that trials end and the next begins):
-the same page, the same rules, at a pace that lets a few hundred drags run in about a minute.
+The study is the shipped tower with a long idle timeout (no step may start by itself between two
+drags), a faster meter (so that a held block reaches 100% within the 10 s cap) and a shorter step
+cap (so that trials end and the next begins). Most drags run at a faster speed cap (4800 px/s for a
+small block, 1600 for a large one), so that a few hundred fit in about a minute; some run at the
+shipped cap (600 px/s), where a heavy block lags longest behind the pointer, the windows in which
+the old NaN freeze struck.
 Nothing waits on a duration: every wait is on a state of the page.
 """
 
@@ -30,24 +32,26 @@ from teamstudy.db.migrate import upgrade
 from teamstudy.db.models import Step
 from teamstudy.sim.tower_human import planned_move
 from tests.conftest import free_port, start_server, stop_server
-from tests.e2e.test_nav1_browser import through_consent
+from tests.e2e.participant import SETTLED, through_consent
 from tests.utils import SIM_KEY
 
-DRAGS = 240
+# Speed cap (px/s for a small block) -> the drags made at it: 240 in all.
+DRAGS_AT = {4800: 200, 600: 40}
 RATE = 40.0  # %/s: a held block fills the meter from 0 in 2.5 s, well within the 10 s cap
 MODES = ("mouse-fast", "mouse-slow", "touch-fast", "mouse-hold", "touch-slow", "mouse-early",
          "touch-hold", "touch-early")
-SETTLED = "['your-turn', 'ready', 'notice', 'page', 'completed'].includes(document.body.dataset.phase)"
 
 
-@pytest.fixture(scope="module")
-def fast_tower(tmp_path_factory: pytest.TempPathFactory, cache_dir: Path) -> Iterator[tuple[str, str]]:
-    """A server with the shipped tower study at the endurance pace; yields (base URL, database URL)."""
+@pytest.fixture(scope="module", params=sorted(DRAGS_AT, reverse=True), ids=lambda cap: f"speed-cap-{cap}")
+def fast_tower(request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathFactory,
+               cache_dir: Path) -> Iterator[tuple[str, str, int]]:
+    """A server with the shipped tower study at the endurance pace; yields (base URL, database URL,
+    speed cap)."""
     root = tmp_path_factory.mktemp("endurance")
     studies = root / "studies"
     studies.mkdir()
     study = yaml.safe_load((REPO_ROOT / "studies" / "tasc-tower.yaml").read_text())
-    study["task"]["params"].update(speed_cap=4800, idle_timeout_s=3600, exhaustion_rate=RATE, step_cap=40)
+    study["task"]["params"].update(speed_cap=request.param, idle_timeout_s=3600, exhaustion_rate=RATE, step_cap=40)
     (studies / "tasc-tower.yaml").write_text(yaml.safe_dump(study, sort_keys=False))
     shutil.copy(REPO_ROOT / "studies" / "tasc-nav1.yaml", studies)  # any second study will do
     url = f"sqlite:///{root / 'endurance.db'}"
@@ -57,7 +61,7 @@ def fast_tower(tmp_path_factory: pytest.TempPathFactory, cache_dir: Path) -> Ite
                         {"DATABASE_URL": url, "PORT": str(port), "CACHE_DIR": str(cache_dir),
                          "STUDIES_DIR": str(studies), "ALLOW_CONDITION_OVERRIDE": "true",
                          "SIMULATION_KEY": SIM_KEY}, port)
-    yield f"http://127.0.0.1:{port}", url
+    yield f"http://127.0.0.1:{port}", url, request.param
     stop_server(proc)
 
 
@@ -223,10 +227,11 @@ STATE = """() => {
 
 
 def test_several_hundred_drags_are_never_lost(browser: Browser, fast_tower) -> None:
-    base, db_url = fast_tower
+    base, db_url, speed_cap = fast_tower
+    drags = DRAGS_AT[speed_cap]
     # Two participants at once: while one's drop is on its way, the other drags.
     players = [Participant(browser, base, random.Random(seed)) for seed in (8, 9)]
-    for i in range(0, DRAGS, len(players)):
+    for i in range(0, drags, len(players)):
         for k, player in enumerate(players):
             player.drag(i + k)
         for player in players:
@@ -259,6 +264,6 @@ def test_several_hundred_drags_are_never_lost(browser: Browser, fast_tower) -> N
                 restarts += d["restart"]
                 paces += 1
                 seen_paces.add(drag["mode"].split("-")[0] + "-" + drag["pace"])
-    assert paces == DRAGS
-    assert restarts == sum(p.restarts_seen for p in players) >= DRAGS // 50
+    assert paces == drags
+    assert restarts == sum(p.restarts_seen for p in players) >= drags // 50
     assert seen_paces >= {f"{d}-{p}" for d in ("mouse", "touch") for p in ("fast", "slow", "hold", "early")}

@@ -1,0 +1,54 @@
+"""What a participant does in the browser, shared by the browser tests: wait for a page state,
+get through consent, move the focus with Tab."""
+
+from __future__ import annotations
+
+import time
+
+from playwright.sync_api import Error as PlaywrightError
+from playwright.sync_api import Page, expect
+
+# The phases a task page rests in (page.js: setPhase), waiting for the participant or done.
+SETTLED = ("['your-turn', 'predict', 'ready', 'completed', 'page', 'notice']"
+           ".includes(document.body.dataset.phase)")
+
+
+def until(page: Page, expression: str, timeout: float = 60.0) -> None:
+    """Wait until ``expression`` is true in the page (a state, polled). Playwright's
+    wait_for_function polls with eval(), which the pages' Content-Security-Policy refuses;
+    page.evaluate goes through the debugger, so this works with the policy enforced too."""
+    deadline = time.monotonic() + timeout
+    while not _evaluate_across_navigation(page, expression):
+        if time.monotonic() > deadline:
+            raise AssertionError(f"timed out waiting for {expression}")
+        time.sleep(0.05)
+
+
+def _evaluate_across_navigation(page: Page, expression: str) -> object:
+    """The expression's value, or None while a navigation replaces the page (a form posted with the
+    keyboard: the old document may go away while it is read)."""
+    try:
+        return page.evaluate(expression)
+    except PlaywrightError as err:
+        if "Execution context was destroyed" in str(err) or "navigat" in str(err):
+            return None
+        raise
+
+
+def through_consent(page: Page) -> None:
+    """Start, agree, read the instructions: the task page follows."""
+    page.click("#start")
+    page.wait_for_url("**/play/*")
+    expect(page.get_by_role("heading", name="Consent to take part")).to_be_visible()
+    page.click("#agree")
+    page.click("#continue")
+
+
+def tab_to(page: Page, selector: str, presses: int = 40) -> None:
+    """Press Tab until ``selector`` has the focus (a keyboard user's way to a control)."""
+    page.wait_for_selector(selector)  # the page that holds it has loaded
+    for _ in range(presses):
+        if page.evaluate(f"document.activeElement && document.activeElement.matches({selector!r})"):
+            return
+        page.keyboard.press("Tab")
+    raise AssertionError(f"Tab never reached {selector}")
