@@ -228,10 +228,10 @@ STATE = """() => {
 
 def test_several_hundred_drags_are_never_lost(browser: Browser, fast_tower) -> None:
     base, db_url, speed_cap = fast_tower
-    drags = DRAGS_AT[speed_cap]
+    n_drags = DRAGS_AT[speed_cap]
     # Two participants at once: while one's drop is on its way, the other drags.
     players = [Participant(browser, base, random.Random(seed)) for seed in (8, 9)]
-    for i in range(0, drags, len(players)):
+    for i in range(0, n_drags, len(players)):
         for k, player in enumerate(players):
             player.drag(i + k)
         for player in players:
@@ -264,6 +264,6 @@ def test_several_hundred_drags_are_never_lost(browser: Browser, fast_tower) -> N
                 restarts += d["restart"]
                 paces += 1
                 seen_paces.add(drag["mode"].split("-")[0] + "-" + drag["pace"])
-    assert paces == drags
-    assert restarts == sum(p.restarts_seen for p in players) >= drags // 50
+    assert paces == n_drags
+    assert restarts == sum(p.restarts_seen for p in players) >= n_drags // 50
     assert seen_paces >= {f"{d}-{p}" for d in ("mouse", "touch") for p in ("fast", "slow", "hold", "early")}
