@@ -203,7 +203,7 @@ def test_a_finished_trial_records_its_measures(client, db_url) -> None:
 def test_the_lease_lapses_and_a_page_load_renews_it(client, db_url, catalog) -> None:
     from datetime import timedelta
 
-    from teamstudy.db.models import utcnow
+    from teamstudy.core.clock import utcnow
     from teamstudy.services.assignment import cell_counts
 
     sid = client.post("/api/studies/tasc-nav1/sessions", json={"condition": "equal"}).json()["session_id"]

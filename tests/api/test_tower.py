@@ -6,6 +6,7 @@ import pytest
 from sqlalchemy import select
 from sqlalchemy.orm.attributes import flag_modified
 
+from teamstudy.core.clock import VirtualClock, use_clock
 from teamstudy.db.engine import session_factory
 from teamstudy.db.models import Step, Trial
 from tests.utils import SIM, to_trials
@@ -71,20 +72,17 @@ def test_a_time_step_is_two_rows_and_the_meter_adds_rate_times_drag(client, db_u
 
 
 @pytest.fixture
-def clock(monkeypatch):
-    """The server's clock, set by hand: ``clock.now`` is what ``now_ms()`` returns."""
-    class Clock:
-        now = 1_000_000
-
-    monkeypatch.setattr("teamstudy.services.tower_play.now_ms", lambda: Clock.now)
-    return Clock
+def clock():
+    """The server's clock, moved by hand (``clock.advance(ms)``)."""
+    with use_clock(VirtualClock()) as virtual:
+        yield virtual
 
 
 def drag(client, sid, clock, step, block, to, server_ms, **body):
     """Press, let ``server_ms`` pass on the server's clock, drop; returns the drop's reply."""
     pressed = client.post(f"/api/sessions/{sid}/press", json={"step_index": step, "block": block})
     assert pressed.status_code == 200, pressed.text
-    clock.now += server_ms
+    clock.advance(server_ms)
     r = client.post(f"/api/sessions/{sid}/drop", json={"step_index": step, "block": block, "to": to, **body})
     assert r.status_code == 200, r.text
     return r.json()
@@ -150,7 +148,7 @@ def test_a_lost_step_moves_nothing(client, db_url, clock) -> None:
     # "resume" charges nothing, so it may not carry a move: a free move otherwise.
     sid, _ = start(client, simulated=False)
     assert client.post(f"/api/sessions/{sid}/press", json={"step_index": 0, "block": 2}).status_code == 200
-    clock.now += 9000
+    clock.advance(9000)
     r = client.post(f"/api/sessions/{sid}/drop", json={"step_index": 0, "block": 2, "to": "prep", "input": "resume"})
     assert r.status_code == 422 and "'to' must be null" in r.json()["detail"]
     assert steps_of(db_url, sid) == []
@@ -161,7 +159,7 @@ def test_a_lost_step_moves_nothing(client, db_url, clock) -> None:
 def test_a_simulation_client_gives_the_drag_time_and_the_cap_still_holds(client, db_url, clock) -> None:
     sid, _ = start(client)
     client.post(f"/api/sessions/{sid}/press", json={"step_index": 0, "block": 0})
-    clock.now += 5
+    clock.advance(5)
     view = client.post(f"/api/sessions/{sid}/drop", headers=SIM,
                        json={"step_index": 0, "block": 0, "to": "prep", "drag_ms": 12_000}).json()
     assert view["trial"]["exhaustion"] == pytest.approx(RATE * 10)

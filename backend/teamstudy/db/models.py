@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from datetime import datetime, timezone
+from datetime import datetime
 from typing import Any
 
 from sqlalchemy import (
@@ -18,14 +18,10 @@ from sqlalchemy import (
 )
 from sqlalchemy.orm import DeclarativeBase, Mapped, mapped_column
 
+from teamstudy.core.clock import utcnow
+
 __all__ = [
-    "Base", "ConfigSnapshot", "EntryLog", "Prediction", "Response", "Step", "StudySession", "Trial",
-    "utcnow",
-]
-
-
-def utcnow() -> datetime:
-    return datetime.now(timezone.utc)
+    "Base", "ConfigSnapshot", "EntryLog", "Prediction", "Response", "Step", "StudySession", "Trial"]
 
 
 class Base(DeclarativeBase):

@@ -15,7 +15,8 @@ import numpy as np
 from sqlalchemy import func, or_, select, text
 from sqlalchemy.orm import Session
 
-from teamstudy.db.models import StudySession, utcnow
+from teamstudy.db.models import StudySession
+from teamstudy.core.clock import utcnow
 from teamstudy.study.assignment import cells, least_filled
 from teamstudy.study.schema import StudyConfig
 

@@ -11,12 +11,13 @@ from typing import Any
 from sqlalchemy.orm import Session
 
 from teamstudy.core.text_fields import ANSWERS_MAX, FREE_TEXT_MAX, ITEM_ID_MAX, TextRefused, check_text
-from teamstudy.db.models import Response, StudySession, utcnow
+from teamstudy.db.models import Response, StudySession
+from teamstudy.core.clock import utcnow
 from teamstudy.services.errors import InvalidRequest
 from teamstudy.study.schema import StudyConfig
 from teamstudy.study.teammates import preference_choices
 
-__all__ = ["AGE_MESSAGE", "advance", "completion_code", "current_page", "record_answers", "unanswered"]
+__all__ = ["AGE_MESSAGE", "advance", "current_page", "record_answers", "unanswered"]
 
 Row = tuple[str, int | None, str | None]
 
@@ -202,15 +203,6 @@ def _answers_for(config: StudyConfig, page: dict[str, Any], answers: dict[str, s
     if kind == "demographics":
         return _demographics_rows(config, page, given)
     return []
-
-
-def completion_code(session: StudySession, config: StudyConfig) -> str:
-    """The code the participant is shown: on Prolific the one Prolific expects (the study's, the
-    same for everyone and on every visit), elsewhere the session's own."""
-    code = config.recruitment.prolific_code
-    if session.platform == "prolific" and code:
-        return code
-    return session.completion_code
 
 
 def record_answers(

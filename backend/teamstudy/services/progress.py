@@ -7,7 +7,8 @@ from typing import Any
 
 from sqlalchemy.orm import Session
 
-from teamstudy.db.models import StudySession, utcnow
+from teamstudy.db.models import StudySession
+from teamstudy.core.clock import utcnow
 from teamstudy.services.catalog import StudyCatalog
 from teamstudy.services.records import load_records
 from teamstudy.study.assignment import cell_key, cells

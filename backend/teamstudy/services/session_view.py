@@ -11,7 +11,6 @@ from sqlalchemy import select
 from sqlalchemy.orm import Session
 
 from teamstudy.db.models import StudySession, Trial
-from teamstudy.services import flow
 from teamstudy.study.runtime import StudyRuntime
 from teamstudy.study.schema import Robot
 from teamstudy.study.teammates import preference_choices, teammates
@@ -134,7 +133,7 @@ def session_view(db: Session, session: StudySession, runtime: StudyRuntime) -> d
     order = list(session.condition_order)
     if session.status == "completed":
         view["status"] = "completed"
-        view["completion_code"] = flow.completion_code(session, runtime.config)
+        view["completion_code"] = session.completion_code
         return view
     if page["kind"] != "trials":
         view["status"] = "page"  # a form page: the browser reloads to show it

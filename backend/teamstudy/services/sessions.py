@@ -9,7 +9,6 @@ applied twice.
 from __future__ import annotations
 
 import secrets
-import uuid
 from typing import Any
 
 import numpy as np
@@ -18,12 +17,13 @@ from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session
 
 from teamstudy.agents.tasc.goal_inference import uniform_belief
+from teamstudy.core.clock import now_ms, utcnow
+from teamstudy.core.ids import new_hex, new_seed, new_token, new_uuid
 from teamstudy.core.worker_identity import PLATFORMS
-from teamstudy.db.models import ConfigSnapshot, EntryLog, StudySession, Trial, utcnow
+from teamstudy.db.models import ConfigSnapshot, EntryLog, StudySession, Trial
 from teamstudy.services import flow, gridworld_play, tower_play
 from teamstudy.services.assignment import assign_cell, lock_study
 from teamstudy.services.catalog import StudyCatalog, snapshot_of
-from teamstudy.services.clock import now_ms
 from teamstudy.services.errors import Conflict, InvalidRequest, NotFound, TurnedAway
 from teamstudy.services.session_view import session_view
 from teamstudy.study.assignment import cell_key
@@ -175,7 +175,7 @@ def create_session(
                                          params=entry_params or {}, resume_token=resume_token)
         if resumed is not None:
             return resumed
-    seed = secrets.randbits(48) if seed is None else int(seed)
+    seed = new_seed(48) if seed is None else int(seed)
     rng = np.random.default_rng(seed)
     if condition is None:
         order = list(assign_cell(db, study, rng, simulated=simulated))
@@ -190,26 +190,26 @@ def create_session(
         db.add(ConfigSnapshot(hash=digest, study_id=study_id, config=snapshot_of(study)))
         db.flush()
     plan = plan_session(study, order, list(runtime.task.goal_names), seed)
-    session_id = str(uuid.uuid4())
+    session_id = new_uuid()
     db.add(
         StudySession(
             id=session_id,
             study_id=study_id,
             study_group=study.group,
-            participant_id=participant_id or worker_id or f"anon-{uuid.uuid4().hex[:12]}",
+            participant_id=participant_id or worker_id or f"anon-{new_hex(6)}",
             worker_id=worker_id,
             platform=platform,
-            resume_token=secrets.token_urlsafe(24),
+            resume_token=new_token(24),
             cell=cell_key(order),
             pages=plan.pages,
             config_hash=digest,
             simulated=simulated,
             condition_order=order,
             seed=seed,
-            # Prolific expects one code for the study (see flow.completion_code); elsewhere each
-            # session has its own.
+            # The code the participant is shown, decided once: Prolific expects one code for the
+            # study (the same for everyone and on every visit); elsewhere each session has its own.
             completion_code=(study.recruitment.prolific_code if platform == "prolific"
-                             and study.recruitment.prolific_code else secrets.token_hex(4).upper()),
+                             and study.recruitment.prolific_code else new_hex(4).upper()),
             entry_params=entry_params or {},
         )
     )

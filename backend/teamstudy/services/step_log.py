@@ -7,7 +7,7 @@ from typing import Any
 from sqlalchemy.orm import Session
 
 from teamstudy.db.models import Step, Trial
-from teamstudy.services.clock import now_ms
+from teamstudy.core.clock import now_ms
 
 __all__ = ["record_step"]
 

@@ -17,7 +17,7 @@ import numpy as np
 from sqlalchemy.orm import Session
 
 from teamstudy.db.models import StudySession, Trial
-from teamstudy.services.clock import now_ms
+from teamstudy.core.clock import now_ms
 from teamstudy.services.errors import InvalidRequest
 from teamstudy.services.step_log import record_step
 from teamstudy.study.runtime import StudyRuntime

@@ -20,7 +20,8 @@ from teamstudy.core.text_fields import (
     check_text,
 )
 from teamstudy.core.worker_identity import PLATFORMS, normalized_id
-from teamstudy.db.models import StudySession, utcnow
+from teamstudy.db.models import StudySession
+from teamstudy.core.clock import utcnow
 from teamstudy.services import flow, sessions
 from teamstudy.services.errors import Conflict, InvalidRequest, NotFound
 from teamstudy.study.teammates import preference_choices, teammates
@@ -240,7 +241,7 @@ def _render_page(request: Request, session: StudySession, runtime: Any, settings
         name = "practice_over.html"
     else:
         name = "complete.html"
-        context.update(code=flow.completion_code(session, study), mturk=_mturk_form(session, settings),
+        context.update(code=session.completion_code, mturk=_mturk_form(session, settings),
                        prolific_url=_prolific_url(session, runtime, settings))
     return templates.TemplateResponse(request, name, context, status_code=status_code)
 
