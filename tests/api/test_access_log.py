@@ -33,7 +33,7 @@ SID = "0b4f6c1e-8d2a-4c3b-9e7f-5a6b7c8d9e0f"
     ("/s/tasc-nav2?PROLIFIC_PID=5f1e&STUDY_ID=st&SESSION_ID=se&condition=value",
      f"/s/tasc-nav2?PROLIFIC_PID={alias('prolific:5f1e')}&STUDY_ID={alias('st')}&SESSION_ID={alias('se')}&condition=value"),
     (f"/play/{SID}", f"/play/{alias(SID)}"),
-    (f"/api/sessions/{SID.upper()}/actions", f"/api/sessions/{alias(SID)}/actions"),
+    (f"/api/sessions/{SID.upper()}/events", f"/api/sessions/{alias(SID)}/events"),
     (f"/play/{SID}/pages/3", f"/play/{alias(SID)}/pages/3"),
     # Encoded however the client likes, an id is hashed as the app reads it.
     ("/s/x?worker%49d=A%31B+C", f"/s/x?worker%49d={alias('A1B C')}"),  # not an MTurk id: as read

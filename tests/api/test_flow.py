@@ -45,11 +45,11 @@ def play_grid_trial(client, view):
     while view["status"] == "playing":
         t = view["trial"]
         if t.get("awaiting_prediction") is not None:
-            view = client.post(f"/api/sessions/{sid}/predictions", json={
+            view = client.post(f"/api/sessions/{sid}/events", json={"type": "predict", 
                 "step_index": t["awaiting_prediction"], "goal": "B", "confidence": 3 + (t["step_index"] % 2)}).json()
             continue
-        view = client.post(f"/api/sessions/{sid}/actions",
-                           json={"step_index": t["step_index"], "action": "idle"}).json()
+        view = client.post(f"/api/sessions/{sid}/events",
+                           json={"type": "move", "step_index": t["step_index"], "action": "idle"}).json()
     return view
 
 
@@ -62,9 +62,9 @@ def test_nav2_predictions_questionnaire_scoring_and_prolific_return(client, db_u
     # Before predicting, the participant may not move.
     view = client.post(f"/api/sessions/{sid}/trials/0/start").json()
     assert view["trial"]["awaiting_prediction"] == 0 and view["trial"]["legal_moves"] == []
-    r = client.post(f"/api/sessions/{sid}/actions", json={"step_index": 1, "action": "idle"})
+    r = client.post(f"/api/sessions/{sid}/events", json={"type": "move", "step_index": 1, "action": "idle"})
     assert r.status_code == 409 and "which goal" in r.json()["detail"]
-    r = client.post(f"/api/sessions/{sid}/predictions", json={"step_index": 0, "goal": "Z", "confidence": 3})
+    r = client.post(f"/api/sessions/{sid}/events", json={"type": "predict", "step_index": 0, "goal": "Z", "confidence": 3})
     assert r.status_code == 422
     assert view["teammate"] == {"name": "Robot Blue", "color": "#1f5fbf"}  # value: met first
     assert view["trial"]["label"] == "Practice 1 of 1" and view["previous_trial"] is None

@@ -82,7 +82,7 @@ def test_every_participant_response_has_the_headers(researcher_client) -> None:
     assert "/static/js/tower/main.js" in responses["tower task page"].text
     responses["JSON API view"] = c.get(f"/api/sessions/{tower}")
     responses["JSON API 404"] = c.get("/api/sessions/nope")
-    responses["JSON API 422"] = c.post(f"/api/sessions/{tower}/actions", json={"nonsense": 1})
+    responses["JSON API 422"] = c.post(f"/api/sessions/{tower}/events", json={"type": "move", "nonsense": 1})
     for what, r in responses.items():
         assert r.status_code < 500, what
         assert_participant_headers(r, what)

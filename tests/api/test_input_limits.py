@@ -124,10 +124,10 @@ def test_demographics_free_text_with_nul(client, db_url) -> None:
     assert form.status_code == 422
 
 
-@pytest.mark.parametrize("path", ["/api/sessions/a%00b", "/api/sessions/a%00b/actions", "/play/a%00b",
+@pytest.mark.parametrize("path", ["/api/sessions/a%00b", "/api/sessions/a%00b/events", "/play/a%00b",
                                   "/play/a%00b/pages/0", "/s/tasc%00nav1", "/api/studies/x%01/sessions"])
 def test_control_characters_in_the_path_get_422(client, path) -> None:
-    r = client.post(path, json={"step_index": 0, "action": "idle"}) if path.endswith(("actions", "sessions", "/0")) \
+    r = client.post(path, json={"type": "move", "step_index": 0, "action": "idle"}) if path.endswith(("events", "sessions", "/0")) \
         else client.get(path)
     assert r.status_code == 422 and "character that is not allowed" in r.text
 
@@ -136,8 +136,10 @@ def test_step_indices_and_names_are_bounded(client) -> None:
     created = client.post("/api/studies/tasc-nav1/sessions", json={}).json()
     sid = to_trials(client, created)["session_id"]
     for body in ({"step_index": 10**30, "action": "idle"}, {"step_index": 0, "action": "N" * 101},
-                 {"step_index": 0, "action": ""}):
-        assert client.post(f"/api/sessions/{sid}/actions", json=body).status_code == 422
+                 {"step_index": 0, "action": ""}, {"step_index": 0, "action": "idle", "type": "jump"},
+                 {"step_index": 0, "action": "idle", "type": None}):
+        body = {"type": "move", **body}
+        assert client.post(f"/api/sessions/{sid}/events", json=body).status_code == 422
     r = client.post(f"/api/sessions/{sid}/pages/0", json={"answers": {str(i): "1" for i in range(201)}})
     assert r.status_code == 422
 
@@ -176,7 +178,7 @@ def test_wrong_types_are_refused_not_coerced(client, block) -> None:
     created = client.post("/api/studies/tasc-tower/sessions", json={}).json()
     sid = to_trials(client, created)["session_id"]
     client.post(f"/api/sessions/{sid}/trials/0/start")
-    r = client.post(f"/api/sessions/{sid}/press", json={"step_index": 0, "block": block})
+    r = client.post(f"/api/sessions/{sid}/events", json={"type": "press", "step_index": 0, "block": block})
     assert r.status_code == 422
     for seed in ("7", True):
         assert client.post("/api/studies/tasc-nav1/sessions", json={"seed": seed}, headers=SIM).status_code == 422

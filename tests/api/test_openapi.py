@@ -55,14 +55,17 @@ def test_the_document_names_errors_and_choices(client) -> None:
     create = doc["paths"]["/api/studies/{study_id}/sessions"]["post"]["responses"]
     assert sorted(create) == ["201", "403", "404", "413", "422", "503"]
     assert create["422"]["content"]["application/json"]["schema"]["$ref"].endswith("/ErrorBody")
-    move = doc["paths"]["/api/sessions/{session_id}/actions"]["post"]["responses"]
+    move = doc["paths"]["/api/sessions/{session_id}/events"]["post"]["responses"]
     assert "409" in move and "HTTPValidationError" not in str(doc)
     start = doc["paths"]["/s/{study_id}/start"]["post"]["responses"]
     assert "303" in start and "text/html" in start["403"]["content"]
     zipped = doc["paths"]["/api/researcher/export.zip"]["get"]["responses"]["200"]["content"]
     assert list(zipped) == ["application/zip"]
     models = doc["components"]["schemas"]
-    assert "idle" in models["ActionRequest"]["properties"]["action"]["enum"]
-    assert models["PredictionRequest"]["properties"]["goal"]["enum"] == ["A", "B", "C", "D", "T1", "T2", "T3"]
+    assert "idle" in models["MoveEvent"]["properties"]["action"]["enum"]
+    assert models["PredictEvent"]["properties"]["goal"]["enum"] == ["A", "B", "C", "D"]  # the tower asks none
+    # One route takes every task's events, told apart by their type.
+    body = doc["paths"]["/api/sessions/{session_id}/events"]["post"]["requestBody"]["content"]["application/json"]["schema"]
+    assert sorted(body["discriminator"]["mapping"]) == ["drop", "move", "predict", "press"]
     condition = models["NewSession"]["properties"]["condition"]["anyOf"][0]
     assert condition["enum"] == ["effort", "equal", "legibility", "value"]

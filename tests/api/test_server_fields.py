@@ -43,13 +43,13 @@ def test_a_real_drag_cannot_claim_its_own_duration(client) -> None:
     created = client.post("/api/studies/tasc-tower/sessions", json={}).json()
     sid = to_trials(client, created)["session_id"]
     client.post(f"/api/sessions/{sid}/trials/0/start")
-    client.post(f"/api/sessions/{sid}/press", json={"step_index": 0, "block": 0})
-    r = client.post(f"/api/sessions/{sid}/drop", json={"step_index": 0, "block": 0, "to": "prep", "drag_ms": 0})
+    client.post(f"/api/sessions/{sid}/events", json={"type": "press", "step_index": 0, "block": 0})
+    r = client.post(f"/api/sessions/{sid}/events", json={"type": "drop", "step_index": 0, "block": 0, "to": "prep", "drag_ms": 0})
     assert r.status_code == 403 and "drag_ms" in r.json()["detail"]
     # Nothing was applied: the step is still open, and a drop without drag_ms ends it.
     view = client.get(f"/api/sessions/{sid}").json()
     assert view["trial"]["step_index"] == 0 and view["trial"]["pending"] is not None
-    r = client.post(f"/api/sessions/{sid}/drop", json={"step_index": 0, "block": 0, "to": "prep"})
+    r = client.post(f"/api/sessions/{sid}/events", json={"type": "drop", "step_index": 0, "block": 0, "to": "prep"})
     assert r.status_code == 200 and r.json()["trial"]["step_index"] == 1
 
 

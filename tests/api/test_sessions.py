@@ -32,8 +32,8 @@ def test_a_trial_starts_with_the_robot_and_every_move_is_stored(client, db_url) 
     assert trial["next_actor"] == "human" and trial["step_index"] == 1
     assert started["events"][0]["from"] == {"x": 4, "y": 1}  # the study's start cell
     move = next(m for m in trial["legal_moves"] if m["action"] != "idle")
-    reply = client.post(f"/api/sessions/{sid}/actions",
-                        json={"step_index": 1, "action": move["action"]}).json()
+    reply = client.post(f"/api/sessions/{sid}/events",
+                        json={"type": "move", "step_index": 1, "action": move["action"]}).json()
     assert [e["actor"] for e in reply["events"]] == ["human", "robot"]
     assert reply["events"][0]["to"] == {"x": move["x"], "y": move["y"]}
     assert reply["trial"]["step_index"] == 3
@@ -53,10 +53,10 @@ def test_a_trial_starts_with_the_robot_and_every_move_is_stored(client, db_url) 
 def test_a_retried_or_stale_request_gets_409_and_changes_nothing(client, db_url) -> None:
     sid = new_session(client)["session_id"]
     trial = client.post(f"/api/sessions/{sid}/trials/0/start").json()["trial"]
-    body = {"step_index": trial["step_index"], "action": "idle"}
-    assert client.post(f"/api/sessions/{sid}/actions", json=body).status_code == 200
+    body = {"type": "move", "step_index": trial["step_index"], "action": "idle"}
+    assert client.post(f"/api/sessions/{sid}/events", json=body).status_code == 200
     before = count_steps(db_url)
-    again = client.post(f"/api/sessions/{sid}/actions", json=body)
+    again = client.post(f"/api/sessions/{sid}/events", json=body)
     assert again.status_code == 409
     assert "expected step 3, got 1" in again.json()["detail"]
     assert again.json()["state"]["trial"]["step_index"] == 3
@@ -72,16 +72,16 @@ def test_illegal_and_unknown_actions_get_422_and_change_nothing(client, db_url) 
     pos = (trial["position"]["x"], trial["position"]["y"])
     illegal = [a for a in ("N", "NE", "E", "SE", "S", "SW", "W", "NW") if a not in legal]
     if illegal:
-        r = client.post(f"/api/sessions/{sid}/actions", json={"step_index": 1, "action": illegal[0]})
+        r = client.post(f"/api/sessions/{sid}/events", json={"type": "move", "step_index": 1, "action": illegal[0]})
         assert r.status_code == 422
         assert str(apply_move(pos, illegal[0])) not in r.json()["detail"]
         assert "leaves the grid or enters an obstacle" in r.json()["detail"]
-    r = client.post(f"/api/sessions/{sid}/actions", json={"step_index": 1, "action": "jump"})
+    r = client.post(f"/api/sessions/{sid}/events", json={"type": "move", "step_index": 1, "action": "jump"})
     assert r.status_code == 422
     assert r.json()["detail"] == "unknown action 'jump'; this task's actions are idle, N, NE, E, SE, S, SW, W, NW"
-    r = client.post(f"/api/sessions/{sid}/actions", json={"step_index": -1, "action": "idle"})
+    r = client.post(f"/api/sessions/{sid}/events", json={"type": "move", "step_index": -1, "action": "idle"})
     assert r.status_code == 422
-    r = client.post(f"/api/sessions/{sid}/actions", json={"step_index": 1})
+    r = client.post(f"/api/sessions/{sid}/events", json={"type": "move", "step_index": 1})
     assert r.status_code == 422 and "action" in r.json()["detail"]
     assert count_steps(db_url) == before
 
@@ -122,18 +122,18 @@ def test_moves_off_the_grid_or_into_an_obstacle_get_422(tmp_path, db_url) -> Non
         assert view["trial"]["next_actor"] == "human"  # this study lets the human move first
         assert {m["action"] for m in view["trial"]["legal_moves"]} == {"idle", "N", "S", "SE", "NE"}
         for action, where in (("E", "(0, 1)"), ("W", "(0, 1)"), ("NW", "(0, 1)")):
-            r = client.post(f"/api/sessions/{sid}/actions", json={"step_index": 0, "action": action})
+            r = client.post(f"/api/sessions/{sid}/events", json={"type": "move", "step_index": 0, "action": action})
             assert r.status_code == 422
             assert r.json()["detail"] == f"{action} from {where} leaves the grid or enters an obstacle"
         assert count_steps(db_url) == 0
-        r = client.post(f"/api/sessions/{sid}/actions", json={"step_index": 0, "action": "N"})
+        r = client.post(f"/api/sessions/{sid}/events", json={"type": "move", "step_index": 0, "action": "N"})
         assert r.status_code == 200 and r.json()["previous_trial"]["status"] == "succeeded"
         assert count_steps(db_url) == 1  # the human reached A: no robot reply
 
 
 def test_moves_before_a_trial_starts_or_after_the_end_are_refused(client) -> None:
     sid = new_session(client)["session_id"]
-    r = client.post(f"/api/sessions/{sid}/actions", json={"step_index": 0, "action": "idle"})
+    r = client.post(f"/api/sessions/{sid}/events", json={"type": "move", "step_index": 0, "action": "idle"})
     assert r.status_code == 409 and "has not started" in r.json()["detail"]
     r = client.post(f"/api/sessions/{sid}/trials/2/start")
     assert r.status_code == 409 and "current trial is 0" in r.json()["detail"]
@@ -147,7 +147,7 @@ def test_moves_before_a_trial_starts_or_after_the_end_are_refused(client) -> Non
 
 def test_unknown_things_get_clear_errors(client) -> None:
     assert client.get("/api/sessions/nope").status_code == 404
-    assert client.post("/api/sessions/nope/actions", json={"step_index": 0, "action": "idle"}).status_code == 404
+    assert client.post("/api/sessions/nope/events", json={"type": "move", "step_index": 0, "action": "idle"}).status_code == 404
     r = client.post("/api/studies/nope/sessions", json={})
     assert r.status_code == 404 and "no study 'nope'" in r.json()["detail"]
     r = client.post("/api/studies/tasc-nav1/sessions", json={"condition": "fast"})
@@ -182,8 +182,8 @@ def test_a_finished_trial_records_its_measures(client, db_url) -> None:
         # Greedy Chebyshev step toward the goal (nav 1's walls never trap this from the start).
         best = min(t["legal_moves"], key=lambda m: (max(abs(m["x"] - goal["x"]), abs(m["y"] - goal["y"])),
                                                      abs(m["x"] - goal["x"]) + abs(m["y"] - goal["y"])))
-        view = client.post(f"/api/sessions/{sid}/actions",
-                           json={"step_index": t["step_index"], "action": best["action"]}).json()
+        view = client.post(f"/api/sessions/{sid}/events",
+                           json={"type": "move", "step_index": t["step_index"], "action": best["action"]}).json()
     # The practice trial is followed by the page that says the real trials begin (issue 8).
     assert view["status"] == "page" and view["page"]["kind"] == "practice_over"
     assert view["previous_trial"]["status"] == "succeeded"

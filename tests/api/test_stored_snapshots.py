@@ -30,8 +30,8 @@ def test_an_old_snapshot_with_a_typo_still_runs_and_exports(client, db_url, cata
         db.commit()
     view = to_trials(client, client.get(f"/api/sessions/{sid}").json())
     view = client.post(f"/api/sessions/{sid}/trials/{view['trial']['index']}/start").json()
-    moved = client.post(f"/api/sessions/{sid}/actions",
-                        json={"step_index": view["trial"]["step_index"], "action": "idle"})
+    moved = client.post(f"/api/sessions/{sid}/events",
+                        json={"type": "move", "step_index": view["trial"]["step_index"], "action": "idle"})
     assert moved.status_code == 200 and moved.json()["trial"]["step_index"] > view["trial"]["step_index"]
     with session_factory(db_url)() as db:
         export_all(db, tmp_path, key=b"k")

@@ -44,15 +44,15 @@ def edit_trial(db_url, sid, **changes):
 
 def test_a_time_step_is_two_rows_and_the_meter_adds_rate_times_drag(client, db_url) -> None:
     sid, view = start(client)
-    pressed = client.post(f"/api/sessions/{sid}/press", json={"step_index": 0, "block": 5}).json()
+    pressed = client.post(f"/api/sessions/{sid}/events", json={"type": "press", "step_index": 0, "block": 5}).json()
     robot = pressed["robot"]
     assert robot["block"] != 5 and robot["from"] == "storage" and robot["to"] == "prep"
-    again = client.post(f"/api/sessions/{sid}/press", json={"step_index": 0, "block": 5}).json()
+    again = client.post(f"/api/sessions/{sid}/events", json={"type": "press", "step_index": 0, "block": 5}).json()
     assert again["robot"] == robot  # a retried press returns the same plan
-    other = client.post(f"/api/sessions/{sid}/press", json={"step_index": 0, "block": 4})
+    other = client.post(f"/api/sessions/{sid}/events", json={"type": "press", "step_index": 0, "block": 4})
     assert other.status_code == 409
-    dropped = client.post(f"/api/sessions/{sid}/drop",
-                          json={"step_index": 0, "block": 5, "to": "prep", "drag_ms": 1500}, headers=SIM).json()
+    dropped = client.post(f"/api/sessions/{sid}/events",
+                          json={"type": "drop", "step_index": 0, "block": 5, "to": "prep", "drag_ms": 1500}, headers=SIM).json()
     assert dropped["trial"]["exhaustion"] == pytest.approx(RATE * 1.5)
     assert sorted(dropped["trial"]["state"]["prep"]) == sorted([5, robot["block"]])
     rows = steps_of(db_url, sid)
@@ -67,7 +67,7 @@ def test_a_time_step_is_two_rows_and_the_meter_adds_rate_times_drag(client, db_u
     assert bot.state_before == human.state_after
     assert bot.decision["predicted_human_action"] == "place_prep:5"
     assert all(a.split(":")[-1] != "5" for a in bot.decision["candidates"])
-    retry = client.post(f"/api/sessions/{sid}/drop", json={"step_index": 0, "block": 5, "to": "prep"})
+    retry = client.post(f"/api/sessions/{sid}/events", json={"type": "drop", "step_index": 0, "block": 5, "to": "prep"})
     assert retry.status_code == 409 and len(steps_of(db_url, sid)) == 2
 
 
@@ -80,10 +80,10 @@ def clock():
 
 def drag(client, sid, clock, step, block, to, server_ms, **body):
     """Press, let ``server_ms`` pass on the server's clock, drop; returns the drop's reply."""
-    pressed = client.post(f"/api/sessions/{sid}/press", json={"step_index": step, "block": block})
+    pressed = client.post(f"/api/sessions/{sid}/events", json={"type": "press", "step_index": step, "block": block})
     assert pressed.status_code == 200, pressed.text
     clock.advance(server_ms)
-    r = client.post(f"/api/sessions/{sid}/drop", json={"step_index": step, "block": block, "to": to, **body})
+    r = client.post(f"/api/sessions/{sid}/events", json={"type": "drop", "step_index": step, "block": block, "to": to, **body})
     assert r.status_code == 200, r.text
     return r.json()
 
@@ -147,21 +147,21 @@ def test_a_lost_step_and_the_idle_timeout_charge_nothing(client, db_url, clock) 
 def test_a_lost_step_moves_nothing(client, db_url, clock) -> None:
     # "resume" charges nothing, so it may not carry a move: a free move otherwise.
     sid, _ = start(client, simulated=False)
-    assert client.post(f"/api/sessions/{sid}/press", json={"step_index": 0, "block": 2}).status_code == 200
+    assert client.post(f"/api/sessions/{sid}/events", json={"type": "press", "step_index": 0, "block": 2}).status_code == 200
     clock.advance(9000)
-    r = client.post(f"/api/sessions/{sid}/drop", json={"step_index": 0, "block": 2, "to": "prep", "input": "resume"})
+    r = client.post(f"/api/sessions/{sid}/events", json={"type": "drop", "step_index": 0, "block": 2, "to": "prep", "input": "resume"})
     assert r.status_code == 422 and "'to' must be null" in r.json()["detail"]
     assert steps_of(db_url, sid) == []
-    view = client.post(f"/api/sessions/{sid}/drop", json={"step_index": 0, "block": 2, "to": "prep"}).json()
+    view = client.post(f"/api/sessions/{sid}/events", json={"type": "drop", "step_index": 0, "block": 2, "to": "prep"}).json()
     assert view["trial"]["exhaustion"] == pytest.approx(RATE * 9.0)  # the honest drop, by the clock
 
 
 def test_a_simulation_client_gives_the_drag_time_and_the_cap_still_holds(client, db_url, clock) -> None:
     sid, _ = start(client)
-    client.post(f"/api/sessions/{sid}/press", json={"step_index": 0, "block": 0})
+    client.post(f"/api/sessions/{sid}/events", json={"type": "press", "step_index": 0, "block": 0})
     clock.advance(5)
-    view = client.post(f"/api/sessions/{sid}/drop", headers=SIM,
-                       json={"step_index": 0, "block": 0, "to": "prep", "drag_ms": 12_000}).json()
+    view = client.post(f"/api/sessions/{sid}/events", headers=SIM,
+                       json={"type": "drop", "step_index": 0, "block": 0, "to": "prep", "drag_ms": 12_000}).json()
     assert view["trial"]["exhaustion"] == pytest.approx(RATE * 10)
     details = steps_of(db_url, sid)[0].details
     assert (details["server_ms"], details["sim_ms"], details["charged_ms"]) == (5, 12_000, 10_000)
@@ -169,25 +169,25 @@ def test_a_simulation_client_gives_the_drag_time_and_the_cap_still_holds(client,
 
 def test_page_times_that_do_not_belong_to_the_drop_are_refused(client, db_url) -> None:
     sid, _ = start(client, simulated=False)
-    client.post(f"/api/sessions/{sid}/press", json={"step_index": 0, "block": None})
-    r = client.post(f"/api/sessions/{sid}/drop", json={"step_index": 0, "block": None, "to": None, "held_ms": 10})
+    client.post(f"/api/sessions/{sid}/events", json={"type": "press", "step_index": 0, "block": None})
+    r = client.post(f"/api/sessions/{sid}/events", json={"type": "drop", "step_index": 0, "block": None, "to": None, "held_ms": 10})
     assert r.status_code == 422 and "held_ms" in r.json()["detail"]
-    r = client.post(f"/api/sessions/{sid}/drop", json={"step_index": 0, "block": None, "to": None, "input": "keyboard"})
+    r = client.post(f"/api/sessions/{sid}/events", json={"type": "drop", "step_index": 0, "block": None, "to": None, "input": "keyboard"})
     assert r.status_code == 422 and "keyboard" in r.json()["detail"]
-    r = client.post(f"/api/sessions/{sid}/drop", json={"step_index": 0, "block": None, "to": None, "held_ms": -1})
+    r = client.post(f"/api/sessions/{sid}/events", json={"type": "drop", "step_index": 0, "block": None, "to": None, "held_ms": -1})
     assert r.status_code == 422
-    r = client.post(f"/api/sessions/{sid}/drop", json={"step_index": 0, "block": None, "to": None, "input": "mouse"})
+    r = client.post(f"/api/sessions/{sid}/events", json={"type": "drop", "step_index": 0, "block": None, "to": None, "input": "mouse"})
     assert r.status_code == 422
     assert steps_of(db_url, sid) == []  # nothing was applied: the step is still under way
-    assert client.post(f"/api/sessions/{sid}/drop", json={"step_index": 0, "block": None, "to": None}).status_code == 200
+    assert client.post(f"/api/sessions/{sid}/events", json={"type": "drop", "step_index": 0, "block": None, "to": None}).status_code == 200
 
 
 def test_illegal_drops_and_releases_are_idle(client, db_url) -> None:
     sid, _ = start(client)
-    client.post(f"/api/sessions/{sid}/press", json={"step_index": 0, "block": 3})
-    client.post(f"/api/sessions/{sid}/drop", json={"step_index": 0, "block": 3, "to": "table", "drag_ms": 400}, headers=SIM)
-    client.post(f"/api/sessions/{sid}/press", json={"step_index": 1, "block": 3})
-    client.post(f"/api/sessions/{sid}/drop", json={"step_index": 1, "block": 3, "to": None, "drag_ms": 200}, headers=SIM)
+    client.post(f"/api/sessions/{sid}/events", json={"type": "press", "step_index": 0, "block": 3})
+    client.post(f"/api/sessions/{sid}/events", json={"type": "drop", "step_index": 0, "block": 3, "to": "table", "drag_ms": 400}, headers=SIM)
+    client.post(f"/api/sessions/{sid}/events", json={"type": "press", "step_index": 1, "block": 3})
+    client.post(f"/api/sessions/{sid}/events", json={"type": "drop", "step_index": 1, "block": 3, "to": None, "drag_ms": 200}, headers=SIM)
     human = [r for r in steps_of(db_url, sid) if r.actor == "human"]
     assert [h.action for h in human] == ["idle", "idle"]  # storage -> table is not a move
     assert [h.details["drop"] for h in human] == ["table", None]
@@ -195,28 +195,28 @@ def test_illegal_drops_and_releases_are_idle(client, db_url) -> None:
 
 def test_errors_are_clear_and_change_nothing(client, db_url) -> None:
     sid, _ = start(client)
-    r = client.post(f"/api/sessions/{sid}/drop", json={"step_index": 0, "block": 1, "to": "prep"})
+    r = client.post(f"/api/sessions/{sid}/events", json={"type": "drop", "step_index": 0, "block": 1, "to": "prep"})
     assert r.status_code == 409 and "press a block first" in r.json()["detail"]
-    r = client.post(f"/api/sessions/{sid}/press", json={"step_index": 0, "block": 9})
+    r = client.post(f"/api/sessions/{sid}/events", json={"type": "press", "step_index": 0, "block": 9})
     assert r.status_code == 422 and r.json()["detail"] == "unknown block 9; blocks are 0 to 6"
-    client.post(f"/api/sessions/{sid}/press", json={"step_index": 0, "block": 1})
-    r = client.post(f"/api/sessions/{sid}/drop", json={"step_index": 0, "block": 2, "to": "prep"})
+    client.post(f"/api/sessions/{sid}/events", json={"type": "press", "step_index": 0, "block": 1})
+    r = client.post(f"/api/sessions/{sid}/events", json={"type": "drop", "step_index": 0, "block": 2, "to": "prep"})
     assert r.status_code == 422 and "the press was block 1" in r.json()["detail"]
-    r = client.post(f"/api/sessions/{sid}/drop", json={"step_index": 0, "block": 1, "to": "roof"})
+    r = client.post(f"/api/sessions/{sid}/events", json={"type": "drop", "step_index": 0, "block": 1, "to": "roof"})
     assert r.status_code == 422
-    r = client.post(f"/api/sessions/{sid}/actions", json={"step_index": 0, "action": "idle"})
-    assert r.status_code == 409 and "press and drop" in r.json()["detail"]
+    r = client.post(f"/api/sessions/{sid}/events", json={"type": "move", "step_index": 0, "action": "idle"})
+    assert r.status_code == 409 and r.json()["detail"] == "this task has no 'move' events; its events are press, drop"
     assert steps_of(db_url, sid) == []
 
 
 def test_a_robot_move_made_illegal_by_the_participant_is_void(client, db_url) -> None:
     sid, _ = start(client)
     edit_trial(db_url, sid, table=[5], prep=[2])
-    client.post(f"/api/sessions/{sid}/press", json={"step_index": 0, "block": 2})
+    client.post(f"/api/sessions/{sid}/events", json={"type": "press", "step_index": 0, "block": 2})
     # Make the robot's plan take block 5 off the table; the participant then stacks 2 on it.
     edit_trial(db_url, sid, pending_chosen="removeblock_table:5")
-    view = client.post(f"/api/sessions/{sid}/drop",
-                       json={"step_index": 0, "block": 2, "to": "table", "drag_ms": 500}, headers=SIM).json()
+    view = client.post(f"/api/sessions/{sid}/events",
+                       json={"type": "drop", "step_index": 0, "block": 2, "to": "table", "drag_ms": 500}, headers=SIM).json()
     human, bot = steps_of(db_url, sid)
     assert human.action == "place_table:2" and bot.action == "removeblock_table:5"
     assert bot.details == {"void": True} and bot.state_after == bot.state_before
@@ -227,9 +227,9 @@ def test_a_robot_move_made_illegal_by_the_participant_is_void(client, db_url) ->
 def test_at_the_limit_the_tower_starts_over(client, db_url) -> None:
     sid, _ = start(client)
     edit_trial(db_url, sid, table=[5, 2], exhaustion=99.0)
-    client.post(f"/api/sessions/{sid}/press", json={"step_index": 0, "block": 1})
-    view = client.post(f"/api/sessions/{sid}/drop",
-                       json={"step_index": 0, "block": 1, "to": "prep", "drag_ms": 1000}, headers=SIM).json()
+    client.post(f"/api/sessions/{sid}/events", json={"type": "press", "step_index": 0, "block": 1})
+    view = client.post(f"/api/sessions/{sid}/events",
+                       json={"type": "drop", "step_index": 0, "block": 1, "to": "prep", "drag_ms": 1000}, headers=SIM).json()
     assert view["trial"]["state"] == {"storage": list(range(7)), "prep": [], "table": []}
     assert view["trial"]["exhaustion"] == 0 and view["trial"]["restarts"] == 1
     assert any(e["action"] == "restart" for e in view["events"])
@@ -252,8 +252,8 @@ def test_a_built_tower_records_its_measures(client, db_url) -> None:
         else:
             block = target[run]
             to = "table" if block in state["prep"] else "prep"
-        client.post(f"/api/sessions/{sid}/press", json={"step_index": t["step_index"], "block": block})
-        view = client.post(f"/api/sessions/{sid}/drop", json={
+        client.post(f"/api/sessions/{sid}/events", json={"type": "press", "step_index": t["step_index"], "block": block})
+        view = client.post(f"/api/sessions/{sid}/events", json={"type": "drop", 
             "step_index": t["step_index"], "block": block, "to": to, "drag_ms": 700}, headers=SIM).json()
         drags += 1
     assert view["previous_trial"]["status"] == "succeeded"

@@ -13,7 +13,7 @@ from teamstudy.core.settings import REPO_ROOT
 from teamstudy.db.engine import session_factory
 from teamstudy.services.export import export_all
 from teamstudy.sim.runner import simulate
-from teamstudy.sim.tower_human import DragModel
+from teamstudy.tasks.tower.participant import DragModel
 from teamstudy.study.loader import load_study
 
 

@@ -15,16 +15,15 @@ __all__ = ["install_openapi"]
 
 
 def _names(catalog: StudyCatalog) -> dict[tuple[str, str], list[str]]:
-    conditions: set[str] = set()
-    goals: set[str] = set()
-    actions: set[str] = set()
+    """(model, field) -> the names it may take: conditions, and what each task's adapter says of
+    its events (``event_names``: e.g. a move's action, a prediction's goal)."""
+    names: dict[tuple[str, str], set[str]] = {("NewSession", "condition"): set()}
     for study_id, study in catalog.studies.items():
-        conditions.update(c.name for c in study.conditions)
-        task = catalog.runtime_for_loaded(study_id).task
-        goals.update(task.goal_names)
-        actions.update(task.actions)
-    return {("NewSession", "condition"): sorted(conditions), ("PredictionRequest", "goal"): sorted(goals),
-            ("ActionRequest", "action"): sorted(actions)}
+        names[("NewSession", "condition")].update(c.name for c in study.conditions)
+        adapter = catalog.runtime_for_loaded(study_id).adapter
+        for key, values in getattr(adapter, "event_names", dict)().items():
+            names.setdefault(key, set()).update(values)
+    return {key: sorted(values) for key, values in names.items()}
 
 
 def _set_enum(prop: dict[str, Any], values: list[str]) -> None:

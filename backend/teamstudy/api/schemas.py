@@ -9,10 +9,7 @@ from pydantic import BaseModel, ConfigDict, Field, model_validator
 from teamstudy.core.worker_identity import normalized_id
 from teamstudy.core.text_fields import ANSWERS_MAX, FreeText, ItemId, Name, RecruitmentId, Token
 
-STEP_INDEX_MAX = 1_000_000
-BLOCK_MAX = 1000
-
-__all__ = ["ActionRequest", "DropRequest", "NewSession", "PageAnswers", "PredictionRequest", "PressRequest"]
+__all__ = ["NewSession", "PageAnswers", "SERVER_FIELDS"]
 
 
 # The fields of NewSession that belong to the server: only a client sending the simulation key
@@ -58,50 +55,6 @@ class NewSession(BaseModel):
         return {names[k]: v for k, v in self.model_dump(include=set(names)).items() if v}
 
 
-class ActionRequest(BaseModel):
-    model_config = ConfigDict(extra="forbid", strict=True)  # "1", 1.0 and true are not 1
-
-    step_index: int = Field(ge=0, le=STEP_INDEX_MAX, description="the step index this move is expected to take")
-    action: Name
-
-
-class PressRequest(BaseModel):
-    """A press on a block begins a tower time step; ``block: null`` is the idle timeout."""
-
-    model_config = ConfigDict(extra="forbid", strict=True)  # "1", 1.0 and true are not 1
-
-    step_index: int = Field(ge=0, le=STEP_INDEX_MAX)
-    block: int | None = Field(None, ge=0, le=BLOCK_MAX)
-
-
-class DropRequest(BaseModel):
-    """The drop ends the time step: the pressed block and the area under it (null: no move).
-
-    The meter is charged the smallest of the server's press-to-drop time, ``held_ms`` and the
-    study's ``drag_cap_s`` (a keyboard move: the time a drag at the speed cap takes; a resumed
-    step: nothing); see ``tasks.tower.pacing.charge_drag``.
-    """
-
-    model_config = ConfigDict(extra="forbid", strict=True)  # "1", 1.0 and true are not 1
-
-    step_index: int = Field(ge=0, le=STEP_INDEX_MAX)
-    block: int | None = Field(None, ge=0, le=BLOCK_MAX)
-    to: Literal["storage", "prep", "table"] | None = None
-    drag_ms: int | None = Field(
-        None, ge=0, le=600_000,
-        description="simulation clients only: the drag's duration in place of the server's clock",
-    )
-    held_ms: int | None = Field(
-        None, ge=0, le=600_000,
-        description="pointer drags: pointer-down to pointer-up as the page measured it (ms)",
-    )
-    input: Literal["pointer", "keyboard", "resume"] = Field(
-        "pointer",
-        description="how the drop was made: a pointer drag, the keyboard, or a step the page lost "
-        "(a reload while a block was held)",
-    )
-
-
 class PageAnswers(BaseModel):
     """A form page's answers by item id (Likert items 1..points; ``choice``/``why``; ``age``/``gender``)."""
 
@@ -110,9 +63,3 @@ class PageAnswers(BaseModel):
     answers: dict[ItemId, FreeText] = Field({}, max_length=ANSWERS_MAX)
 
 
-class PredictionRequest(BaseModel):
-    model_config = ConfigDict(extra="forbid", strict=True)  # "1", 1.0 and true are not 1
-
-    step_index: int = Field(ge=0, le=STEP_INDEX_MAX, description="the robot move this prediction follows")
-    goal: Name
-    confidence: int = Field(ge=1, le=5)

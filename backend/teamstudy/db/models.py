@@ -95,6 +95,8 @@ class Trial(Base):
     task_time_ms: Mapped[int | None] = mapped_column(BigInteger, nullable=True)
     exhaustion: Mapped[float | None] = mapped_column(Float, nullable=True)
     restarts: Mapped[int | None] = mapped_column(Integer, nullable=True)
+    # A task's own measures beyond the columns above (tasks/play.py, PlayAdapter.measures).
+    measures: Mapped[dict[str, Any] | None] = mapped_column(JSON, nullable=True)
 
 
 class Step(Base):

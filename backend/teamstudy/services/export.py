@@ -27,6 +27,8 @@ from sqlalchemy.orm import Session
 from teamstudy.core.worker_identity import worker_key
 from teamstudy.db.models import Prediction, Response, Step, StudySession
 from teamstudy.services.records import load_records
+from teamstudy.services.trial_play import measures_of
+from teamstudy.tasks.registry import PLUGINS
 
 __all__ = [
     "ExportSummary", "PARTICIPANT_COLUMNS", "STEP_COLUMNS", "TRIAL_COLUMNS", "export_all",
@@ -38,12 +40,14 @@ PARTICIPANT_COLUMNS = [
     "status", "simulated", "excluded", "exclusion_reasons", "worker_id", "assignment_id", "hit_id",
     "prolific_study_id", "prolific_session_id", "seed", "created_at", "finished_at", "config_hash",
 ]
+# The shared columns, then each registered task's own (tasks/plugin.py), in registry order.
 TRIAL_COLUMNS = [
     "participant_id", "session_id", "study", "condition", "trial_index", "practice", "goal",
     "status", "reward", "task_time_s", "path_length", "human_moves", "robot_moves",
-    "human_counter_moves", "first_correct_prediction", "confidence_changes", "exhaustion_pct",
-    "restarts", "started_at", "ended_at", "config_hash", "simulated", "excluded",
+    *(c for p in PLUGINS.values() for c in p.trial_columns),
+    "started_at", "ended_at", "config_hash", "simulated", "excluded",
 ]
+TASK_TRIAL_COLUMNS = [c for p in PLUGINS.values() for c in p.trial_columns]
 STEP_COLUMNS = [
     "participant_id", "session_id", "study", "condition", "trial_index", "goal", "step_index",
     "actor", "state_before", "action", "state_after", "reward", "t_ms", "decision", "details",
@@ -130,15 +134,6 @@ class _Writer:
         self.rows += 1
 
 
-def _nav2_measures(predictions: list[Prediction]) -> tuple[Any, Any]:
-    """First correct prediction (robot moves seen) and confidence changes (rating went up or down)."""
-    if not predictions:
-        return "", ""
-    first = next((p.robot_move for p in predictions if p.correct), "")
-    changes = sum(1 for a, b in zip(predictions, predictions[1:]) if a.confidence != b.confidence)
-    return first, changes
-
-
 def export_all(
     db: Session, out: Path, *, study_id: str | None = None, key: bytes = b"", raw_ids: bool = False,
     include_simulated: bool = True,
@@ -181,12 +176,13 @@ def export_all(
         w = _Writer(fh, TRIAL_COLUMNS)
         for t in trials:
             s = sessions[t.session_id]
-            first, changes = _nav2_measures(preds_of.get((t.session_id, t.trial_index), []))
+            task = PLUGINS.get(configs[s.config_hash].task.type)
+            own = task.trial_values(measures_of(t), preds_of.get((t.session_id, t.trial_index), [])) if task else {}
             w.row([
                 who(s), s.id, s.study_id, t.condition, t.trial_index, int(t.practice), t.goal, t.status,
                 _blank(t.reward), "" if t.task_time_ms is None else t.task_time_ms / 1000.0,
                 _blank(t.path_length), _blank(t.human_moves), _blank(t.robot_moves),
-                _blank(t.counter_moves), first, changes, _blank(t.exhaustion), _blank(t.restarts),
+                *(_blank(own.get(c)) for c in TASK_TRIAL_COLUMNS),
                 _iso(t.started_at), _iso(t.ended_at), s.config_hash, int(s.simulated),
                 int(bool(reasons[s.id])),
             ])

@@ -1,4 +1,5 @@
-"""What a participant's page is shown: the task, the car, whose turn, the legal moves.
+"""What a participant's page is shown: the page, the trial and its place, the teammate; the task's
+own fields come from its play adapter (``task_view``, ``trial_view``).
 
 The condition and the robot's weights are never included (participants are blind to condition).
 """
@@ -11,17 +12,12 @@ from sqlalchemy import select
 from sqlalchemy.orm import Session
 
 from teamstudy.db.models import StudySession, Trial
+from teamstudy.services.trial_play import play_of
 from teamstudy.study.runtime import StudyRuntime
 from teamstudy.study.schema import Robot
 from teamstudy.study.teammates import preference_choices, teammates
-from teamstudy.tasks.gridworld.rules import apply_move
-from teamstudy.tasks.tower.rules import MOVE_AREAS, TowerState, parse_action
 
 __all__ = ["session_view"]
-
-
-def _cell(c: tuple[int, int]) -> dict[str, int]:
-    return {"x": c[0], "y": c[1]}
 
 
 def _outcome(trial: Trial) -> dict[str, Any]:
@@ -64,52 +60,6 @@ def _form(runtime: StudyRuntime, page: dict[str, Any], order: list[str]) -> dict
     return {"kind": kind}
 
 
-def _tower_task(runtime: StudyRuntime) -> dict[str, Any]:
-    """The tower as the page draws it, and the pacing it needs to project the meter during a drag
-    (``exhaustion_rate`` percent per second held, at most ``drag_cap_ms``); the server's value
-    replaces the projection at the drop."""
-    spec, pacing = runtime.task.spec, runtime.task.pacing  # type: ignore[union-attr]
-    return {
-        "type": runtime.config.task.type,
-        "blocks": [
-            {"id": b, "color": spec.colors[b], "size": spec.sizes[b], "units": spec.size_units(b)}
-            for b in range(spec.n_blocks)
-        ],
-        "distances": {"storage_prep": spec.distance_storage_prep, "prep_table": spec.distance_prep_table},
-        "speed_cap": pacing.speed_cap,
-        "idle_timeout_ms": int(pacing.idle_timeout_s * 1000),
-        "exhaustion_limit": pacing.exhaustion_limit,
-        "exhaustion_rate": pacing.exhaustion_rate,
-        "drag_cap_ms": pacing.cap_ms,
-        "participant_knows_goal": runtime.config.task.participant_knows_goal,
-    }
-
-
-def _tower_trial(runtime: StudyRuntime, trial: Trial, knows_goal: bool) -> dict[str, Any]:
-    data = trial.task_state or {}
-    spec = runtime.task.spec  # type: ignore[union-attr]
-    state = TowerState.from_json(data)
-    drops: dict[str, list[str]] = {}
-    for b in range(spec.n_blocks):
-        targets = []
-        for action in runtime.task.block_moves(state, b):  # type: ignore[union-attr]
-            parsed = parse_action(action)
-            assert parsed is not None
-            targets.append(MOVE_AREAS[parsed[0]][1])
-        drops[str(b)] = targets
-    pending = data.get("pending")
-    return {
-        "state": state.to_json(spec.n_blocks),
-        "target": list(spec.tower(trial.goal)) if knows_goal else None,
-        "exhaustion": data.get("exhaustion", 0.0),
-        "restarts": data.get("restarts", 0),
-        "reward": data.get("reward", 0.0),
-        "legal_drops": drops,
-        "pending": None if pending is None else {"block": pending["block"],
-                                                  "started_by": pending["started_by"]},
-    }
-
-
 def session_view(db: Session, session: StudySession, runtime: StudyRuntime) -> dict[str, Any]:
     trials = db.scalars(
         select(Trial).where(Trial.session_id == session.id).order_by(Trial.trial_index)
@@ -119,7 +69,7 @@ def session_view(db: Session, session: StudySession, runtime: StudyRuntime) -> d
         "session_id": session.id,
         "study_id": session.study_id,
         "trial_count": len(trials),
-        "task": _tower_task(runtime) if runtime.is_tower else _grid_task(runtime),
+        "task": runtime.adapter.task_view(),
         "previous_trial": None,
         "trial": None,
     }
@@ -152,42 +102,7 @@ def session_view(db: Session, session: StudySession, runtime: StudyRuntime) -> d
         "goal": trial.goal if knows_goal else None,
         "step_index": trial.next_step,
     }
-    if runtime.is_tower:
-        if trial.status == "active":
-            info.update(_tower_trial(runtime, trial, knows_goal))
-        elif knows_goal:
-            info["target"] = list(runtime.task.spec.tower(trial.goal))  # type: ignore[union-attr]
-    elif trial.status == "active" and trial.task_state:
-        state = trial.task_state
-        position = (int(state["x"]), int(state["y"]))
-        your_turn = state["next_actor"] == "human"
-        info.update(
-            awaiting_prediction=state.get("awaiting_prediction"),
-            position=_cell(position),
-            next_actor=state["next_actor"],
-            moves=state["moves"],
-            reward=state["reward"],
-            legal_moves=[
-                {"action": a, **_cell(apply_move(position, a))}
-                for a in runtime.task.legal_actions(position)  # type: ignore[arg-type]
-            ]
-            if your_turn and state.get("awaiting_prediction") is None
-            else [],
-        )
+    info.update(runtime.adapter.trial_view(play_of(db, session, trial), active=trial.status == "active"))
     view["status"] = "playing" if trial.status == "active" else "ready"
     view["trial"] = info
     return view
-
-
-def _grid_task(runtime: StudyRuntime) -> dict[str, Any]:
-    spec = runtime.task.spec  # type: ignore[union-attr]
-    return {
-        "type": runtime.config.task.type,
-        "width": spec.width,
-        "height": spec.height,
-        "start": _cell(spec.start),
-        "goals": [{"name": n, **_cell(c)} for n, c in spec.goals],
-        "obstacles": [_cell(c) for c in sorted(spec.obstacles)],
-        "participant_knows_goal": runtime.config.task.participant_knows_goal,
-        "step_cap": spec.step_cap,
-    }

@@ -16,25 +16,23 @@ from sqlalchemy import select
 from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session
 
-from teamstudy.agents.tasc.goal_inference import uniform_belief
 from teamstudy.core.clock import now_ms, utcnow
 from teamstudy.core.ids import new_hex, new_seed, new_token, new_uuid
 from teamstudy.core.worker_identity import PLATFORMS
 from teamstudy.db.models import ConfigSnapshot, EntryLog, StudySession, Trial
-from teamstudy.services import flow, gridworld_play, tower_play
+from teamstudy.services import flow
 from teamstudy.services.assignment import assign_cell, lock_study
 from teamstudy.services.catalog import StudyCatalog, snapshot_of
 from teamstudy.services.errors import Conflict, InvalidRequest, NotFound, TurnedAway
 from teamstudy.services.session_view import session_view
+from teamstudy.services.trial_play import play_of, set_measures, store_play
 from teamstudy.study.assignment import cell_key
 from teamstudy.study.page_plan import plan_session
 from teamstudy.study.runtime import StudyRuntime
 from teamstudy.study.schema import StudyConfig
+from teamstudy.tasks.play import EventConflict, EventInvalid, TaskEvent, TrialPlay
 
-__all__ = [
-    "apply_human_action", "create_session", "drop_block", "get_session_view", "press_block",
-    "predict_goal", "start_trial", "submit_page",
-]
+__all__ = ["apply_event", "create_session", "get_session_view", "start_trial", "submit_page"]
 
 
 # One answer whether the worker's session is under way or finished: a stranger who knows a
@@ -261,11 +259,10 @@ def get_session_view(
         db.rollback()
 
 
-def _finish_trial(db: Session, session: StudySession, runtime: StudyRuntime, trial: Trial) -> None:
-    if runtime.is_tower:
-        tower_play.measures(trial)
-    else:
-        gridworld_play.measures(db, trial)
+def _finish_trial(db: Session, session: StudySession, runtime: StudyRuntime, trial: Trial,
+                  play: TrialPlay) -> None:
+    db.flush()  # the trial's last steps are part of its measures
+    set_measures(trial, dict(runtime.adapter.measures(play)))
     trial.ended_at = utcnow()
     trial.task_time_ms = now_ms() - (trial.started_ms or 0)
     session.current_trial = trial.trial_index + 1
@@ -315,47 +312,12 @@ def start_trial(db: Session, catalog: StudyCatalog, session_id: str, trial_index
     trial.status = "active"
     trial.started_ms = now_ms()
     trial.started_at = utcnow()
-    n_goals = len(runtime.task.goal_names)
-    if runtime.config.agent.robot_knows_goal:
-        belief = np.zeros(n_goals)
-        belief[runtime.task.goal_names.index(trial.goal)] = 1.0
-    else:
-        belief = uniform_belief(n_goals)
-    trial.belief = belief.tolist()
-    events: list[dict[str, Any]] = []
-    done = False
-    if runtime.is_tower:
-        tower_play.begin(trial)
-    else:
-        done, events = gridworld_play.begin(db, runtime, trial)
+    play = play_of(db, session, trial)
+    done, events = runtime.adapter.begin(play)
+    store_play(db, trial, play)
     if done:
-        _finish_trial(db, session, runtime, trial)
+        _finish_trial(db, session, runtime, trial, play)
     _commit_or_conflict(db, catalog, session_id, "this trial was started by another request")
-    return {**get_session_view(db, catalog, session_id), "events": events}
-
-
-def apply_human_action(
-    db: Session, catalog: StudyCatalog, session_id: str, *, step_index: int, action: str
-) -> dict[str, Any]:
-    """Validate and apply the participant's move, then the robot's reply; commit; return the state.
-
-    Raises
-    ------
-    NotFound
-        Unknown session.
-    Conflict
-        ``step_index`` is not the next step (a retry or a stale page), no trial is running, or it
-        is not the participant's turn. The current state comes with it.
-    InvalidRequest
-        An unknown or illegal action. Nothing changes.
-    """
-    session, runtime, trial, conflict = _active_trial(db, catalog, session_id)
-    if runtime.is_tower:
-        raise conflict("this task moves blocks: press and drop them")
-    done, events = gridworld_play.human_move(db, runtime, trial, step_index, action, conflict)
-    if done:
-        _finish_trial(db, session, runtime, trial)
-    _commit_or_conflict(db, catalog, session_id, f"step {step_index} was already applied")
     return {**get_session_view(db, catalog, session_id), "events": events}
 
 
@@ -372,36 +334,37 @@ def _active_trial(db: Session, catalog: StudyCatalog, session_id: str):  # type:
     return session, runtime, trial, conflict
 
 
-def press_block(
-    db: Session, catalog: StudyCatalog, session_id: str, *, step_index: int, block: int | None
-) -> dict[str, Any]:
-    """Tower: a press (or, with no block, the idle timeout) begins a time step; the reply holds the
-    robot's planned move, to animate while the participant drags."""
-    session, runtime, trial, conflict = _active_trial(db, catalog, session_id)
-    if not runtime.is_tower:
-        raise conflict("this task has no blocks to press")
-    robot = tower_play.press(runtime, trial, step_index, block, conflict)
-    _commit_or_conflict(db, catalog, session_id, "this press was already applied")
-    return {**get_session_view(db, catalog, session_id), "robot": robot}
+def apply_event(db: Session, catalog: StudyCatalog, session_id: str, event: TaskEvent) -> dict[str, Any]:
+    """Validate and apply a participant event of the running trial (and the robot's reply, as the
+    task's play adapter decides); commit; return the state with the adapter's reply fields.
 
-
-def drop_block(
-    db: Session, catalog: StudyCatalog, session_id: str, *, step_index: int, block: int | None,
-    to: str | None, drag_ms: int | None = None, held_ms: int | None = None, input: str = "pointer",
-) -> dict[str, Any]:
-    """Tower: the drop ends the time step; both moves are applied and stored before the reply
-    (``held_ms``, ``input``: see tower_play.drop)."""
+    Raises
+    ------
+    NotFound
+        Unknown session.
+    Conflict
+        The event does not fit now: no trial is running, ``step_index`` is not the next step (a
+        retry or a stale page), it is not the participant's turn, or the session's task has no such
+        event. The current state comes with it.
+    InvalidRequest
+        An illegal event (an unknown action, a block that does not exist). Nothing changes.
+    """
     session, runtime, trial, conflict = _active_trial(db, catalog, session_id)
-    if not runtime.is_tower:
-        raise conflict("this task has no blocks to drop")
-    done, events = tower_play.drop(
-        db, session, runtime, trial, step_index=step_index, block=block, to=to, drag_ms=drag_ms,
-        held_ms=held_ms, input=input, conflict=conflict,  # type: ignore[arg-type]
-    )
+    if not isinstance(event, runtime.plugin.events):
+        kinds = ", ".join(runtime.plugin.event_types)
+        raise conflict(f"this task has no {getattr(event, 'type', '')!r} events; its events are {kinds}")
+    play = play_of(db, session, trial)
+    try:
+        done, reply = runtime.adapter.apply(play, event)
+    except EventConflict as exc:
+        raise conflict(str(exc)) from None
+    except EventInvalid as exc:
+        raise InvalidRequest(str(exc)) from None
+    store_play(db, trial, play)
     if done:
-        _finish_trial(db, session, runtime, trial)
-    _commit_or_conflict(db, catalog, session_id, f"step {step_index} was already applied")
-    return {**get_session_view(db, catalog, session_id), "events": events}
+        _finish_trial(db, session, runtime, trial, play)
+    _commit_or_conflict(db, catalog, session_id, f"step {event.step_index} was already applied")
+    return {**get_session_view(db, catalog, session_id), **reply}
 
 
 def submit_page(
@@ -411,17 +374,4 @@ def submit_page(
     session, runtime, conflict = _open(db, catalog, session_id)
     flow.record_answers(db, session, runtime.config, page_index, answers, conflict)
     _commit_or_conflict(db, catalog, session_id, f"page {page_index} was already submitted")
-    return get_session_view(db, catalog, session_id)
-
-
-def predict_goal(
-    db: Session, catalog: StudyCatalog, session_id: str, *, step_index: int, goal: str, confidence: int
-) -> dict[str, Any]:
-    """Nav 2: the participant's prediction of the robot's goal after its move, with confidence."""
-    session, runtime, trial, conflict = _active_trial(db, catalog, session_id)
-    if runtime.is_tower:
-        raise conflict("this task asks for no predictions")
-    gridworld_play.predict(db, runtime, trial, step_index=step_index, goal=goal, confidence=confidence,
-                           conflict=conflict)
-    _commit_or_conflict(db, catalog, session_id, "this prediction was already recorded")
     return get_session_view(db, catalog, session_id)

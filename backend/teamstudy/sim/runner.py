@@ -17,8 +17,7 @@ import numpy as np
 from tqdm import tqdm
 
 from teamstudy.sim.form_answers import BEHAVIOURS, answer_form, fill_required
-from teamstudy.sim.human_model import GridHuman
-from teamstudy.sim.tower_human import TowerHuman
+from teamstudy.services.participants import participant_for
 from teamstudy.study.loader import load_study
 
 __all__ = ["SimulationRefused", "SimulationSummary", "in_process_server", "play_session", "simulate"]
@@ -130,9 +129,15 @@ def play_session(
         body["worker_id"] = worker_id
     view = _post(client, f"/api/studies/{study_id}/sessions", body)
     sid = view["session_id"]
-    grid_human = GridHuman(rng, noise)
-    tower_human = TowerHuman(rng, noise)
+    participant = participant_for(view["task"]["type"])(rng, noise)
     refreshed = behaviour != "refresh"
+
+    def send(event: dict[str, Any]) -> dict[str, Any]:
+        return _post(client, f"/api/sessions/{sid}/events", event)
+
+    def reload() -> dict[str, Any]:
+        return client.get(f"/api/sessions/{sid}").json()
+
     for _ in range(50_000):
         status = view["status"]
         if status == "completed":
@@ -140,14 +145,13 @@ def play_session(
         if status == "page":
             view = _submit_page(client, sid, view, rng, behaviour, prompts)
         elif status == "ready":
-            grid_human.new_trial()
+            participant.new_trial()
             view = _post(client, f"/api/sessions/{sid}/trials/{view['trial']['index']}/start")
             for event in view.get("events", []):
-                grid_human.observe(view, event)
-        elif view["task"]["type"] == "tower-v1":
-            view, refreshed = _tower_step(client, sid, view, tower_human, refreshed)
+                participant.observe(view, event)
         else:
-            view, refreshed = _grid_step(client, sid, view, grid_human, rng, refreshed)
+            view, reloaded = participant.play_step(view, send, reload, not refreshed)
+            refreshed = refreshed or reloaded
         _note_outcome(view, sid, outcomes)
     raise RuntimeError(f"session {sid} did not finish")
 
@@ -166,42 +170,6 @@ def _submit_page(client, sid, view, rng, behaviour, prompts):  # type: ignore[no
         return response.json()["state"]
     response.raise_for_status()
     return response.json()
-
-
-def _grid_step(client, sid, view, human, rng, refreshed):  # type: ignore[no-untyped-def]
-    trial = view["trial"]
-    if trial.get("awaiting_prediction") is not None:
-        guess = human.believed_goal(view) or view["task"]["goals"][int(rng.integers(len(view["task"]["goals"])))]["name"]
-        return _post(client, f"/api/sessions/{sid}/predictions", {
-            "step_index": trial["awaiting_prediction"], "goal": guess,
-            "confidence": int(rng.integers(2, 6))}), refreshed
-    action = human.choose(view)
-    body = {"step_index": trial["step_index"], "action": action}
-    view = _post(client, f"/api/sessions/{sid}/actions", body)
-    if not refreshed and view["status"] == "playing":
-        # A refresh mid-trial: the page reloads its state from the server and goes on; a retried
-        # request for the step already applied is refused with the current state (409).
-        _post(client, f"/api/sessions/{sid}/actions", body)
-        view = client.get(f"/api/sessions/{sid}").json()
-        refreshed = True
-    for event in view.get("events", []):
-        human.observe(view, event)
-    return view, refreshed
-
-
-def _tower_step(client, sid, view, human, refreshed):  # type: ignore[no-untyped-def]
-    trial = view["trial"]
-    pending = trial["pending"]
-    if pending is not None:  # a step left under way (a refresh): end it without a move
-        return _post(client, f"/api/sessions/{sid}/drop", {
-            "step_index": trial["step_index"], "block": pending["block"], "to": None, "drag_ms": 0}), refreshed
-    block, to = human.choose(view)
-    _post(client, f"/api/sessions/{sid}/press", {"step_index": trial["step_index"], "block": block})
-    if not refreshed and block is not None:
-        return client.get(f"/api/sessions/{sid}").json(), True  # reloaded mid-drag
-    return _post(client, f"/api/sessions/{sid}/drop", {
-        "step_index": trial["step_index"], "block": block, "to": to,
-        "drag_ms": human.drag_ms(view, block, to)}), refreshed
 
 
 def _note_outcome(view: dict[str, Any], sid: str, outcomes: list[dict[str, Any]] | None) -> None:

@@ -17,20 +17,22 @@ from typing import Annotated, Any, Literal
 from urllib.parse import parse_qs, urlencode, urlsplit
 
 from pydantic import (
-    BaseModel, ConfigDict, Field, ValidationError, ValidationInfo, field_validator, model_validator,
+    BaseModel, BeforeValidator, ConfigDict, Field, SerializeAsAny, ValidationError, ValidationInfo,
+    field_validator, model_serializer, model_validator,
 )
 
+from teamstudy.agents.plugin import AgentParams
+from teamstudy.agents.registry import AGENTS
 from teamstudy.core.allowed_urls import completion_url_problem
 from teamstudy.core.settings import get_settings
 
 from teamstudy.study.validation_messages import located_messages
-from teamstudy.tasks.gridworld.params import cost_table_problems
 from teamstudy.tasks.params import Location, located_problems, repeats
-from teamstudy.tasks.registry import params_model
+from teamstudy.tasks.registry import PLUGINS, params_model, plugin
 
 __all__ = [
-    "AgentConfig", "Assignment", "Condition", "Consent", "DEFAULT_ROBOTS", "Demographics", "Exclusions",
-    "LikertItem", "PostStudy", "Questionnaire", "Recruitment", "Robot", "SolverConfig", "StudyConfig",
+    "AgentSection", "Assignment", "Condition", "Consent", "DEFAULT_ROBOTS", "Demographics", "Exclusions",
+    "LikertItem", "PostStudy", "Questionnaire", "Recruitment", "Robot", "StudyConfig",
     "TaskConfig", "WeightsConfig",
 ]
 
@@ -159,28 +161,47 @@ DEFAULT_ROBOTS = (
 )
 
 
+def _agent_section(value: Any) -> AgentParams:
+    """An ``agent:`` section as its teammate's own model (by ``type``, default ``tasc``): the
+    discriminated union of the registered teammates (agents/registry.py). It is validated here
+    rather than as a pydantic Union so that a problem is reported at the YAML's own keys
+    (``agent.solver.epsilon``), not under the union's tag."""
+    if isinstance(value, AgentParams):
+        return value
+    if not isinstance(value, dict):
+        raise ValueError("agent must be a mapping (type: ... and its settings)")
+    kind = value.get("type", "tasc")
+    if kind not in AGENTS:
+        raise located_problems([(("type",), f"unknown agent type {kind!r}; known: {', '.join(AGENTS)}")])
+    model = AGENTS[kind].config_model
+    try:
+        return model.model_validate(value)
+    except ValidationError as exc:
+        raise located_problems(located_messages(exc, model)) from None
+
+
+AgentSection = Annotated[SerializeAsAny[AgentParams], BeforeValidator(_agent_section)]
+
+
 class Condition(StrictModel):
     name: Slug
     label: str = ""
-    weights: WeightsConfig
+    # TASC's weights (w_V, w_F, w_L); a condition whose teammate has none leaves them out.
+    weights: WeightsConfig | None = None
     # The robot of this condition, by condition (the researcher's choice; then every condition
     # names one). Without it, robots are named by position (DEFAULT_ROBOTS).
     robot: Robot | None = None
+    # This condition's teammate, when it is not the study's ``agent`` (e.g. Chaski beside the
+    # explicit-command robot). Left out of the snapshot when unset, so that a configuration
+    # written before conditions could name one keeps its hash.
+    agent: AgentSection | None = None
 
-
-class SolverConfig(StrictModel):
-    method: Literal["value_iteration", "policy_iteration"] = "value_iteration"
-    discount: float = Field(0.9, gt=0, lt=1)
-    epsilon: float = Field(0.01, gt=0)
-    max_iter: int = Field(1000, gt=0)
-
-
-class AgentConfig(StrictModel):
-    type: Literal["tasc"] = "tasc"
-    # Pr[E|a] per action or per kind (gridworld); the tower computes it from sizes and distances.
-    effort: dict[str, Probability] | None = None
-    solver: SolverConfig = SolverConfig()
-    robot_knows_goal: bool = False
+    @model_serializer(mode="wrap")
+    def _without_unset_agent(self, handler: Any) -> dict[str, Any]:
+        data = handler(self)
+        if data.get("agent", 0) is None:
+            del data["agent"]
+        return data  # type: ignore[no-any-return]
 
 
 def _stored(info: ValidationInfo) -> bool:
@@ -189,7 +210,8 @@ def _stored(info: ValidationInfo) -> bool:
 
 
 class TaskConfig(StrictModel):
-    type: Literal["gridworld-v1", "tower-v1"]
+    # One of the registered tasks (tasks/registry.py); ``params`` are checked by its own model.
+    type: Literal[tuple(PLUGINS)]  # type: ignore[valid-type]
     # Kept as the YAML gives it (the snapshot holds exactly this); checked by the task's model.
     params: dict[str, Any]
     participant_knows_goal: bool = True
@@ -381,7 +403,7 @@ class StudyConfig(StrictModel):
     instructions: list[str] = []
     design: Literal["between", "within"]
     task: TaskConfig
-    agent: AgentConfig
+    agent: AgentSection
     conditions: list[Condition] = Field(min_length=1)
     trials: TrialsConfig = TrialsConfig()
     consent: Consent | None = None
@@ -425,8 +447,9 @@ class StudyConfig(StrictModel):
                 message = (f"the condition names joined by commas are {len(cell)} characters; "
                            f"a within-subjects cell may have at most {MAX_CELL_LENGTH}")
                 problems.append((("conditions",), message))
-        if self.predict_robot_goal and self.task.type != "gridworld-v1":
-            problems.append((("predict_robot_goal",), "predict_robot_goal applies to the navigation task only"))
+        task = plugin(self.task.type)
+        if self.predict_robot_goal and not task.asks_predictions:
+            problems.append((("predict_robot_goal",), f"predict_robot_goal does not apply to {self.task.type}"))
         if self.recruitment.platform == "prolific" and not self.recruitment.prolific_url:
             problems.append((("recruitment", "platform"),
                              "recruitment.prolific_completion_url (or prolific_completion_code) is "
@@ -437,18 +460,28 @@ class StudyConfig(StrictModel):
         problems += _repeats("page", list(self.pages), "pages", prefix=("pages",))
         if "conditions" not in self.pages:
             problems.append((("pages",), "pages: 'conditions' (the trials) is required"))
-        if self.task.type == "gridworld-v1":
-            if self.agent.effort is None:
-                problems.append((("agent",), "agent.effort is required for gridworld-v1 (Pr[E|a] per action kind)"))
-            else:
-                problems += [(("agent", "effort", *loc), message)
-                             for loc, message in cost_table_problems(self.agent.effort)]
-        if self.task.type == "tower-v1" and self.agent.effort is not None:
-            problems.append((("agent", "effort"),
-                             "agent.effort is not used by tower-v1: effort comes from block sizes and distances"))
+        problems += task.study_problems(self.model_dump(mode="json"))
+        problems += self._teammate_problems(task.agents)
         if problems:
             raise located_problems(problems)
         return self
+
+    def agent_for(self, condition: Condition) -> AgentParams:
+        """The teammate section of ``condition``: its own, or the study's."""
+        return condition.agent if condition.agent is not None else self.agent
+
+    def _teammate_problems(self, task_agents: tuple[str, ...]) -> list[tuple[Location, str]]:
+        """Every condition's teammate can play the task, and has what its teammate needs."""
+        problems: list[tuple[Location, str]] = []
+        for k, condition in enumerate(self.conditions):
+            kind = self.agent_for(condition).type  # type: ignore[attr-defined]
+            where: Location = ("conditions", k, "agent") if condition.agent is not None else ("agent", "type")
+            if kind not in task_agents:
+                problems.append((where, f"{self.task.type} is played with {', '.join(task_agents)}, not {kind}"))
+                continue
+            problems += [(("conditions", k, *loc), message) for loc, message
+                         in AGENTS[kind].condition_problems(condition.model_dump(mode="json"))]
+        return problems
 
     @property
     def group(self) -> str:

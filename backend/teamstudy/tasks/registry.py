@@ -1,41 +1,57 @@
-"""Registered tasks by versioned id, with what the study layer asks of each before building it."""
+"""The registered task plug-ins by versioned id: adding a task is adding its package and one line
+to PLUGINS. The layers above reach tasks only through this registry."""
 
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import Any, Union
+from typing import Any
 
-from teamstudy.tasks.gridworld.task import GridworldTask
+from teamstudy.tasks.gridworld.plugin import PLUGIN as GRIDWORLD
 from teamstudy.tasks.params import TaskParams
+from teamstudy.tasks.plugin import TaskPlugin
+from teamstudy.tasks.play import TaskEvent
 from teamstudy.tasks.task_size import TaskSize
-from teamstudy.tasks.tower.task import TowerTask
+from teamstudy.tasks.tower.plugin import PLUGIN as TOWER
 
-__all__ = ["TASKS", "Task", "build_task", "estimate_size", "params_model"]
+__all__ = ["PLUGINS", "Task", "build_task", "event_models", "estimate_size", "params_model", "plugin"]
 
-Task = Union[GridworldTask, TowerTask]
-TASKS: dict[str, type[GridworldTask] | type[TowerTask]] = {
-    GridworldTask.task_id: GridworldTask,
-    TowerTask.task_id: TowerTask,
-}
+PLUGINS: dict[str, TaskPlugin] = {p.task_id: p for p in (
+    GRIDWORLD,
+    TOWER,
+)}
+
+#: A built task (each plug-in's ``task_class``); the layers above use it through the plug-in.
+Task = Any
 
 
-def _task_class(task_id: str) -> type[GridworldTask] | type[TowerTask]:
+def plugin(task_id: str) -> TaskPlugin:
+    """The plug-in of ``task_id``; raises ValueError naming the known ones for an unknown id."""
     try:
-        return TASKS[task_id]
+        return PLUGINS[task_id]
     except KeyError:
-        raise ValueError(f"unknown task {task_id!r}; known: {', '.join(TASKS)}") from None
+        raise ValueError(f"unknown task {task_id!r}; known: {', '.join(PLUGINS)}") from None
 
 
 def params_model(task_id: str) -> type[TaskParams]:
     """The strict pydantic model of a task's ``params``; raises ValueError for an unknown id."""
-    return _task_class(task_id).params_model
+    return plugin(task_id).task_class.params_model  # type: ignore[no-any-return]
 
 
 def estimate_size(task_id: str, params: Mapping[str, Any]) -> TaskSize:
     """The size of the task ``params`` configure, without building it (see task_size)."""
-    return _task_class(task_id).estimate_size(params)
+    return plugin(task_id).task_class.estimate_size(params)  # type: ignore[no-any-return]
 
 
 def build_task(task_id: str, params: Mapping[str, Any]) -> Task:
     """Build a task from its YAML parameters; raises ValueError for an unknown id or bad params."""
-    return _task_class(task_id).from_params(params)
+    return plugin(task_id).task_class.from_params(params)
+
+
+def event_models() -> tuple[type[TaskEvent], ...]:
+    """Every registered task's event models; their ``type`` names are unique across tasks."""
+    models = tuple(e for p in PLUGINS.values() for e in p.events)
+    names = [e.model_fields["type"].annotation.__args__[0] for e in models]  # type: ignore[union-attr]
+    repeated = sorted({n for n in names if names.count(n) > 1})
+    if repeated:
+        raise RuntimeError(f"two task plug-ins register the event type(s) {', '.join(repeated)}")
+    return models

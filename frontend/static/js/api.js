@@ -38,16 +38,18 @@ async function request(method, url, body, { retries = 4 } = {}) {
   }
 }
 
+// A participant event of the running trial: one route, the event's `type` says which (each task
+// registers its own; see the API's POST /api/sessions/{id}/events).
+const event = (sid, type, stepIndex, fields = {}) =>
+  request("POST", `/api/sessions/${sid}/events`, { type, step_index: stepIndex, ...fields });
+
 export const api = {
   session: (sid) => request("GET", `/api/sessions/${sid}`),
   startTrial: (sid, index) => request("POST", `/api/sessions/${sid}/trials/${index}/start`),
-  act: (sid, stepIndex, action) =>
-    request("POST", `/api/sessions/${sid}/actions`, { step_index: stepIndex, action }),
-  predict: (sid, stepIndex, goal, confidence) =>
-    request("POST", `/api/sessions/${sid}/predictions`, { step_index: stepIndex, goal, confidence }),
-  press: (sid, stepIndex, block) =>
-    request("POST", `/api/sessions/${sid}/press`, { step_index: stepIndex, block }),
+  event,
+  act: (sid, stepIndex, action) => event(sid, "move", stepIndex, { action }),
+  predict: (sid, stepIndex, goal, confidence) => event(sid, "predict", stepIndex, { goal, confidence }),
+  press: (sid, stepIndex, block) => event(sid, "press", stepIndex, { block }),
   // `extra`: the tower page's held_ms (pointer-down to pointer-up) and input (pointer | keyboard | resume).
-  drop: (sid, stepIndex, block, to, extra = {}) =>
-    request("POST", `/api/sessions/${sid}/drop`, { step_index: stepIndex, block, to, ...extra }),
+  drop: (sid, stepIndex, block, to, extra = {}) => event(sid, "drop", stepIndex, { block, to, ...extra }),
 };

@@ -14,7 +14,7 @@ from teamstudy.tasks.gridworld.params import ActionName, GridworldParams
 from teamstudy.tasks.gridworld.rules import ACTIONS, GridSpec
 from teamstudy.tasks.gridworld.task import GridworldTask
 from teamstudy.tasks.params import LOCATED_PROBLEMS
-from teamstudy.tasks.registry import TASKS, params_model
+from teamstudy.tasks.registry import PLUGINS as TASKS, params_model
 from teamstudy.tasks.tower.pacing import TowerPacing
 from teamstudy.tasks.tower.params import TowerParams
 from teamstudy.tasks.tower.rules import TowerSpec

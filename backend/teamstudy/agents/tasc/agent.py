@@ -11,7 +11,7 @@ import numpy as np
 from teamstudy.agents.tasc.action_prediction import predict_from_intent, predict_turn_based
 from teamstudy.agents.tasc.decision import Candidate, Decision
 from teamstudy.agents.tasc.effort import effort
-from teamstudy.agents.tasc.goal_inference import goal_posterior, most_likely_goal
+from teamstudy.agents.tasc.goal_inference import goal_posterior, most_likely_goal, uniform_belief
 from teamstudy.agents.tasc.legibility import legibility
 from teamstudy.agents.tasc.selection import choose, weighted_score
 from teamstudy.agents.tasc.value import value_scores
@@ -74,6 +74,15 @@ class TascAgent:
         self.weights = weights
         self.effort_table = dict(effort_table)
         self.goal_names = tuple(domain.goal_names)
+
+    def initial_belief(self, robot_goal: int | None = None) -> np.ndarray:
+        """C_G at a trial's start: certain of ``robot_goal`` when the robot is told its goal,
+        uniform over the goals otherwise."""
+        if robot_goal is None:
+            return uniform_belief(len(self.goal_names))
+        belief = np.zeros(len(self.goal_names))
+        belief[robot_goal] = 1.0
+        return belief
 
     def values_at(self, state: Hashable) -> np.ndarray:
         """V_{G_i}(state) for every goal."""

@@ -214,7 +214,7 @@ def _render_page(request: Request, session: StudySession, runtime: Any, settings
     # After a refused page: the required questions still blank, to mark beside each.
     context["missing"] = flow.unanswered(study, page, answers or {}) if error else []
     if kind == "trials":
-        name = "play_tower.html" if runtime.is_tower else "play.html"
+        name = f"play_{runtime.plugin.page}.html"  # the task plug-in's page (frontend/static/js/<page>/)
         context["predict"] = study.predict_robot_goal
     elif kind == "consent":
         name = "consent.html"

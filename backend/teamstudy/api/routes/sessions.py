@@ -8,16 +8,9 @@ from fastapi import APIRouter, Path, status
 
 from teamstudy.api.responses import api_errors
 from teamstudy.api.deps import SIMULATION_KEY_HEADER, CatalogDep, DbDep, SettingsDep, SimulationClientDep
-from teamstudy.api.schemas import (
-    SERVER_FIELDS,
-    ActionRequest,
-    DropRequest,
-    NewSession,
-    PageAnswers,
-    PredictionRequest,
-    PressRequest,
-)
+from teamstudy.api.schemas import SERVER_FIELDS, NewSession, PageAnswers
 from teamstudy.services import sessions
+from teamstudy.services.trial_play import EventBody
 from teamstudy.services.errors import Forbidden, InvalidRequest
 
 router = APIRouter(prefix="/api", tags=["participant"])
@@ -53,37 +46,18 @@ def start_trial(session_id: str, trial_index: Annotated[int, Path(ge=0, le=10_00
     return sessions.start_trial(db, catalog, session_id, trial_index)
 
 
-@router.post("/sessions/{session_id}/actions", responses=api_errors(403, 404, 409))
-def act(session_id: str, body: ActionRequest, db: DbDep, catalog: CatalogDep) -> dict[str, Any]:
-    return sessions.apply_human_action(
-        db, catalog, session_id, step_index=body.step_index, action=body.action
-    )
-
-
-@router.post("/sessions/{session_id}/press", responses=api_errors(403, 404, 409))
-def press(session_id: str, body: PressRequest, db: DbDep, catalog: CatalogDep) -> dict[str, Any]:
-    return sessions.press_block(db, catalog, session_id, step_index=body.step_index, block=body.block)
-
-
-@router.post("/sessions/{session_id}/drop", responses=api_errors(403, 404, 409))
-def drop(session_id: str, body: DropRequest, db: DbDep, catalog: CatalogDep,
-         simulation_client: SimulationClientDep) -> dict[str, Any]:
-    if body.drag_ms is not None and not simulation_client:
-        raise Forbidden(f"drag_ms: the server times a drag; only a client sending the simulation key "
-                        f"({SIMULATION_KEY_HEADER}) may give its duration")
-    return sessions.drop_block(
-        db, catalog, session_id, step_index=body.step_index, block=body.block, to=body.to,
-        drag_ms=body.drag_ms, held_ms=body.held_ms, input=body.input,
-    )
+@router.post("/sessions/{session_id}/events", responses=api_errors(403, 404, 409))
+def post_event(session_id: str, body: EventBody, db: DbDep, catalog: CatalogDep,
+               simulation_client: SimulationClientDep) -> dict[str, Any]:
+    """A participant event of the running trial; its ``type`` says which (each task registers its
+    own events: see the body's variants)."""
+    given = [f for f in type(body).simulation_only if getattr(body, f) is not None]
+    if given and not simulation_client:
+        raise Forbidden(f"{', '.join(given)}: the server times participants; only a client sending "
+                        f"the simulation key ({SIMULATION_KEY_HEADER}) may give it")
+    return sessions.apply_event(db, catalog, session_id, body)
 
 
 @router.post("/sessions/{session_id}/pages/{page_index}", responses=api_errors(403, 404, 409))
 def submit_page(session_id: str, page_index: Annotated[int, Path(ge=0, le=10_000)], body: PageAnswers, db: DbDep, catalog: CatalogDep) -> dict[str, Any]:
     return sessions.submit_page(db, catalog, session_id, page_index, body.answers)
-
-
-@router.post("/sessions/{session_id}/predictions", responses=api_errors(403, 404, 409))
-def predict(session_id: str, body: PredictionRequest, db: DbDep, catalog: CatalogDep) -> dict[str, Any]:
-    return sessions.predict_goal(
-        db, catalog, session_id, step_index=body.step_index, goal=body.goal, confidence=body.confidence
-    )

@@ -110,6 +110,11 @@ class GridworldTask:
     def goal_names(self) -> tuple[str, ...]:
         return self.spec.goal_names
 
+    @staticmethod
+    def expand_effort(table: dict[str, float]) -> dict[str, float]:
+        """Pr[E | a] for every action, from a study's table per action or per action kind."""
+        return expand_costs(table)
+
     def initial_state(self) -> Cell:
         return self.spec.start
 

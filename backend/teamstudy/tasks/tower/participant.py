@@ -9,6 +9,7 @@ time plus the distance on screen at the capped speed for the block's size (600/s
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -85,3 +86,25 @@ class TowerHuman:
         else:
             distance = 0.5  # a drop back where it came from, or on an illegal area
         return self.drag.sample_ms(self.rng, units, distance, task["speed_cap"])
+
+    def new_trial(self) -> None:
+        """Nothing to forget: the builder reads its target from the view."""
+
+    def observe(self, view: dict[str, Any], event: dict[str, Any]) -> None:
+        """The builder plans from the state alone, not from the robot's moves."""
+
+    def play_step(self, view: dict[str, Any], send: Callable[[dict[str, Any]], dict[str, Any]],
+                  reload: Callable[[], dict[str, Any]], refresh: bool) -> tuple[dict[str, Any], bool]:
+        """One time step (press, then drop); with ``refresh`` the page reloads mid-drag and the
+        next step ends the lost one. See tasks.plugin.SimulatedParticipant."""
+        trial = view["trial"]
+        pending = trial["pending"]
+        if pending is not None:  # a step left under way (a refresh): end it without a move
+            return send({"type": "drop", "step_index": trial["step_index"], "block": pending["block"],
+                         "to": None, "drag_ms": 0}), False
+        block, to = self.choose(view)
+        send({"type": "press", "step_index": trial["step_index"], "block": block})
+        if refresh and block is not None:
+            return reload(), True  # reloaded mid-drag
+        return send({"type": "drop", "step_index": trial["step_index"], "block": block, "to": to,
+                     "drag_ms": self.drag_ms(view, block, to)}), False

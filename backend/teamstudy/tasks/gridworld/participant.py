@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 from collections import deque
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -83,3 +84,25 @@ class GridHuman:
         best = min(d for d, _ in scored)
         tied = [a for d, a in scored if d == best]
         return tied[int(self.rng.integers(len(tied)))]
+
+    def play_step(self, view: dict[str, Any], send: Callable[[dict[str, Any]], dict[str, Any]],
+                  reload: Callable[[], dict[str, Any]], refresh: bool) -> tuple[dict[str, Any], bool]:
+        """One move of a running trial (or, in nav 2, the prediction asked for); see
+        tasks.plugin.SimulatedParticipant. Returns (view, whether it reloaded)."""
+        trial = view["trial"]
+        if trial.get("awaiting_prediction") is not None:
+            goals = view["task"]["goals"]
+            guess = self.believed_goal(view) or goals[int(self.rng.integers(len(goals)))]["name"]
+            return send({"type": "predict", "step_index": trial["awaiting_prediction"], "goal": guess,
+                         "confidence": int(self.rng.integers(2, 6))}), False
+        event = {"type": "move", "step_index": trial["step_index"], "action": self.choose(view)}
+        view = send(event)
+        reloaded = False
+        if refresh and view["status"] == "playing":
+            # A refresh mid-trial: the page reloads its state from the server and goes on; a
+            # retried request for the step already applied is refused with the current state (409).
+            send(event)
+            view, reloaded = reload(), True
+        for seen in view.get("events", []):
+            self.observe(view, seen)
+        return view, reloaded

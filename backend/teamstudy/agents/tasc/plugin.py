@@ -1,0 +1,43 @@
+"""TASC's registration (see agents/plugin.py): one TascAgent per condition, over the task's solved
+goal MDPs, with the condition's weights."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from teamstudy.agents.plugin import AgentParams, AgentPlugin
+from teamstudy.agents.tasc.agent import TascAgent, Weights
+from teamstudy.agents.tasc.config import TascConfig
+from teamstudy.agents.tasc.solutions import solved_goals
+from teamstudy.tasks.params import Location
+
+__all__ = ["PLUGIN", "build_tasc"]
+
+
+def build_tasc(task: Any, config: AgentParams, conditions: Mapping[str, Mapping[str, Any]],
+               cache_dir: Path | None, task_section: Mapping[str, Any]) -> dict[str, TascAgent]:
+    """A TascAgent per condition; the effort table is the study's (``agent.effort``, per action or
+    per action kind) or, without one, the task's own (the tower's, from sizes and distances)."""
+    assert isinstance(config, TascConfig)
+    solutions = solved_goals(task, task_section, config.solver, cache_dir)
+    values = np.stack([solutions[g].values for g in task.goal_names])
+    effort = dict(task.effort_table) if config.effort is None else task.expand_effort(config.effort)
+    return {
+        name: TascAgent(task, values, Weights(c["weights"]["value"], c["weights"]["effort"],
+                                              c["weights"]["legibility"]), effort)
+        for name, c in conditions.items()
+    }
+
+
+def _condition_problems(condition: Mapping[str, Any]) -> list[tuple[Location, str]]:
+    if condition.get("weights") is None:
+        return [(("weights",), "a TASC condition needs weights (value, effort, legibility)")]
+    return []
+
+
+PLUGIN = AgentPlugin(agent_type="tasc", config_model=TascConfig, build=build_tasc,
+                     condition_problems=_condition_problems)

@@ -1,0 +1,77 @@
+"""A trial between the database and its task's play adapter: load it as a TrialPlay, hand it to
+the adapter, write back what the adapter changed and the rows it added (tasks/play.py).
+
+The adapter is named by the runtime's plug-in; nothing here knows which task it is.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Any, Union
+
+from pydantic import Field
+from sqlalchemy import select
+from sqlalchemy.orm import Session
+
+from teamstudy.core.clock import now_ms
+from teamstudy.db.models import Prediction, Step, StudySession, Trial
+from teamstudy.tasks.play import PlayedStep, TrialPlay
+from teamstudy.tasks.registry import event_models
+
+__all__ = ["EventBody", "MEASURE_COLUMNS", "measures_of", "play_of", "set_measures", "store_play"]
+
+#: A participant event of any registered task, told apart by its ``type`` (one route takes them all).
+EventBody = Annotated[Union[event_models()], Field(discriminator="type")]  # type: ignore[valid-type]
+
+#: The measures with a column of their own; a task's other measures go to ``Trial.measures``.
+MEASURE_COLUMNS = ("status", "reward", "path_length", "human_moves", "robot_moves", "counter_moves",
+                   "exhaustion", "restarts")
+
+
+def play_of(db: Session, session: StudySession, trial: Trial) -> TrialPlay:
+    """The trial as its adapter sees it (the history is read on demand, with what was added so far)."""
+
+    def history() -> list[PlayedStep]:
+        rows = db.execute(
+            select(Step.step_index, Step.actor, Step.action)
+            .where(Step.session_id == trial.session_id, Step.trial_index == trial.trial_index)
+            .order_by(Step.step_index, Step.id)
+        ).all()
+        return [PlayedStep(int(i), a, b) for i, a, b in rows]
+
+    return TrialPlay(
+        goal=trial.goal, condition=trial.condition, practice=trial.practice, simulated=session.simulated,
+        state=trial.task_state, next_step=trial.next_step, belief=trial.belief,
+        started_ms=trial.started_ms or 0, now_ms=now_ms, history=history,
+    )
+
+
+def store_play(db: Session, trial: Trial, play: TrialPlay) -> None:
+    """Write back the trial's state and add the rows the adapter appended (then clears them)."""
+    trial.task_state = play.state
+    trial.next_step = play.next_step
+    trial.belief = play.belief
+    t_ms = now_ms() - (trial.started_ms or 0)
+    for s in play.steps:
+        db.add(Step(session_id=trial.session_id, trial_index=trial.trial_index, step_index=s.step_index,
+                    actor=s.actor, state_before=s.before, action=s.action, state_after=s.after,
+                    reward=s.reward, t_ms=t_ms, decision=s.decision, details=s.details))
+    for p in play.predictions:
+        db.add(Prediction(session_id=trial.session_id, trial_index=trial.trial_index,
+                          step_index=p.step_index, robot_move=p.robot_move, goal=p.goal,
+                          confidence=p.confidence, correct=p.correct, t_ms=t_ms))
+    play.steps.clear()
+    play.predictions.clear()
+
+
+def set_measures(trial: Trial, measures: dict[str, Any]) -> None:
+    """A finished trial's measures: the shared ones in their columns, the task's own in ``measures``."""
+    own = {k: v for k, v in measures.items() if k not in MEASURE_COLUMNS}
+    for key in MEASURE_COLUMNS:
+        if key in measures:
+            setattr(trial, key, measures[key])
+    trial.measures = own or None
+
+
+def measures_of(trial: Trial) -> dict[str, Any]:
+    """Every measure of a trial, as its plug-in's ``trial_values`` reads them."""
+    return {**{k: getattr(trial, k) for k in MEASURE_COLUMNS}, **(trial.measures or {})}

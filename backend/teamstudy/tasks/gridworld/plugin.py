@@ -1,0 +1,52 @@
+"""The navigation task's registration (see tasks/plugin.py)."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+from teamstudy.tasks.gridworld.events import MoveEvent, PredictEvent
+from teamstudy.tasks.gridworld.params import cost_table_problems
+from teamstudy.tasks.gridworld.participant import GridHuman
+from teamstudy.tasks.gridworld.play import GridPlay
+from teamstudy.tasks.gridworld.task import GridworldTask
+from teamstudy.tasks.params import Location
+from teamstudy.tasks.plugin import TaskPlugin
+
+__all__ = ["PLUGIN"]
+
+
+def _trial_values(measures: Mapping[str, Any], predictions: Sequence[Any]) -> dict[str, Any]:
+    """Nav 2's measures from the predictions: the first correct one (robot moves seen) and the
+    confidence changes (the rating went up or down)."""
+    first: Any = ""
+    changes: Any = ""
+    if predictions:
+        first = next((p.robot_move for p in predictions if p.correct), "")
+        changes = sum(1 for a, b in zip(predictions, predictions[1:]) if a.confidence != b.confidence)
+    return {"human_counter_moves": measures.get("counter_moves"), "first_correct_prediction": first,
+            "confidence_changes": changes}
+
+
+def _study_problems(study: Mapping[str, Any]) -> list[tuple[Location, str]]:
+    effort = (study.get("agent") or {}).get("effort")
+    if effort is None:
+        return [(("agent",), "agent.effort is required for gridworld-v1 (Pr[E|a] per action kind)")]
+    return [(("agent", "effort", *loc), message) for loc, message in cost_table_problems(effort)]
+
+
+PLUGIN = TaskPlugin(
+    task_id=GridworldTask.task_id,
+    task_class=GridworldTask,
+    adapter=GridPlay,
+    events=(MoveEvent, PredictEvent),
+    page="gridworld",
+    participant=GridHuman,
+    agents=("tasc",),
+    dictionary=Path(__file__).with_name("data_dictionary.md"),
+    trial_columns=("human_counter_moves", "first_correct_prediction", "confidence_changes"),
+    trial_values=_trial_values,
+    study_problems=_study_problems,
+    asks_predictions=True,
+)

@@ -1,0 +1,76 @@
+"""What a task package registers: everything the layers above need of a task, so that none of them
+names one (``tasks/registry.py`` lists the plug-ins; ``tests/unit/test_plugins.py`` checks that
+``services``, ``api`` and ``study`` import no task package by name).
+
+A plug-in holds:
+- ``task_class``: builds the task from the study's ``task.params`` (``from_params``), checks them
+  (``params_model``) and estimates their size (``estimate_size``) before anything is built;
+- ``adapter``: the play adapter (tasks/play.py) of one study configuration, given its task, its
+  teammates by condition and its PlaySetup;
+- ``events``: the participant events the page may send (pydantic models with a unique ``type``);
+- ``page``: the participant page's template, which loads ``frontend/static/js/<page>/main.js``;
+- ``participant``: the simulated participant that decides moves from the view (the HTTP driver
+  that sends them stays in ``sim/``);
+- ``agents``: the teammate types (``agent.type``) the task can play with;
+- ``trial_columns``: its columns of ``trials.csv``, filled from the trial's measures
+  (``trial_values``);
+- ``dictionary``: its section of the data dictionary (markdown);
+- ``study_problems``: rules that tie its parameters to the rest of a study (e.g. the navigation
+  task needs ``agent.effort``), given the study as a plain mapping.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Protocol
+
+import numpy as np
+
+from teamstudy.tasks.params import Location
+from teamstudy.tasks.play import PlayAdapter, PlaySetup, TaskEvent
+
+__all__ = ["SimulatedParticipant", "TaskPlugin"]
+
+
+class SimulatedParticipant(Protocol):
+    """A simulated participant's decisions, made from the participant's view alone.
+
+    ``play_step`` makes one move of a running trial through ``send(event) -> view`` (the HTTP
+    driver posts the event and returns the server's answer, or the current view on a 409) and
+    ``reload() -> view`` (the page reloaded); with ``refresh`` it reloads once in the middle of the
+    move, as a participant who presses F5 would. Returns the view after the move, and whether it
+    reloaded (a participant who refreshes does so once).
+    """
+
+    def new_trial(self) -> None: ...
+
+    def observe(self, view: dict[str, Any], event: dict[str, Any]) -> None: ...
+
+    def play_step(self, view: dict[str, Any], send: Callable[[dict[str, Any]], dict[str, Any]],
+                  reload: Callable[[], dict[str, Any]], refresh: bool) -> tuple[dict[str, Any], bool]: ...
+
+
+@dataclass(frozen=True)
+class TaskPlugin:
+    """One task, as the registry knows it."""
+
+    task_id: str
+    task_class: Any
+    adapter: Callable[[Any, Mapping[str, Any], PlaySetup], PlayAdapter]
+    events: tuple[type[TaskEvent], ...]
+    page: str
+    participant: Callable[[np.random.Generator, float], SimulatedParticipant]
+    agents: tuple[str, ...]
+    dictionary: Path
+    trial_columns: tuple[str, ...] = ()
+    trial_values: Callable[[Mapping[str, Any], Sequence[Any]], Mapping[str, Any]] = field(
+        default=lambda measures, predictions: {})
+    study_problems: Callable[[Mapping[str, Any]], list[tuple[Location, str]]] = field(
+        default=lambda study: [])
+    asks_predictions: bool = False
+
+    @property
+    def event_types(self) -> tuple[str, ...]:
+        return tuple(e.model_fields["type"].annotation.__args__[0] for e in self.events)  # type: ignore[union-attr]
