@@ -10,7 +10,8 @@ import sys
 import tempfile
 import time
 import uuid
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
+from contextlib import AbstractContextManager, contextmanager
 from pathlib import Path
 
 import httpx
@@ -160,17 +161,40 @@ def stop_server(proc: subprocess.Popen) -> str:
     return out or ""
 
 
+# app_server(name, **env): a context manager that serves the app; yields (base URL, database URL).
+AppServer = Callable[..., AbstractContextManager[tuple[str, str]]]
+
+
 @pytest.fixture(scope="session")
-def live_server(tmp_path_factory: pytest.TempPathFactory, cache_dir: Path) -> Iterator[tuple[str, str]]:
-    """`teamstudy serve` in a subprocess on a free port; yields (base URL, database URL)."""
-    db = tmp_path_factory.mktemp("live") / "live.db"
-    url = f"sqlite:///{db}"
-    port = free_port()
-    proc = start_server([sys.executable, "-m", "teamstudy.cli", "serve", "--log-level", "warning"],
-                        {"DATABASE_URL": url, "PORT": str(port), "CACHE_DIR": str(cache_dir),
-                         "ALLOW_CONDITION_OVERRIDE": "true", "SIMULATION_KEY": SIM_KEY}, port)
-    yield f"http://127.0.0.1:{port}", url
-    stop_server(proc)
+def app_server(tmp_path_factory: pytest.TempPathFactory, cache_dir: Path) -> AppServer:
+    """A factory of `teamstudy serve` subprocesses, for tests that need settings of their own.
+
+    ``with app_server(name, **env) as (base, db_url):`` serves the app on a free loopback port, on
+    a fresh SQLite database in a temporary folder named after ``name`` (the server migrates it),
+    with the run's solution cache and ``env`` (settings variables, e.g. ``STUDIES_DIR=...``) on
+    top; the server stops when the block ends, so each fixture keeps its server as long as its
+    own scope.
+    """
+    @contextmanager
+    def serve(name: str, **env: str) -> Iterator[tuple[str, str]]:
+        url = f"sqlite:///{tmp_path_factory.mktemp(name) / f'{name}.db'}"
+        port = free_port()
+        proc = start_server([sys.executable, "-m", "teamstudy.cli", "serve", "--log-level", "warning"],
+                            {"DATABASE_URL": url, "PORT": str(port), "CACHE_DIR": str(cache_dir), **env}, port)
+        try:
+            yield f"http://127.0.0.1:{port}", url
+        finally:
+            stop_server(proc)
+
+    return serve
+
+
+@pytest.fixture(scope="session")
+def live_server(app_server: AppServer) -> Iterator[tuple[str, str]]:
+    """The shared pilot server (``?condition=`` picks the condition) that knows the tests'
+    simulation key; yields (base URL, database URL)."""
+    with app_server("live", ALLOW_CONDITION_OVERRIDE="true", SIMULATION_KEY=SIM_KEY) as served:
+        yield served
 
 
 @pytest.fixture(scope="session")

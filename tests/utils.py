@@ -2,6 +2,11 @@
 
 from __future__ import annotations
 
+from sqlalchemy import select
+
+from teamstudy.db.engine import session_factory
+from teamstudy.db.models import Step
+
 # The simulation key of the test servers, and the header that carries it: only such a client may
 # set the fields that belong to the server (simulated, seed, participant_id, drag_ms).
 SIM_KEY = "test-simulation-key"
@@ -19,3 +24,13 @@ def to_trials(client, view: dict) -> dict:
         assert r.status_code == 200, r.text
         view = r.json()
     return view
+
+
+def steps_of(db_url: str, sid: str, actor: str | None = None) -> list[Step]:
+    """The stored steps of a session (only ``actor``'s when given), in the order they were made:
+    by trial, step and row."""
+    query = select(Step).where(Step.session_id == sid)
+    if actor is not None:
+        query = query.where(Step.actor == actor)
+    with session_factory(db_url)() as db:
+        return list(db.scalars(query.order_by(Step.trial_index, Step.step_index, Step.id)))

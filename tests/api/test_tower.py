@@ -7,8 +7,8 @@ from sqlalchemy import select
 from sqlalchemy.orm.attributes import flag_modified
 
 from teamstudy.db.engine import session_factory
-from teamstudy.db.models import Step, Trial
-from tests.utils import SIM, to_trials
+from teamstudy.db.models import Trial
+from tests.utils import SIM, steps_of, to_trials
 
 RATE = 8.2  # studies/tasc-tower.yaml
 
@@ -20,12 +20,6 @@ def start(client, simulated=True, condition="value"):
     view = client.post(f"/api/sessions/{sid}/trials/0/start").json()
     assert view["trial"]["practice"] is True and view["trial"]["state"]["storage"] == list(range(7))
     return sid, view
-
-
-def steps_of(db_url, sid):
-    with session_factory(db_url)() as db:
-        return db.scalars(select(Step).where(Step.session_id == sid)
-                          .order_by(Step.step_index, Step.id)).all()
 
 
 def edit_trial(db_url, sid, **changes):

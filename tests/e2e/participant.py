@@ -1,8 +1,9 @@
 """What a participant does in the browser, shared by the browser tests: wait for a page state,
-get through consent, move the focus with Tab."""
+get through consent (by mouse or by keyboard), open the tower task, move the focus with Tab."""
 
 from __future__ import annotations
 
+import re
 import time
 
 from playwright.sync_api import Error as PlaywrightError
@@ -35,13 +36,36 @@ def _evaluate_across_navigation(page: Page, expression: str) -> object:
         raise
 
 
-def through_consent(page: Page) -> None:
-    """Start, agree, read the instructions: the task page follows."""
-    page.click("#start")
+def through_consent(page: Page, *, keyboard: bool = False) -> None:
+    """Start, agree, read the instructions: the task page follows. With ``keyboard``, as a
+    keyboard user does it: Tab to each button, then Enter."""
+    press(page, "#start", keyboard=keyboard)
     page.wait_for_url("**/play/*")
     expect(page.get_by_role("heading", name="Consent to take part")).to_be_visible()
-    page.click("#agree")
-    page.click("#continue")
+    for button in ("#agree", "#continue"):
+        press(page, button, keyboard=keyboard)
+
+
+def press(page: Page, selector: str, *, keyboard: bool = False) -> None:
+    """Press a button: a click, or (``keyboard``) Tab until it has the focus and Enter."""
+    if not keyboard:
+        page.click(selector)
+        return
+    expect(page.locator(selector)).to_be_visible()
+    tab_to(page, selector)
+    page.keyboard.press("Enter")
+
+
+def open_tower(page: Page, base: str, condition: str | None = None) -> str:
+    """From the tower study's link (in ``condition`` when given) through consent to the first
+    practice tower, started and waiting for the participant's move; returns the session id."""
+    page.goto(f"{base}/s/tasc-tower" + (f"?condition={condition}" if condition else ""))
+    through_consent(page)
+    sid = page.url.rsplit("/", 1)[1]
+    expect(page.locator("#overlay-button")).to_have_text(re.compile(r"Start practice tower 1 of \d"))
+    page.click("#overlay-button")
+    until(page, "document.body.dataset.phase === 'your-turn'")
+    return sid
 
 
 def tab_to(page: Page, selector: str, presses: int = 40) -> None:

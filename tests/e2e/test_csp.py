@@ -4,18 +4,16 @@ target, framing by MTurk, and the researcher login, dashboard and logout."""
 
 from __future__ import annotations
 
-import sys
 import time
 from collections.abc import Iterator
-from pathlib import Path
 
 import httpx
 import pytest
 from playwright.sync_api import BrowserContext, Page, expect
 
-from tests.conftest import free_port, start_server, stop_server
-from tests.e2e.participant import through_consent, until
-from tests.e2e.test_nav1_browser import play_trial_by_clicking, start_label, trial_label
+from tests.conftest import AppServer
+from tests.e2e.participant import open_tower, through_consent
+from tests.e2e.test_nav1_browser import play_trial_by_clicking, start_label
 
 TOKEN = "csp-token"
 SANDBOX = "https://workersandbox.mturk.com"
@@ -46,16 +44,11 @@ _DB_URLS: dict[str, str] = {}
 
 
 @pytest.fixture(scope="module")
-def csp_server(tmp_path_factory: pytest.TempPathFactory, cache_dir: Path) -> Iterator[str]:
+def csp_server(app_server: AppServer) -> Iterator[str]:
     """`teamstudy serve` with the researcher side open."""
-    db = tmp_path_factory.mktemp("csp") / "csp.db"
-    port = free_port()
-    proc = start_server([sys.executable, "-m", "teamstudy.cli", "serve", "--log-level", "warning"],
-                        {"DATABASE_URL": f"sqlite:///{db}", "PORT": str(port), "CACHE_DIR": str(cache_dir),
-                         "RESEARCHER_TOKEN": TOKEN}, port)
-    _DB_URLS[f"http://127.0.0.1:{port}"] = f"sqlite:///{db}"
-    yield f"http://127.0.0.1:{port}"
-    stop_server(proc)
+    with app_server("csp", RESEARCHER_TOKEN=TOKEN) as (base, db_url):
+        _DB_URLS[base] = db_url
+        yield base
 
 
 @pytest.fixture
@@ -95,7 +88,7 @@ def test_a_participant_plays_with_no_csp_violation(page: Page, violations: list[
     through_consent(page)
     sid = page.url.rsplit("/", 1)[1]
     first = httpx.get(f"{csp_server}/api/sessions/{sid}").json()
-    expect(page.locator("#overlay-button")).to_have_text(start_label(trial_label(first)))
+    expect(page.locator("#overlay-button")).to_have_text(start_label(first["trial"]["label"]))
     page.click("#overlay-button")
     assert len(play_trial_by_clicking(page, csp_server, sid)) > 0
     expect(page.locator("#overlay-text")).to_contain_text("The car reached the goal.")
@@ -107,10 +100,7 @@ def test_a_participant_plays_with_no_csp_violation(page: Page, violations: list[
     expect(page.locator("p")).to_have_text("HIT submitted")
     assert posted == ["assignmentId=CSPA1"]
 
-    page.goto(f"{csp_server}/s/tasc-tower")
-    through_consent(page)
-    page.click("#overlay-button")
-    until(page, "document.body.dataset.phase === 'your-turn'")
+    open_tower(page, csp_server)
     # The page module lays the blocks out through element.style (the CSSOM, which the policy allows).
     lefts = page.evaluate("[...document.querySelectorAll('#stage > .block')].map((b) => b.style.left)")
     assert lefts and all(left.endswith("px") for left in lefts)

@@ -20,7 +20,6 @@ directory (``pytest --basetemp=DIR`` chooses it).
 from __future__ import annotations
 
 import os
-import sys
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -31,7 +30,7 @@ from playwright.sync_api import Browser, BrowserContext, Page, expect
 
 from teamstudy.sim.form_answers import answer_form
 from teamstudy.sim.tower_human import planned_move
-from tests.conftest import STUDIES, free_port, start_server, stop_server
+from tests.conftest import STUDIES, AppServer
 from tests.e2e.page_audit import PHONE, SIZES, PageAudit, ParticipantApi, settle
 from tests.e2e.participant import SETTLED, until
 from tests.e2e.test_nav1_browser import shortest_path_step
@@ -266,15 +265,10 @@ def test_every_page_of_a_study(study: str, page: Page, context: BrowserContext, 
 
 
 @pytest.fixture(scope="module")
-def open_server(tmp_path_factory: pytest.TempPathFactory, cache_dir: Path) -> Iterator[str]:
+def open_server(app_server: AppServer) -> Iterator[str]:
     """A server with the researcher side open (the shared live server has it closed)."""
-    db = tmp_path_factory.mktemp("pages") / "pages.db"
-    port = free_port()
-    proc = start_server([sys.executable, "-m", "teamstudy.cli", "serve", "--log-level", "warning"],
-                        {"DATABASE_URL": f"sqlite:///{db}", "PORT": str(port), "CACHE_DIR": str(cache_dir),
-                         "RESEARCHER_TOKEN": "pages-token"}, port)
-    yield f"http://127.0.0.1:{port}"
-    stop_server(proc)
+    with app_server("pages", RESEARCHER_TOKEN="pages-token") as (base, _):
+        yield base
 
 
 def test_the_pages_between_studies(page: Page, live_server, open_server: str, audit: PageAudit) -> None:

@@ -5,7 +5,6 @@ page a phone gets from a desktop-only study."""
 
 from __future__ import annotations
 
-import sys
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -16,7 +15,7 @@ from playwright.sync_api import Browser, Page, expect
 from teamstudy.core.settings import REPO_ROOT
 from teamstudy.db.engine import session_factory
 from teamstudy.db.models import Response, StudySession
-from tests.conftest import free_port, start_server, stop_server
+from tests.conftest import AppServer
 
 SIZES = {"phone": (390, 844), "small-laptop": (1024, 640), "laptop": (1280, 800)}
 PHONE = {"viewport": {"width": 390, "height": 844}, "is_mobile": True, "has_touch": True,
@@ -166,19 +165,14 @@ def test_a_get_on_a_form_address_goes_back_to_the_page(page: Page, live_server) 
 
 
 @pytest.fixture(scope="module")
-def desktop_only(tmp_path_factory: pytest.TempPathFactory, cache_dir: Path) -> Iterator[str]:
+def desktop_only(tmp_path_factory: pytest.TempPathFactory, app_server: AppServer) -> Iterator[str]:
     """`teamstudy serve` with a copy of nav 1 that declares ``devices: [desktop]``."""
-    root = tmp_path_factory.mktemp("desktop")
-    studies = root / "studies"
+    studies = tmp_path_factory.mktemp("desktop") / "studies"
     studies.mkdir()
     text = (REPO_ROOT / "studies" / "tasc-nav1.yaml").read_text()
     (studies / "tasc-nav1.yaml").write_text(text.replace("\ndesign: between\n", "\ndesign: between\ndevices: [desktop]\n"))
-    port = free_port()
-    proc = start_server([sys.executable, "-m", "teamstudy.cli", "serve", "--log-level", "warning"],
-                        {"DATABASE_URL": f"sqlite:///{root / 'd.db'}", "PORT": str(port), "CACHE_DIR": str(cache_dir),
-                         "STUDIES_DIR": str(studies)}, port)
-    yield f"http://127.0.0.1:{port}"
-    stop_server(proc)
+    with app_server("desktop", STUDIES_DIR=str(studies)) as (base, _):
+        yield base
 
 
 def test_a_phone_is_asked_to_use_a_computer_and_the_shipped_studies_take_phones(

@@ -12,7 +12,7 @@ from sqlalchemy import select
 
 from teamstudy.db.engine import session_factory
 from teamstudy.db.models import Step, Trial
-from tests.e2e.participant import SETTLED, tab_to, until
+from tests.e2e.participant import SETTLED, through_consent, until
 from tests.e2e.test_nav1_browser import shortest_path_step
 
 ARROW = {(1, 0): "ArrowRight", (-1, 0): "ArrowLeft", (0, 1): "ArrowDown", (0, -1): "ArrowUp"}
@@ -31,14 +31,8 @@ def test_a_nav1_trial_played_with_the_keyboard_alone(page: Page, live_server, tm
     base, db_url = live_server
     page.set_viewport_size({"width": 1024, "height": 640})
     page.goto(f"{base}/s/tasc-nav1?condition=value")
-    tab_to(page, "#start")
-    page.keyboard.press("Enter")
-    page.wait_for_url("**/play/*")
+    through_consent(page, keyboard=True)
     sid = page.url.rsplit("/", 1)[1]
-    for button in ("#agree", "#continue"):
-        expect(page.locator(button)).to_be_visible()
-        tab_to(page, button)
-        page.keyboard.press("Enter")
     until(page, "document.body.dataset.phase === 'ready'")
     expect(page.locator("#overlay-button")).to_be_focused()  # the overlay's button takes the focus
     page.keyboard.press("Enter")

@@ -3,9 +3,7 @@ clicks land on the cell under the pointer. The study variant is written here, fr
 
 from __future__ import annotations
 
-import sys
 from collections.abc import Iterator
-from pathlib import Path
 
 import httpx
 import pytest
@@ -15,7 +13,7 @@ from sqlalchemy import select
 
 from teamstudy.db.engine import session_factory
 from teamstudy.db.models import Step, Trial
-from tests.conftest import STUDIES, free_port, start_server, stop_server
+from tests.conftest import STUDIES, AppServer
 from tests.e2e.screen import hex_rgb, pixels, scrolls_sideways
 from tests.e2e.test_grid_page import SIZE_IDS, SIZES, cell_point
 from tests.e2e.participant import through_consent, until
@@ -28,7 +26,7 @@ GOALS = [{"name": "A", "cell": [0, 3]}, {"name": "B", "cell": [11, 4]}, {"name":
 
 
 @pytest.fixture(scope="module")
-def wide_server(tmp_path_factory: pytest.TempPathFactory, cache_dir: Path) -> Iterator[tuple[str, str]]:
+def wide_server(tmp_path_factory: pytest.TempPathFactory, app_server: AppServer) -> Iterator[tuple[str, str]]:
     """`teamstudy serve` with one study: nav 1 on a 12 x 8 grid."""
     folder = tmp_path_factory.mktemp("wide")
     study = yaml.safe_load((STUDIES / "tasc-nav1.yaml").read_text())
@@ -36,13 +34,8 @@ def wide_server(tmp_path_factory: pytest.TempPathFactory, cache_dir: Path) -> It
     study["task"]["params"].update(width=WIDTH, height=HEIGHT, start=[0, 0], goals=GOALS, obstacles=OBSTACLES)
     (folder / "studies").mkdir()
     (folder / "studies" / "grid-12x8.yaml").write_text(yaml.safe_dump(study, sort_keys=False))
-    db = f"sqlite:///{folder / 'wide.db'}"
-    port = free_port()
-    proc = start_server([sys.executable, "-m", "teamstudy.cli", "serve", "--log-level", "warning"],
-                        {"DATABASE_URL": db, "PORT": str(port), "CACHE_DIR": str(cache_dir),
-                         "STUDIES_DIR": str(folder / "studies"), "ALLOW_CONDITION_OVERRIDE": "true"}, port)
-    yield f"http://127.0.0.1:{port}", db
-    stop_server(proc)
+    with app_server("wide", STUDIES_DIR=str(folder / "studies"), ALLOW_CONDITION_OVERRIDE="true") as served:
+        yield served
 
 
 @pytest.mark.parametrize("size", SIZES, ids=SIZE_IDS)

@@ -8,7 +8,8 @@ from sqlalchemy import select
 
 from teamstudy.db.engine import session_factory
 from teamstudy.db.models import Response, StudySession
-from tests.e2e.test_nav1_browser import play_trial_by_clicking, start_label, trial_label
+from tests.e2e.participant import through_consent
+from tests.e2e.test_nav1_browser import play_trial_by_clicking, start_label
 
 
 def test_mturk_participant_from_link_to_external_submit(page: Page, live_server) -> None:
@@ -25,15 +26,12 @@ def test_mturk_participant_from_link_to_external_submit(page: Page, live_server)
     link = (f"{base}/s/tasc-nav1?workerId=E2EWORKER&assignmentId=ASG42&hitId=HIT7"
             "&turkSubmitTo=https://workersandbox.mturk.com")
     page.goto(link)
-    page.click("#start")
-    page.wait_for_url("**/play/*")
+    through_consent(page)
     sid = page.url.rsplit("/", 1)[1]
-    page.click("#agree")
-    page.click("#continue")
     for number in range(1, 6):
         view = httpx.get(f"{base}/api/sessions/{sid}").json()
         assert view["trial"]["number"] == number and view["trial"]["practice"] == (number == 1)
-        expect(page.locator("#overlay-button")).to_have_text(start_label(trial_label(view)))
+        expect(page.locator("#overlay-button")).to_have_text(start_label(view["trial"]["label"]))
         page.click("#overlay-button")
         play_trial_by_clicking(page, base, sid, refresh_after=2 if number == 2 else None)
         if number == 1:  # the practice, then a page that says the real trials begin

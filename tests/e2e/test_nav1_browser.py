@@ -13,20 +13,9 @@ from teamstudy.db.models import Step, Trial
 from tests.e2e.participant import SETTLED, through_consent, until
 
 
-def trial_label(view: dict) -> str:
-    """The page's name for the current trial: the server's label, else as main.js builds it."""
-    t = view["trial"]
-    if t.get("label"):
-        return t["label"]
-    return f"Practice {t['number']}" if t["practice"] else f"Trial {t['number']} of {view['trial_count']}"
-
-
 def start_label(label: str) -> str:
     """The overlay's button for a trial label: "Practice 1 of 1" -> "Start practice 1 of 1"."""
     return f"Start {label[0].lower()}{label[1:]}"
-
-
-
 
 
 def shortest_path_step(view: dict) -> dict:
@@ -79,11 +68,11 @@ def test_participant_plays_a_nav1_trial_by_clicking(page: Page, live_server, tmp
     expect(page.get_by_role("heading", name="Drive the car together")).to_be_visible()
     through_consent(page)
     sid = page.url.rsplit("/", 1)[1]
-    # The first trial is the practice: labelled so, by the server's label when it gives one.
+    # The first trial is the practice: labelled so, by the server's label.
     first = httpx.get(f"{base}/api/sessions/{sid}").json()["trial"]
     assert first["practice"] is True
-    expect(page.locator("#progress")).to_have_text(first.get("label", "Practice 1"))
-    expect(page.locator("#overlay-button")).to_have_text(start_label(first.get("label", "Practice 1")))
+    expect(page.locator("#progress")).to_have_text(first["label"])
+    expect(page.locator("#overlay-button")).to_have_text(start_label(first["label"]))
     page.click("#overlay-button")
     clicked = play_trial_by_clicking(page, base, sid)
     view = httpx.get(f"{base}/api/sessions/{sid}").json()
@@ -131,7 +120,7 @@ def test_a_refresh_resumes_where_the_participant_was(page: Page, live_server) ->
     page.wait_for_function("document.body.dataset.phase === 'predict' && document.body.dataset.step === '3'")
     shown = httpx.get(f"{base}/api/sessions/{page.url.rsplit('/', 1)[1]}").json()["trial"]
     assert shown["practice"] is True
-    expect(page.locator("#progress")).to_have_text(shown.get("label", "Practice 1"))
+    expect(page.locator("#progress")).to_have_text(shown["label"])
     # Nav 2: the goal is not shown as the participant's; the goals carry letters instead.
     expect(page.locator("#legend-other")).to_contain_text("only the robot knows")
     page.goto(f"{base}/s/tasc-nav2")  # the study link again: same session, same place

@@ -4,6 +4,7 @@ meter's values agree with the server's record."""
 from __future__ import annotations
 
 import re
+from collections.abc import Callable
 
 import httpx
 import pytest
@@ -13,8 +14,10 @@ from sqlalchemy import select
 from teamstudy.db.engine import session_factory
 from teamstudy.db.models import Step, Trial
 from teamstudy.sim.tower_human import planned_move
-from tests.e2e.participant import SETTLED, tab_to, through_consent
+from tests.e2e.participant import SETTLED, open_tower, through_consent
 from tests.e2e.screen import contrast, css_rgb
+from tests.utils import steps_of
+
 
 def drag_block(page: Page, block: int, area: str) -> bool:
     """Drag ``block`` onto ``area`` and hold until it gets there; False when the robot's idle step
@@ -41,28 +44,38 @@ def drag_block(page: Page, block: int, area: str) -> bool:
     return True
 
 
-def test_participant_builds_a_tower_by_dragging(page: Page, live_server) -> None:
-    base, db_url = live_server
-    page.set_viewport_size({"width": 1366, "height": 768})
-    page.goto(f"{base}/s/tasc-tower?condition=effort")
-    through_consent(page)
-    sid = page.url.rsplit("/", 1)[1]
-    expect(page.locator("#overlay-button")).to_have_text(re.compile(r"Start practice tower 1 of \d"))
-    page.click("#overlay-button")
+def build_the_tower(page: Page, base: str, sid: str, move: Callable[[Page, int, str], bool],
+                    check: Callable[[dict], None]) -> tuple[list[tuple[int, str]], dict]:
+    """Make the planned moves with ``move`` while it is the participant's turn, ``check`` the
+    server's view before each; returns the moves made (block, area) and the last view."""
     intended = []
     for _ in range(40):
         page.wait_for_function(SETTLED)
         if page.evaluate("document.body.dataset.phase") != "your-turn":
             break
         view = httpx.get(f"{base}/api/sessions/{sid}").json()
-        shown = float(page.locator("#meter-value").get_attribute("data-value"))
-        assert shown == pytest.approx(view["trial"]["exhaustion"])  # the page shows the server's value
+        check(view)
         block, area = planned_move(view["trial"]["state"], view["trial"]["target"])
         step = view["trial"]["step_index"]
-        if drag_block(page, block, area):
+        if move(page, block, area):
             intended.append((block, area))
+        # The next step, or the trial's end: the next trial's start, or (after the practice) the
+        # overlay that leads to the practice-over page.
         page.wait_for_function(f"({SETTLED}) && document.body.dataset.step !== '{step}'"
                                " || ['ready', 'page'].includes(document.body.dataset.phase)")
+    return intended, view
+
+
+def test_participant_builds_a_tower_by_dragging(page: Page, live_server) -> None:
+    base, db_url = live_server
+    page.set_viewport_size({"width": 1366, "height": 768})
+    sid = open_tower(page, base, "effort")
+
+    def meter_shows_the_server_value(view: dict) -> None:
+        shown = float(page.locator("#meter-value").get_attribute("data-value"))
+        assert shown == pytest.approx(view["trial"]["exhaustion"])
+
+    intended, view = build_the_tower(page, base, sid, drag_block, meter_shows_the_server_value)
     expect(page.locator("#overlay-text")).to_contain_text("Tower built!")
     # Under the "part finished" overlay the board shows the tower the last step built, bottom first.
     on_table = page.evaluate("""[...document.querySelectorAll('#stage > .block')]
@@ -124,32 +137,16 @@ def test_a_tower_is_built_with_the_keyboard_alone(page: Page, live_server) -> No
     base, db_url = live_server
     page.set_viewport_size({"width": 1024, "height": 640})
     page.goto(f"{base}/s/tasc-tower?condition=effort")
-    tab_to(page, "#start")
-    page.keyboard.press("Enter")
-    page.wait_for_url("**/play/*")
-    tab_to(page, "#agree")
-    page.keyboard.press("Enter")
-    tab_to(page, "#continue")
-    page.keyboard.press("Enter")
+    through_consent(page, keyboard=True)
     sid = page.url.rsplit("/", 1)[1]
     page.wait_for_function("document.body.dataset.phase === 'ready'")
     assert page.evaluate("document.activeElement.id") == "overlay-button"  # the overlay takes the focus
     page.keyboard.press("Enter")
-    intended = []
-    for _ in range(40):
-        page.wait_for_function(SETTLED)
-        if page.evaluate("document.body.dataset.phase") != "your-turn":
-            break
-        assert focused(page)["onBoard"]  # after the start, and after every move, focus is on the board
-        view = httpx.get(f"{base}/api/sessions/{sid}").json()
-        block, area = planned_move(view["trial"]["state"], view["trial"]["target"])
-        step = view["trial"]["step_index"]
-        if keyboard_move(page, block, area):
-            intended.append((block, area))
-        # The next step, or the trial's end: the next trial's start, or (after the practice) the
-        # overlay that leads to the practice-over page.
-        page.wait_for_function(f"({SETTLED}) && document.body.dataset.step !== '{step}'"
-                               " || ['ready', 'page'].includes(document.body.dataset.phase)")
+
+    def focus_is_on_the_board(_: dict) -> None:  # after the start, and after every move
+        assert focused(page)["onBoard"]
+
+    intended, _ = build_the_tower(page, base, sid, keyboard_move, focus_is_on_the_board)
     expect(page.locator("#overlay-text")).to_contain_text("Tower built!")
     assert page.evaluate("document.activeElement.id") == "overlay-button"
 
@@ -210,10 +207,7 @@ def test_the_tower_fits_the_screen_with_legible_labels(browser, live_server, tmp
     context = browser.new_context(viewport={"width": width, "height": height}, has_touch=width < 500,
                                   bypass_csp=True)
     page = context.new_page()
-    page.goto(f"{base}/s/tasc-tower?condition=value")
-    through_consent(page)
-    page.click("#overlay-button")
-    page.wait_for_function("document.body.dataset.phase === 'your-turn'")
+    sid = open_tower(page, base, "value")
     page.screenshot(path=str(tmp_path / f"tower-{width}x{height}.png"))
     fit = page.evaluate("""() => {
       const stage = document.getElementById('stage');
@@ -236,7 +230,7 @@ def test_the_tower_fits_the_screen_with_legible_labels(browser, live_server, tmp
         from tests.e2e.test_tower_endurance import Touch
 
         touch = Touch(page)
-        view = httpx.get(f"{base}/api/sessions/{page.url.rsplit('/', 1)[1]}").json()
+        view = httpx.get(f"{base}/api/sessions/{sid}").json()
         block, area = planned_move(view["trial"]["state"], view["trial"]["target"])
         b = page.locator(f'#stage > .block[data-block="{block}"]').bounding_box()
         a = page.locator(f"#area-{area}").bounding_box()
@@ -273,11 +267,7 @@ def test_the_drop_is_sent_at_release_while_the_robot_still_moves(page: Page, liv
     base, db_url = live_server
     page.set_viewport_size({"width": 1024, "height": 640})
     crawl(page, 1)
-    page.goto(f"{base}/s/tasc-tower?condition=effort")
-    through_consent(page)
-    sid = page.url.rsplit("/", 1)[1]
-    page.click("#overlay-button")
-    page.wait_for_function("document.body.dataset.phase === 'your-turn'")
+    sid = open_tower(page, base, "effort")
     expect(page.locator("#idle")).to_have_class(re.compile(r"\bon\b"))  # the idle countdown shows
     expect(page.locator("#idle-text")).to_have_text(re.compile(r"Robot moves in [123] s"))
     block = page.locator('#stage > .block[data-block="5"]').bounding_box()
@@ -296,7 +286,7 @@ def test_the_drop_is_sent_at_release_while_the_robot_still_moves(page: Page, liv
     page.wait_for_function(f"({SETTLED}) && document.body.dataset.step === '1'")
     expect(page.locator("#feedback")).to_contain_text(
         "Block 5 went back: you let go before it reached prep (a large block moves slowly).")
-    human = steps_of_session(db_url, sid)[0]
+    human = steps_of(db_url, sid, actor="human")[0]
     d = human.details
     assert human.action == "idle" and d["page_ms"] == body["held_ms"]
     assert d["charged_ms"] == min(d["server_ms"], d["page_ms"], 10_000)
@@ -307,22 +297,12 @@ def test_the_drop_is_sent_at_release_while_the_robot_still_moves(page: Page, liv
     assert page.get_attribute("#meter", "aria-valuenow") == str(round(cost))
 
 
-def steps_of_session(db_url: str, sid: str) -> list:
-    with session_factory(db_url)() as db:
-        return db.scalars(select(Step).where(Step.session_id == sid, Step.actor == "human")
-                          .order_by(Step.trial_index, Step.step_index)).all()
-
-
 def test_a_restart_is_an_overlay_and_the_idle_timeout_waits_for_it(page: Page, live_server) -> None:
     from sqlalchemy.orm.attributes import flag_modified
 
     base, db_url = live_server
     page.set_viewport_size({"width": 1024, "height": 640})
-    page.goto(f"{base}/s/tasc-tower?condition=value")
-    through_consent(page)
-    sid = page.url.rsplit("/", 1)[1]
-    page.click("#overlay-button")
-    page.wait_for_function("document.body.dataset.phase === 'your-turn'")
+    sid = open_tower(page, base, "value")
     with session_factory(db_url)() as db:  # as if the participant had tired to 99.5% already
         trial = db.scalar(select(Trial).where(Trial.session_id == sid, Trial.trial_index == 0))
         trial.task_state = {**trial.task_state, "exhaustion": 99.5}
@@ -346,24 +326,20 @@ def test_a_restart_is_an_overlay_and_the_idle_timeout_waits_for_it(page: Page, l
     expect(page.locator("#meter-value")).to_have_text("0%")
     # While the notice is up, no idle countdown runs, so the robot cannot start a step alone.
     expect(page.locator("#idle")).not_to_have_class(re.compile(r"\bon\b"))
-    assert len(steps_of_session(db_url, sid)) == 1
+    assert len(steps_of(db_url, sid, actor="human")) == 1
     assert page.evaluate("document.activeElement.id") == "overlay-button"
     page.keyboard.press("Enter")
     page.wait_for_function("document.body.dataset.phase === 'your-turn'")
     expect(page.locator("#idle")).to_have_class(re.compile(r"\bon\b"))
     assert page.evaluate("document.getElementById('stage').contains(document.activeElement)")
-    [human] = steps_of_session(db_url, sid)
+    [human] = steps_of(db_url, sid, actor="human")
     assert human.details["restart"] is True and human.action == "place_prep:0"
 
 
 def test_a_reload_mid_drag_ends_that_step_at_no_cost(page: Page, live_server) -> None:
     base, db_url = live_server
     page.set_viewport_size({"width": 1024, "height": 640})
-    page.goto(f"{base}/s/tasc-tower?condition=value")
-    through_consent(page)
-    sid = page.url.rsplit("/", 1)[1]
-    page.click("#overlay-button")
-    page.wait_for_function("document.body.dataset.phase === 'your-turn'")
+    sid = open_tower(page, base, "value")
     block = page.locator('#stage > .block[data-block="3"]').bounding_box()
     page.mouse.move(block["x"] + 10, block["y"] + 10)
     page.mouse.down()
@@ -376,6 +352,6 @@ def test_a_reload_mid_drag_ends_that_step_at_no_cost(page: Page, live_server) ->
     page.mouse.up()
     page.wait_for_function(f"({SETTLED}) && document.body.dataset.step === '1'")
     expect(page.locator("#feedback")).to_contain_text("interrupted when the page was reloaded: block 3 went back, at no cost")
-    [human] = steps_of_session(db_url, sid)
+    [human] = steps_of(db_url, sid, actor="human")
     assert human.action == "idle" and human.details["input"] == "resume" and human.details["charged_ms"] == 0
     assert human.details["pressed_block"] == 3 and human.details["exhaustion_after"] == 0

@@ -16,9 +16,7 @@ from __future__ import annotations
 
 import random
 import shutil
-import sys
 from collections.abc import Iterator
-from pathlib import Path
 
 import httpx
 import pytest
@@ -28,10 +26,9 @@ from sqlalchemy import select
 
 from teamstudy.core.settings import REPO_ROOT
 from teamstudy.db.engine import session_factory
-from teamstudy.db.migrate import upgrade
 from teamstudy.db.models import Step
 from teamstudy.sim.tower_human import planned_move
-from tests.conftest import free_port, start_server, stop_server
+from tests.conftest import AppServer
 from tests.e2e.participant import SETTLED, through_consent
 from tests.utils import SIM_KEY
 
@@ -44,7 +41,7 @@ MODES = ("mouse-fast", "mouse-slow", "touch-fast", "mouse-hold", "touch-slow", "
 
 @pytest.fixture(scope="module", params=sorted(DRAGS_AT, reverse=True), ids=lambda cap: f"speed-cap-{cap}")
 def fast_tower(request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathFactory,
-               cache_dir: Path) -> Iterator[tuple[str, str, int]]:
+               app_server: AppServer) -> Iterator[tuple[str, str, int]]:
     """A server with the shipped tower study at the endurance pace; yields (base URL, database URL,
     speed cap)."""
     root = tmp_path_factory.mktemp("endurance")
@@ -54,15 +51,9 @@ def fast_tower(request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPath
     study["task"]["params"].update(speed_cap=request.param, idle_timeout_s=3600, exhaustion_rate=RATE, step_cap=40)
     (studies / "tasc-tower.yaml").write_text(yaml.safe_dump(study, sort_keys=False))
     shutil.copy(REPO_ROOT / "studies" / "tasc-nav1.yaml", studies)  # any second study will do
-    url = f"sqlite:///{root / 'endurance.db'}"
-    upgrade(url)
-    port = free_port()
-    proc = start_server([sys.executable, "-m", "teamstudy.cli", "serve", "--log-level", "warning"],
-                        {"DATABASE_URL": url, "PORT": str(port), "CACHE_DIR": str(cache_dir),
-                         "STUDIES_DIR": str(studies), "ALLOW_CONDITION_OVERRIDE": "true",
-                         "SIMULATION_KEY": SIM_KEY}, port)
-    yield f"http://127.0.0.1:{port}", url, request.param
-    stop_server(proc)
+    with app_server("endurance", STUDIES_DIR=str(studies), ALLOW_CONDITION_OVERRIDE="true",
+                    SIMULATION_KEY=SIM_KEY) as (base, url):
+        yield base, url, request.param
 
 
 class Touch:

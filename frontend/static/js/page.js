@@ -10,6 +10,20 @@ export function showError(message) {
   el.hidden = !message;
 }
 
+// A request the server refused or that never got through. A stale page or a retried request gets
+// the server's state with the refusal (err.body.state): the page shows that state through `render`,
+// with the server's reason on the error line when `withReason`. Anything else goes on the error
+// line. Returns whether the server's state was shown.
+export function fail(err, render, { withReason = true } = {}) {
+  if (err.body && err.body.state) {
+    render(err.body.state);
+    if (withReason) showError(err.body.detail || "");
+    return true;
+  }
+  showError(err.message);
+  return false;
+}
+
 // The overlay is a card that leaves the board visible (no opaque layer over the goal or the target
 // tower it talks about). Its button takes the focus, so a keyboard user can go on with Enter.
 export function showOverlay(text, buttonLabel) {

@@ -1,6 +1,6 @@
 // The navigation task page: shows the server's state, sends the participant's chosen move.
 import { api } from "../api.js";
-import { hideOverlay, isKeyboardUser, partOver, setPhase, showError, showOverlay, showTeammate } from "../page.js";
+import { fail, hideOverlay, isKeyboardUser, partOver, setPhase, showError, showOverlay, showTeammate } from "../page.js";
 import { Cursor, keyIntent } from "./keyboard.js";
 import { drawSwatch, GridRenderer } from "./render.js";
 
@@ -26,14 +26,6 @@ const predictionForm = document.getElementById("prediction");
 
 let view = null;
 let busy = false;
-
-// "Practice 1 of 1" / "Trial 2 of 4" as the server numbers them (view.trial.label); an older server
-// without labels: "Practice N" for a practice trial, else "Trial N of M" over all trials.
-export function trialLabel(v) {
-  const t = v.trial;
-  if (t.label) return t.label;
-  return t.practice ? `Practice ${t.number}` : `Trial ${t.number} of ${v.trial_count}`;
-}
 
 const lowerFirst = (s) => s.charAt(0).toLowerCase() + s.slice(1);
 
@@ -103,7 +95,8 @@ function render(v) {
   showTeammate(v);
   pending(false);
   const t = v.trial;
-  els.progress.textContent = t ? trialLabel(v) : `${v.trial_count} trials done`;
+  // "Practice 1 of 1" / "Trial 2 of 4": the server numbers the trials of each part.
+  els.progress.textContent = t ? t.label : `${v.trial_count} trials done`;
   els.score.textContent = scoreText(v);
   hideOverlay();
   els.stay.disabled = true;
@@ -113,7 +106,7 @@ function render(v) {
   }
   if (partOver(v, outcomeText(v.previous_trial))) return;
   if (v.status === "ready") {
-    const label = `Start ${lowerFirst(trialLabel(v))}`;
+    const label = `Start ${lowerFirst(t.label)}`;
     renderer.draw(frame(v, { highlight: Boolean(t.goal) }));
     els.turn.textContent = "";
     if (predictionForm) predictionForm.hidden = true;
@@ -176,12 +169,9 @@ async function send(request, turnText = "Sending your move…") {
     render(next);
   } catch (err) {
     busy = false;
-    if (err.body && err.body.state) {
-      render(err.body.state); // stale page or retried request: show the server's state
-    } else {
-      showError(err.message);
-      if (view) render(view);
-    }
+    // A stale page or a retried request shows the server's state, with no error line; any other
+    // failure keeps the view and enables the board again.
+    if (!fail(err, render, { withReason: false }) && view) render(view);
   } finally {
     busy = false;
     pending(false);

@@ -8,7 +8,7 @@
 // once it is in and the animations are over; the robot's animation is cut short when the reply
 // comes, so the participant never waits for the robot.
 import { api } from "../api.js";
-import { hideOverlay, notice, partOver, setPhase as markPhase, showError, showOverlay, showTeammate } from "../page.js";
+import { fail, hideOverlay, notice, partOver, setPhase as markPhase, showOverlay, showTeammate } from "../page.js";
 import { textOn } from "./contrast.js";
 import { areaAt, areaOf, blockWidth, landing, makeLayout, slot, stackSlot } from "./layout.js";
 import { distance, glide, stepToward } from "./motion.js";
@@ -240,9 +240,9 @@ function outcomeText(prev) {
   return `${built} Points: ${prev.reward}. Exhaustion at the end: ${Math.round(prev.exhaustion || 0)}%. `;
 }
 
-function startLabel(t, count) {
-  if (t.label) return `Start ${t.label.replace(/^Practice\b/, "practice tower").replace(/^Trial\b/, "tower")}`;
-  return `Start ${t.practice ? "practice tower" : "tower"} ${t.number} of ${count}`;
+// "Practice 1 of 2" -> "Start practice tower 1 of 2", "Trial 3 of 6" -> "Start tower 3 of 6".
+function startLabel(label) {
+  return `Start ${label.replace(/^Practice\b/, "practice tower").replace(/^Trial\b/, "tower")}`;
 }
 
 // ---- rendering the server's view ---------------------------------------------------------------
@@ -265,7 +265,7 @@ function render(v, { restarted = false } = {}) {
     return;
   }
   const t = v.trial;
-  els.progress.textContent = t.label || `${t.practice ? "Practice" : "Tower"} ${t.number} of ${v.trial_count}`;
+  els.progress.textContent = t.label;
   drawTarget(t.target);
   if (v.status === "ready") {
     layout({ storage: blocks.map((b) => b.id), prep: [], table: [] });
@@ -273,7 +273,7 @@ function render(v, { restarted = false } = {}) {
     els.score.textContent = "";
     say("");
     showOverlay((restarted ? restartText : "") + outcomeText(v.previous_trial)
-      + "Build the tower shown beside the table, bottom block first.", startLabel(t, v.trial_count));
+      + "Build the tower shown beside the table, bottom block first.", startLabel(t.label));
     els.turn.textContent = "";
     setPhase("ready");
     els.overlayButton.focus();
@@ -350,7 +350,7 @@ async function finishStep(s, to, extra, { hurry = true, why = null } = {}) {
     s.over = true;
     if (s.robot) s.robot.stop();
     if (s.own) s.own.stop();
-    fail(err);
+    refused(err);
     return;
   }
   s.over = true;
@@ -375,13 +375,9 @@ function afterEvents(state, events) {
   return next;
 }
 
-function fail(err) {
-  if (err.body && err.body.state) {
-    render(err.body.state);
-    showError(err.body.detail || "");
-  } else {
-    showError(err.message);
-  }
+// A refused request: the server's state and its reason, or the error line (page.js: fail).
+function refused(err) {
+  fail(err, render);
 }
 
 // A step was under way when the page was left (a reload): end it without a move, at no cost.
@@ -429,17 +425,25 @@ function clearHighlights() {
   }
 }
 
-function onPress(e, block) {
-  if (phase !== "input" || !e.isPrimary || (e.pointerType === "mouse" && e.button !== 0)) return;
-  e.preventDefault();
+// A press or a keyboard pick of `block` begins a time step: its legal areas, or null (and why,
+// on the page) when it cannot move.
+function takeUp(block) {
   const drops = view.trial.legal_drops[String(block)] || [];
   if (!drops.length) {
     say(`Block ${block} is under another block: only the top block of the table can move.`);
-    return;
+    return null;
   }
   stopIdle();
   setPhase("step");
   say("");
+  return drops;
+}
+
+function onPress(e, block) {
+  if (phase !== "input" || !e.isPrimary || (e.pointerType === "mouse" && e.button !== 0)) return;
+  e.preventDefault();
+  const drops = takeUp(block);
+  if (!drops) return;
   const el = blockEls.get(block);
   try { el.setPointerCapture(e.pointerId); } catch { /* the pointer is gone already: pointerup follows */ }
   el.classList.add("dragging");
@@ -552,14 +556,8 @@ function focusBlock(id) {
 }
 
 function pickUp(block) {
-  const drops = view.trial.legal_drops[String(block)] || [];
-  if (!drops.length) {
-    say(`Block ${block} is under another block: only the top block of the table can move.`);
-    return;
-  }
-  stopIdle();
-  setPhase("step");
-  say("");
+  const drops = takeUp(block);
+  if (!drops) return;
   const el = blockEls.get(block);
   el.classList.add("picked");
   pick = { block, choices: drops, index: 0, step: beginStep(block) };
@@ -635,7 +633,7 @@ els.overlayButton.addEventListener("click", (e) => {
   api.startTrial(sid, view.trial.index).then((next) => {
     render(next);
     if (overlayByKeyboard && phase === "input") focusBlock(focusId); // the keyboard goes on on the board
-  }, fail);
+  }, refused);
 });
 
 // While a block is picked with the keyboard, a click or tap on a highlighted area puts it there.
@@ -643,4 +641,4 @@ for (const [name, el] of Object.entries(areaEls)) {
   el.addEventListener("click", () => { if (pick && pick.choices.includes(name)) putDown(name); });
 }
 
-api.session(sid).then((v) => render(v)).catch(fail);
+api.session(sid).then((v) => render(v)).catch(refused);
