@@ -4,7 +4,6 @@ scrolls sideways, and its text and marks have enough contrast."""
 
 from __future__ import annotations
 
-import re
 import time
 
 import httpx
@@ -80,26 +79,14 @@ def test_a_click_greys_the_board_before_the_reply(page: Page, live_server) -> No
     page.unroute("**/api/sessions/*/actions")
 
 
-@pytest.mark.parametrize(("label", "shown", "button"), [
-    ("Practice 1 of 1", "Practice 1 of 1", "Start practice 1 of 1"),  # the server's label
-    (None, "Practice 1", "Start practice 1"),                          # an older view without one
-])
-def test_the_practice_trial_is_labelled_practice(page: Page, live_server, label, shown, button) -> None:
+def test_the_practice_trial_is_labelled_practice(page: Page, live_server) -> None:
+    """The page shows the server's label (it numbers the trials of each part), and the overlay's
+    button starts that trial."""
     base, _ = live_server
-
-    def rewrite(route: Route) -> None:
-        response = route.fetch()
-        body = response.json()
-        if body.get("trial"):
-            body["trial"].pop("label", None)
-            if label:
-                body["trial"]["label"] = label
-        route.fulfill(response=response, json=body)
-
-    page.route(re.compile(r"/api/sessions/[^/?]+$"), rewrite)
-    open_task(page, base, "tasc-nav1", SIZES[0])
-    expect(page.locator("#progress")).to_have_text(shown)
-    expect(page.locator("#overlay-button")).to_have_text(button)
+    sid = open_task(page, base, "tasc-nav1", SIZES[0])
+    assert httpx.get(f"{base}/api/sessions/{sid}").json()["trial"]["label"] == "Practice 1 of 1"
+    expect(page.locator("#progress")).to_have_text("Practice 1 of 1")
+    expect(page.locator("#overlay-button")).to_have_text("Start practice 1 of 1")
 
 
 @pytest.mark.parametrize("size", SIZES, ids=SIZE_IDS)
