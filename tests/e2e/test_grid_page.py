@@ -52,7 +52,7 @@ def test_a_click_greys_the_board_before_the_reply(page: Page, live_server) -> No
     assert pixels(page, [cell_point(page, view["task"], other, 0.2, 0.2)]) == [MOVE]  # blue before
 
     held: list[Route] = []
-    page.route("**/api/sessions/*/actions", held.append)
+    page.route("**/api/sessions/*/events", held.append)
     step = view["trial"]["step_index"]
     page.mouse.click(*cell_point(page, view["task"], move))
     # The click's handler has run when click() returns: the state is read at once, not waited for.
@@ -76,7 +76,7 @@ def test_a_click_greys_the_board_before_the_reply(page: Page, live_server) -> No
     held[0].continue_()
     until(page, f"({SETTLED}) && document.body.dataset.step !== '{step}'")
     assert page.evaluate("document.querySelector('.board').classList.contains('pending')") is False
-    page.unroute("**/api/sessions/*/actions")
+    page.unroute("**/api/sessions/*/events")
 
 
 def test_the_practice_trial_is_labelled_practice(page: Page, live_server) -> None:

@@ -13,7 +13,7 @@ from sqlalchemy import select
 
 from teamstudy.db.engine import session_factory
 from teamstudy.db.models import Step, Trial
-from teamstudy.sim.tower_human import planned_move
+from teamstudy.tasks.tower.participant import planned_move
 from tests.e2e.participant import SETTLED, open_tower, through_consent
 from tests.e2e.screen import contrast, css_rgb
 from tests.utils import steps_of
@@ -279,7 +279,7 @@ def test_the_drop_is_sent_at_release_while_the_robot_still_moves(page: Page, liv
     # The robot is under way (its block marked) and the meter rises while the block is held.
     page.wait_for_function("document.querySelector('#stage > .block.robot') !== null")
     page.wait_for_function("Number(document.getElementById('meter').getAttribute('aria-valuenow')) >= 2")
-    with page.expect_request("**/drop") as sent:
+    with page.expect_request(lambda r: r.url.endswith("/events") and (r.post_data_json or {}).get("type") == "drop") as sent:
         page.mouse.up()  # the block crawls at 1/3 px/s: it is let go long before it reaches prep
     body = sent.value.post_data_json
     assert body["block"] == 5 and body["to"] is None and body["input"] == "pointer" and body["held_ms"] > 0

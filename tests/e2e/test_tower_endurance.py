@@ -27,7 +27,7 @@ from sqlalchemy import select
 from teamstudy.core.settings import REPO_ROOT
 from teamstudy.db.engine import session_factory
 from teamstudy.db.models import Step
-from teamstudy.sim.tower_human import planned_move
+from teamstudy.tasks.tower.participant import planned_move
 from tests.conftest import AppServer
 from tests.e2e.participant import SETTLED, through_consent
 from tests.utils import SIM_KEY

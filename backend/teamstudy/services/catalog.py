@@ -11,14 +11,18 @@ from sqlalchemy.orm import Session
 from teamstudy.db.models import ConfigSnapshot
 from teamstudy.study.loader import config_hash, load_studies
 from teamstudy.study.runtime import StudyRuntime
-from teamstudy.study.schema import StudyConfig
+from teamstudy.study.schema import COMPILED, StudyConfig
+from teamstudy.tasks.registry import plugin
 
 __all__ = ["StudyCatalog", "snapshot_of"]
 
 
 def snapshot_of(study: StudyConfig) -> dict[str, Any]:
-    """The resolved configuration a session runs with (defaults filled in), as JSON data."""
-    return study.model_dump(mode="json")
+    """The resolved configuration a session runs with (defaults filled in), as JSON data, with what
+    its task adds under ``compiled`` (e.g. a compiled plan; nothing for most tasks, whose snapshot
+    is the study alone)."""
+    extras = plugin(study.task.type).snapshot_extras(study.task.params)
+    return {**study.model_dump(mode="json"), **({COMPILED: extras} if extras else {})}
 
 
 class StudyCatalog:

@@ -202,6 +202,7 @@ def export_all(
                 _json(st.decision), _json(st.details), s.config_hash, int(s.simulated),
             ])
         n_steps = w.rows
+    _task_files(db, out, records, who, trials, study_id, include_simulated)
     with open(out / "predictions.csv", "w", newline="", encoding="utf-8") as fh:
         w = _Writer(fh, PREDICTION_COLUMNS)
         for p in predictions:
@@ -238,6 +239,36 @@ def export_all(
         )
     return ExportSummary(len(sessions), len(trials), n_steps, len(snapshots),
                          sum(1 for r in reasons.values() if r))
+
+
+#: The leading columns of a task's own export file (tasks/plugin.py, ExportFile).
+TASK_FILE_COLUMNS = ["participant_id", "session_id", "study", "condition", "trial_index", "practice"]
+
+
+def _task_files(db: Session, out: Path, records: Any, who: Any, trials: list[Any], study_id: str | None,
+                include_simulated: bool) -> None:
+    """Each registered task's own files (e.g. activities.csv), from its trials' steps; a file is
+    written only when the export holds a trial of that task."""
+    sessions, configs = records.sessions, records.configs
+    for task_id, task in PLUGINS.items():
+        mine = [t for t in trials if configs[sessions[t.session_id].config_hash].task.type == task_id]
+        if not task.extra_exports or not mine:
+            continue
+        steps: dict[tuple[str, int], list[dict[str, Any]]] = defaultdict(list)
+        query = select(Step).where(Step.session_id.in_({t.session_id for t in mine}))
+        for st in db.scalars(query.order_by(Step.session_id, Step.trial_index, Step.step_index, Step.id)):
+            steps[(st.session_id, st.trial_index)].append(
+                {"step_index": st.step_index, "actor": st.actor, "action": st.action, "t_ms": st.t_ms,
+                 "details": st.details, "decision": st.decision})
+        for spec in task.extra_exports:
+            with open(out / spec.name, "w", newline="", encoding="utf-8") as fh:
+                w = _Writer(fh, [*TASK_FILE_COLUMNS, *spec.columns])
+                for t in mine:
+                    s = sessions[t.session_id]
+                    lead = [who(s), s.id, s.study_id, t.condition, t.trial_index, int(t.practice)]
+                    trial = {"goal": t.goal, "started_ms": t.started_ms}
+                    for row in spec.rows(trial, steps.get((t.session_id, t.trial_index), [])):
+                        w.row([*lead, *(_blank(v) for v in row)])
 
 
 def _group(responses: list[Response]) -> dict[str, list[Response]]:

@@ -12,7 +12,7 @@ from sqlalchemy import select
 from sqlalchemy.orm import Session
 
 from teamstudy.db.models import StudySession, Trial
-from teamstudy.services.trial_play import play_of
+from teamstudy.services.trial_play import measures_of, play_of
 from teamstudy.study.runtime import StudyRuntime
 from teamstudy.study.schema import Robot
 from teamstudy.study.teammates import preference_choices, teammates
@@ -20,8 +20,10 @@ from teamstudy.study.teammates import preference_choices, teammates
 __all__ = ["session_view"]
 
 
-def _outcome(trial: Trial) -> dict[str, Any]:
-    return {
+def _outcome(runtime: StudyRuntime, trial: Trial) -> dict[str, Any]:
+    """How a finished trial went, as the page tells the participant, with the task's own fields
+    (the adapter's optional ``outcome(measures)``)."""
+    shown: dict[str, Any] = {
         "index": trial.trial_index,
         "status": trial.status,
         "reward": trial.reward,
@@ -30,6 +32,10 @@ def _outcome(trial: Trial) -> dict[str, Any]:
         "exhaustion": trial.exhaustion,
         "restarts": trial.restarts,
     }
+    own = getattr(runtime.adapter, "outcome", None)
+    if own is not None and trial.ended_at is not None:
+        shown.update(own(measures_of(trial)))
+    return shown
 
 
 def _robot(robot: Robot) -> dict[str, str]:
@@ -78,7 +84,7 @@ def session_view(db: Session, session: StudySession, runtime: StudyRuntime) -> d
     # The trial just finished, to say how it went; on a trials page only one of that page's own
     # trials (null when the page begins), so that a part never opens with another part's result.
     if current > 0 and (page["kind"] != "trials" or current - 1 in page["trials"]):
-        view["previous_trial"] = _outcome(trials[current - 1])
+        view["previous_trial"] = _outcome(runtime, trials[current - 1])
     view["page"] = {"index": session.page_index, "kind": page["kind"], "count": len(session.pages)}
     order = list(session.condition_order)
     if session.status == "completed":

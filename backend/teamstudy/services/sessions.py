@@ -187,7 +187,9 @@ def create_session(
     if db.get(ConfigSnapshot, digest) is None:
         db.add(ConfigSnapshot(hash=digest, study_id=study_id, config=snapshot_of(study)))
         db.flush()
-    plan = plan_session(study, order, list(runtime.task.goal_names), seed)
+    # A task may play other goals in practice (the assembly task: one structure, not all three).
+    goals = list(runtime.task.goal_names)
+    plan = plan_session(study, order, goals, seed, list(getattr(runtime.task, "practice_goal_names", goals)))
     session_id = new_uuid()
     db.add(
         StudySession(
@@ -250,13 +252,34 @@ def get_session_view(
     lock, and a request's session is closed only after the reply."""
     try:
         session = _load(db, session_id, lock=False)
+        runtime = catalog.runtime_for(db, session.config_hash)
         if seen and session.status == "active":
+            if hasattr(runtime.adapter, "advance"):
+                session = _load(db, session_id, lock=True)  # the timeline may move: lock first
+                _advance_timeline(db, session, runtime)
             session.last_seen_at = utcnow()
             db.commit()
-        runtime = catalog.runtime_for(db, session.config_hash)
         return session_view(db, session, runtime)
     finally:
         db.rollback()
+
+
+def _advance_timeline(db: Session, session: StudySession, runtime: StudyRuntime) -> Trial | None:
+    """Apply the teammate events that fell due (tasks whose teammate acts on its own timeline; see
+    tasks/play.py); returns the running trial, or None when none is running (any more)."""
+    trial = _trial(db, session, session.current_trial)
+    if trial is None or trial.status != "active" or session.pages[session.page_index]["kind"] != "trials":
+        return None
+    advance = getattr(runtime.adapter, "advance", None)
+    if advance is None:
+        return trial
+    play = play_of(db, session, trial)
+    done = advance(play)
+    store_play(db, trial, play)
+    if done:
+        _finish_trial(db, session, runtime, trial, play)
+        return None
+    return trial
 
 
 def _finish_trial(db: Session, session: StudySession, runtime: StudyRuntime, trial: Trial,
@@ -326,6 +349,8 @@ def _active_trial(db: Session, catalog: StudyCatalog, session_id: str):  # type:
     session, runtime, conflict = _open(db, catalog, session_id)
     if session.status != "active":
         raise conflict("this session is over")
+    if hasattr(runtime.adapter, "advance") and _advance_timeline(db, session, runtime) is None:
+        db.commit()  # what fell due is kept, and the event comes too late for the trial
     trial = _trial(db, session, session.current_trial)
     if trial is None or session.pages[session.page_index]["kind"] != "trials":
         raise conflict("no trial is running: finish the current page first")

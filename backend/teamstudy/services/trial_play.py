@@ -54,7 +54,8 @@ def store_play(db: Session, trial: Trial, play: TrialPlay) -> None:
     for s in play.steps:
         db.add(Step(session_id=trial.session_id, trial_index=trial.trial_index, step_index=s.step_index,
                     actor=s.actor, state_before=s.before, action=s.action, state_after=s.after,
-                    reward=s.reward, t_ms=t_ms, decision=s.decision, details=s.details))
+                    reward=s.reward, t_ms=t_ms if s.t_ms is None else s.t_ms, decision=s.decision,
+                    details=s.details))
     for p in play.predictions:
         db.add(Prediction(session_id=trial.session_id, trial_index=trial.trial_index,
                           step_index=p.step_index, robot_move=p.robot_move, goal=p.goal,

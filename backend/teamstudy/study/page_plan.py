@@ -29,8 +29,13 @@ class SessionPlan:
     trials: list[tuple[str, str, bool]]  # (condition, goal, practice) by trial index
 
 
-def plan_session(config: StudyConfig, order: list[str], goals: list[str], seed: int) -> SessionPlan:
+def plan_session(config: StudyConfig, order: list[str], goals: list[str], seed: int,
+                 practice_goals: list[str] | None = None) -> SessionPlan:
+    """The pages and trials of a session that plays the conditions in ``order``: each condition's
+    test trials play ``goals`` (each once, in random or YAML order), its practice trials goals
+    drawn from ``practice_goals`` (by default ``goals``)."""
     rng = np.random.default_rng(seed)
+    practice_goals = goals if practice_goals is None else practice_goals
     pages: list[dict[str, Any]] = []
     trials: list[tuple[str, str, bool]] = []
 
@@ -50,7 +55,8 @@ def plan_session(config: StudyConfig, order: list[str], goals: list[str], seed: 
                 if k > 0:
                     pages.append({"kind": "new_teammate", "condition": condition, "position": k + 1})
                 if config.trials.practice_trials and (k == 0 or config.trials.practice_before == "each"):
-                    practice = [goals[int(rng.integers(len(goals)))] for _ in range(config.trials.practice_trials)]
+                    practice = [practice_goals[int(rng.integers(len(practice_goals)))]
+                                for _ in range(config.trials.practice_trials)]
                     block(condition, practice, True)
                     pages.append({"kind": "practice_over", "condition": condition})
                 if config.trials.goal_order == "random":

@@ -31,12 +31,15 @@ from teamstudy.tasks.params import Location, located_problems, repeats
 from teamstudy.tasks.registry import PLUGINS, params_model, plugin
 
 __all__ = [
-    "AgentSection", "Assignment", "Condition", "Consent", "DEFAULT_ROBOTS", "Demographics", "Exclusions",
+    "COMPILED", "AgentSection", "Assignment", "Condition", "Consent", "DEFAULT_ROBOTS", "Demographics", "Exclusions",
     "LikertItem", "PostStudy", "Questionnaire", "Recruitment", "Robot", "StudyConfig",
     "TaskConfig", "WeightsConfig",
 ]
 
 WEIGHT_SUM_TOLERANCE = 0.01
+#: The key of a snapshot under which a task keeps what it computes from its parameters (a
+#: compiled plan): not part of the study file, so from_snapshot leaves it out.
+COMPILED = "compiled"
 SLUG = r"^[a-z0-9][a-z0-9_-]*$"
 #: The hosts a Prolific completion link may point at (https only): the participant is sent there
 #: when they finish, so a typo or a foreign host would send them, and their completion code,
@@ -503,6 +506,7 @@ class StudyConfig(StrictModel):
         had no effect), and types are coerced instead of refused. Raises ValidationError only for
         a snapshot that is wrong even so.
         """
+        data = {k: v for k, v in data.items() if k != COMPILED}  # derived from the task, not the YAML
         try:
             return cls.model_validate(data)
         except ValidationError:

@@ -57,6 +57,10 @@ class StepRecord:
     reward: float
     decision: dict[str, Any] | None = None
     details: dict[str, Any] | None = None
+    #: When it happened, ms since the trial's start; None: now (the request's time). A task whose
+    #: robot acts on its own timeline applies a robot event when the next request comes, at the
+    #: time it fell due.
+    t_ms: int | None = None
 
 
 @dataclass(frozen=True)
@@ -132,3 +136,12 @@ class PlayAdapter(Protocol):
 
     # Optional: ``event_names() -> {(event model name, field): [names]}``, the names a field of
     # an event may take in this configuration (the API's document lists them).
+    #
+    # Optional: ``advance(play) -> bool`` for a task whose teammate acts on its own timeline:
+    # apply, in time order, every teammate event that fell due by ``play.now_ms()``; returns
+    # whether the trial is over. The session service calls it on every request of the session
+    # (a page's poll included) before anything else, so no background thread is needed and
+    # several server processes can serve one session.
+    #
+    # Optional: ``outcome(measures) -> dict``: what the page shows of a finished trial beyond the
+    # shared fields (merged into the view's ``previous_trial``).

@@ -16,7 +16,11 @@ A plug-in holds:
   (``trial_values``);
 - ``dictionary``: its section of the data dictionary (markdown);
 - ``study_problems``: rules that tie its parameters to the rest of a study (e.g. the navigation
-  task needs ``agent.effort``), given the study as a plain mapping.
+  task needs ``agent.effort``), given the study as a plain mapping;
+- ``snapshot_extras``: what the configuration snapshot keeps beside the study (under
+  ``compiled``), computed from the task's parameters (e.g. a compiled plan), so that the export
+  alone is enough to check the data against it;
+- ``extra_exports``: files of its own in the export, each filled from every trial's steps.
 """
 
 from __future__ import annotations
@@ -31,7 +35,19 @@ import numpy as np
 from teamstudy.tasks.params import Location
 from teamstudy.tasks.play import PlayAdapter, PlaySetup, TaskEvent
 
-__all__ = ["SimulatedParticipant", "TaskPlugin"]
+__all__ = ["ExportFile", "SimulatedParticipant", "TaskPlugin"]
+
+
+@dataclass(frozen=True)
+class ExportFile:
+    """A file of a task's own in the export: ``rows(trial, steps)`` gives a trial's rows after the
+    shared leading columns (participant_id, session_id, study, condition, trial_index, practice);
+    ``trial`` holds ``goal`` and ``started_ms``, each step ``step_index``, ``actor``, ``action``,
+    ``t_ms``, ``details`` and ``decision`` (as steps.csv)."""
+
+    name: str
+    columns: tuple[str, ...]
+    rows: Callable[[Mapping[str, Any], Sequence[Mapping[str, Any]]], Sequence[Sequence[Any]]]
 
 
 class SimulatedParticipant(Protocol):
@@ -70,6 +86,8 @@ class TaskPlugin:
     study_problems: Callable[[Mapping[str, Any]], list[tuple[Location, str]]] = field(
         default=lambda study: [])
     asks_predictions: bool = False
+    snapshot_extras: Callable[[Mapping[str, Any]], dict[str, Any]] = field(default=lambda params: {})
+    extra_exports: tuple[ExportFile, ...] = ()
 
     @property
     def event_types(self) -> tuple[str, ...]:
