@@ -72,7 +72,7 @@ def test_a_click_greys_the_board_before_the_reply(page: Page, live_server) -> No
     # On the screen: the cell that was blue is grey now (no move is offered while one is in flight).
     r, g, b = pixels(page, [cell_point(page, view["task"], other, 0.2, 0.2)])[0]
     assert max(r, g, b) - min(r, g, b) <= 2 and (r, g, b) != MOVE
-    assert held[0].request.post_data_json == {"step_index": step, "action": move["action"]}
+    assert held[0].request.post_data_json == {"type": "move", "step_index": step, "action": move["action"]}
     held[0].continue_()
     until(page, f"({SETTLED}) && document.body.dataset.step !== '{step}'")
     assert page.evaluate("document.querySelector('.board').classList.contains('pending')") is False

@@ -151,3 +151,17 @@ def test_tasc_tasks_expose_their_mdps(study_id: str, cache_dir) -> None:
         assert list(decision.candidates) == list(task.legal_actions(start))
         for c in decision.candidates.values():
             assert 0 <= c.legibility <= 1 and 0 <= c.effort <= 1 and 0 <= c.value <= 1
+
+
+PLUGIN_MODULES = sorted(p for kind in ("tasks", "agents") for d in (PACKAGE / kind).iterdir()
+                        if (d / "__init__.py").exists() for p in d.rglob("*.py"))
+
+
+@pytest.mark.parametrize("path", PLUGIN_MODULES, ids=lambda p: str(p.relative_to(PACKAGE)))
+def test_a_plugin_names_no_other_plugin(path: Path) -> None:
+    """A task package knows no other task and no teammate; a teammate reaches its task through the
+    protocol the task declares, never by importing a task package (the registries join them)."""
+    own = "teamstudy." + ".".join(path.relative_to(PACKAGE).parts[:2])
+    for name in _named_imports(path):
+        named = [p for p in PLUGIN_PACKAGES if (name == p or name.startswith(p + ".")) and p != own]
+        assert not named, f"{path.relative_to(PACKAGE)} imports {name}"
