@@ -82,11 +82,12 @@ def test_a_trial_plays_through_its_adapter_alone(study_id: str, cache_dir) -> No
     study = STUDIES[study_id]
     runtime = StudyRuntime(study, cache_dir)
     plugin = runtime.plugin
-    clock = iter(range(0, 10**9, 700))
+    clock = [0]  # the server's clock: each event takes 700 ms, and a participant's wait its own time
     stored: list[PlayedStep] = []
     play = TrialPlay(goal=runtime.task.goal_names[0], condition=study.conditions[0].name, practice=False,
                      simulated=True, state=None, next_step=0, belief=None, started_ms=0,
-                     now_ms=lambda: next(clock), history=lambda: list(stored))
+                     now_ms=lambda: clock[0], history=lambda: list(stored))
+    advance = getattr(runtime.adapter, "advance", None)
     models = {m.model_fields["type"].annotation.__args__[0]: m for m in plugin.events}
 
     def keep_rows() -> None:
@@ -105,7 +106,11 @@ def test_a_trial_plays_through_its_adapter_alone(study_id: str, cache_dir) -> No
 
         def send(body: dict) -> dict:
             nonlocal done
+            clock[0] += 700
             event = models[body["type"]].model_validate(body)  # what the participant sends is an event
+            if advance is not None:
+                done = advance(play) or done
+                keep_rows()
             try:
                 done, reply = runtime.adapter.apply(play, event)
             except EventConflict:
@@ -114,8 +119,18 @@ def test_a_trial_plays_through_its_adapter_alone(study_id: str, cache_dir) -> No
             return {**_view(runtime, play, study.task.participant_knows_goal), **reply,
                     "status": "done" if done else "playing"}
 
-        view = _view(runtime, play, study.task.participant_knows_goal)
-        participant.play_step(view, send, lambda: _view(runtime, play, study.task.participant_knows_goal), False)
+        def look() -> dict:
+            nonlocal done
+            if advance is not None:
+                done = advance(play) or done
+                keep_rows()
+            return {**_view(runtime, play, study.task.participant_knows_goal), "status": "done" if done else "playing"}
+
+        def wait(ms: int) -> dict:
+            clock[0] += ms
+            return look()
+
+        participant.play_step(look(), send, look, False, wait)
     assert done, f"{study_id}: the trial did not end"
     measures = runtime.adapter.measures(play)
     assert measures["status"] in ("succeeded", "failed")

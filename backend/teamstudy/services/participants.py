@@ -10,9 +10,15 @@ import numpy as np
 from teamstudy.tasks.plugin import SimulatedParticipant
 from teamstudy.tasks.registry import plugin
 
-__all__ = ["participant_for"]
+__all__ = ["is_timed", "participant_for"]
 
 
 def participant_for(task_id: str) -> Callable[[np.random.Generator, float], SimulatedParticipant]:
     """The factory ``(rng, noise) -> participant`` of the task ``task_id`` (as a view names it)."""
     return plugin(task_id).participant
+
+
+def is_timed(task_id: str) -> bool:
+    """Whether the task's teammate acts on its own timeline (its adapter has ``advance``), so that
+    its participants take real time: a simulation then runs the server on a virtual clock."""
+    return hasattr(plugin(task_id).adapter, "advance")

@@ -5,7 +5,7 @@ from __future__ import annotations
 import socket
 import threading
 import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -17,7 +17,8 @@ import numpy as np
 from tqdm import tqdm
 
 from teamstudy.sim.form_answers import BEHAVIOURS, answer_form, fill_required
-from teamstudy.services.participants import participant_for
+from teamstudy.core.clock import VirtualClock, use_clock
+from teamstudy.services.participants import is_timed, participant_for
 from teamstudy.study.loader import load_study
 
 __all__ = ["SimulationRefused", "SimulationSummary", "in_process_server", "play_session", "simulate"]
@@ -116,11 +117,14 @@ def play_session(
     client: httpx.Client, study_id: str, rng: np.random.Generator, noise: float,
     *, condition: str | None = None, outcomes: list[dict[str, Any]] | None = None,
     behaviour: str | None = None, worker_id: str | None = None, prompts: list[str] | None = None,
+    pass_time: Callable[[int], None] | None = None,
 ) -> dict[str, Any]:
     """Play one simulated participant from consent to the completion code; returns the final view.
 
     Each finished trial's outcome, as the participant's page shows it, is appended to ``outcomes``;
     what the server said when it refused a page (a required question left blank) to ``prompts``.
+    A task whose participant takes time (a timed task) lets it pass with ``pass_time(ms)``: by
+    default the driver sleeps; ``simulate`` moves the in-process server's virtual clock instead.
     """
     body: dict[str, Any] = {"simulated": True, "seed": int(rng.integers(2**48))}
     if condition:
@@ -138,6 +142,10 @@ def play_session(
     def reload() -> dict[str, Any]:
         return client.get(f"/api/sessions/{sid}").json()
 
+    def wait(ms: int) -> dict[str, Any]:
+        (pass_time or _sleep)(max(0, int(ms)))
+        return reload()
+
     for _ in range(50_000):
         status = view["status"]
         if status == "completed":
@@ -150,10 +158,14 @@ def play_session(
             for event in view.get("events", []):
                 participant.observe(view, event)
         else:
-            view, reloaded = participant.play_step(view, send, reload, not refreshed)
+            view, reloaded = participant.play_step(view, send, reload, not refreshed, wait)
             refreshed = refreshed or reloaded
         _note_outcome(view, sid, outcomes)
     raise RuntimeError(f"session {sid} did not finish")
+
+
+def _sleep(ms: int) -> None:
+    time.sleep(ms / 1000)
 
 
 def _submit_page(client, sid, view, rng, behaviour, prompts):  # type: ignore[no-untyped-def]
@@ -182,15 +194,23 @@ def _note_outcome(view: dict[str, Any], sid: str, outcomes: list[dict[str, Any]]
 def simulate(
     study_file: Path, *, participants: int, seed: int = 0, url: str | None = None, noise: float = 0.1,
     database_url: str | None = None, misbehave: float = 0.0, progress: bool = False,
+    pass_time: Callable[[int], Any] | None = None,
 ) -> SimulationSummary:
     """Play ``participants`` simulated participants; with no ``url`` a server is started here
     (on ``database_url``, by default DATABASE_URL's database). A share ``misbehave`` of them
     misbehave, in turn through BEHAVIOURS."""
     study = load_study(study_file)
+    if url is None and pass_time is None and is_timed(study.task.type):
+        # The participants of a timed task take minutes of their own: here the server runs on a
+        # virtual clock that they move, so a simulation takes as long as its computation.
+        with use_clock(VirtualClock(int(time.time() * 1000))) as clock:
+            return simulate(study_file, participants=participants, seed=seed, noise=noise,
+                            database_url=database_url, misbehave=misbehave, progress=progress,
+                            pass_time=clock.advance)
     if url is None:
         with in_process_server([study_file], database_url) as local:
             return simulate(study_file, participants=participants, seed=seed, url=local, noise=noise,
-                            misbehave=misbehave, progress=progress)
+                            misbehave=misbehave, progress=progress, pass_time=pass_time)
     summary = SimulationSummary(study.id, url)
     n_bad = int(round(participants * misbehave))
     bad = set(np.random.default_rng([seed, 10**6]).permutation(participants)[:n_bad].tolist())
@@ -206,7 +226,8 @@ def simulate(
             rng = np.random.default_rng([seed, i])
             who = SimulatedParticipant(i, f"SIM{seed}-{i:05d}", next(order) if i in bad else None)
             final = play_session(client, study.id, rng, noise, outcomes=summary.outcomes,
-                                 behaviour=who.behaviour, worker_id=who.worker_id, prompts=who.prompts)
+                                 behaviour=who.behaviour, worker_id=who.worker_id, prompts=who.prompts,
+                                 pass_time=pass_time)
             who.session_id = final["session_id"]
             if who.behaviour == "repeat_worker":
                 again = client.post(f"/api/studies/{study.id}/sessions",

@@ -54,10 +54,12 @@ class SimulatedParticipant(Protocol):
     """A simulated participant's decisions, made from the participant's view alone.
 
     ``play_step`` makes one move of a running trial through ``send(event) -> view`` (the HTTP
-    driver posts the event and returns the server's answer, or the current view on a 409) and
-    ``reload() -> view`` (the page reloaded); with ``refresh`` it reloads once in the middle of the
-    move, as a participant who presses F5 would. Returns the view after the move, and whether it
-    reloaded (a participant who refreshes does so once).
+    driver posts the event and returns the server's answer, or the current view on a 409),
+    ``reload() -> view`` (the page reloaded) and ``wait(ms) -> view`` (time passes, as the
+    participant builds or watches; the driver moves the server's virtual clock, or sleeps when it
+    plays a real server, and returns the view then); with ``refresh`` it reloads once in the middle
+    of the move, as a participant who presses F5 would. Returns the view after the move, and
+    whether it reloaded (a participant who refreshes does so once). A turn-based task never waits.
     """
 
     def new_trial(self) -> None: ...
@@ -65,7 +67,8 @@ class SimulatedParticipant(Protocol):
     def observe(self, view: dict[str, Any], event: dict[str, Any]) -> None: ...
 
     def play_step(self, view: dict[str, Any], send: Callable[[dict[str, Any]], dict[str, Any]],
-                  reload: Callable[[], dict[str, Any]], refresh: bool) -> tuple[dict[str, Any], bool]: ...
+                  reload: Callable[[], dict[str, Any]], refresh: bool,
+                  wait: Callable[[int], dict[str, Any]]) -> tuple[dict[str, Any], bool]: ...
 
 
 @dataclass(frozen=True)

@@ -86,7 +86,8 @@ class GridHuman:
         return tied[int(self.rng.integers(len(tied)))]
 
     def play_step(self, view: dict[str, Any], send: Callable[[dict[str, Any]], dict[str, Any]],
-                  reload: Callable[[], dict[str, Any]], refresh: bool) -> tuple[dict[str, Any], bool]:
+                  reload: Callable[[], dict[str, Any]], refresh: bool,
+                  wait: Callable[[int], dict[str, Any]] | None = None) -> tuple[dict[str, Any], bool]:
         """One move of a running trial (or, in nav 2, the prediction asked for); see
         tasks.plugin.SimulatedParticipant. Returns (view, whether it reloaded)."""
         trial = view["trial"]

@@ -94,7 +94,8 @@ class TowerHuman:
         """The builder plans from the state alone, not from the robot's moves."""
 
     def play_step(self, view: dict[str, Any], send: Callable[[dict[str, Any]], dict[str, Any]],
-                  reload: Callable[[], dict[str, Any]], refresh: bool) -> tuple[dict[str, Any], bool]:
+                  reload: Callable[[], dict[str, Any]], refresh: bool,
+                  wait: Callable[[int], dict[str, Any]] | None = None) -> tuple[dict[str, Any], bool]:
         """One time step (press, then drop); with ``refresh`` the page reloads mid-drag and the
         next step ends the lost one. See tasks.plugin.SimulatedParticipant."""
         trial = view["trial"]
