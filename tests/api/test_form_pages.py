@@ -278,3 +278,91 @@ def test_a_desktop_only_study_sends_phones_a_polite_page_before_consent(settings
     # The shipped studies take phones.
     with app_with(settings, catalog, catalog.studies["tasc-nav1"]) as c:
         assert 'id="start"' in c.get("/s/tasc-nav1", headers={"User-Agent": PHONE_UA}).text
+
+
+# Chaski 4.2: three open-ended questions after the 17 statements. Here on nav 1's questionnaire.
+OPEN_QUESTIONS = [
+    {"id": "performance", "text": "How would you describe the robot's performance?"},
+    {"id": "contribution", "text": "What did the robot contribute to the team's effort?", "required": True},
+    {"id": "fluency", "text": "How fluent was the teamwork?"},
+]
+
+
+def with_open_questions(catalog: StudyCatalog) -> StudyConfig:
+    return variant(catalog, "tasc-nav1", lambda d: d["questionnaire"].update(open_questions=OPEN_QUESTIONS))
+
+
+def every_statement(catalog: StudyCatalog) -> dict[str, str]:
+    return {i.id: "4" for i in catalog.studies["tasc-nav1"].questionnaire.items} | {"check": "2"}
+
+
+def test_open_questions_are_labelled_text_boxes_after_the_statements(settings, catalog, db_url) -> None:
+    with app_with(settings, catalog, with_open_questions(catalog)) as c:
+        sid, _ = session_on(c, db_url, "tasc-nav1", "questionnaire")
+        page = c.get(f"/play/{sid}").text
+    after = page.split('id="item-cms4"')[1]  # the last statement
+    boxes = re.findall(r'<label for="answer-(\w+)"><span class="statement">([^<]+)</span>( <span class="muted">'
+                       r'\(optional\)</span>)?</label>\s*<textarea id="answer-(\w+)" name="(\w+)" rows="4" '
+                       r'cols="60" maxlength="5000">\n</textarea>', after)
+    assert boxes == [
+        ("performance", "How would you describe the robot&#39;s performance?", ' <span class="muted">(optional)</span>',
+         "performance", "performance"),
+        ("contribution", "What did the robot contribute to the team&#39;s effort?", "", "contribution", "contribution"),
+        ("fluency", "How fluent was the teamwork?", ' <span class="muted">(optional)</span>', "fluency", "fluency"),
+    ]
+    assert after.index("</textarea>") < after.index('id="continue"')
+
+
+def test_a_required_open_question_left_blank_is_named_and_the_answers_are_kept(settings, catalog, db_url) -> None:
+    with app_with(settings, catalog, with_open_questions(catalog)) as c:
+        sid, index = session_on(c, db_url, "tasc-nav1", "questionnaire")
+        answers = every_statement(catalog) | {"performance": "\nIt was quick.\r\nReally.", "contribution": " \r\n "}
+        page = c.post(f"/play/{sid}/pages/{index}", data=answers)
+        assert page.status_code == 422
+        assert ("Please answer this question before you continue: “What did the robot contribute to the "
+                "team&#39;s effort?”") in page.text
+        assert re.findall(r'class="(?:item|open-question) missing" id="(\S+)"', page.text) == ["question-contribution"]
+        assert ('id="missing-contribution">Please answer this question.</p>\n    <textarea id="answer-contribution" '
+                'name="contribution" rows="4" cols="60" maxlength="5000" aria-describedby="missing-contribution">'
+                in page.text)
+        # What was typed comes back, a leading line break included (the parser drops the first one).
+        assert '<textarea id="answer-performance" name="performance" rows="4" cols="60" maxlength="5000">\n' \
+               '\nIt was quick.\r\nReally.</textarea>' in page.text
+        assert responses_of(db_url, sid) == []
+        # Blank statements and a blank question together.
+        api = c.post(f"/api/sessions/{sid}/pages/{index}", json={"answers": {"check": "2", "mr1": "3"}})
+        assert api.status_code == 422 and api.json()["detail"] == (
+            "Please answer every statement and question before you continue. Not answered yet (9): "
+            "“The robot did not understand what I was trying to accomplish.”, “I knew which goal the robot was "
+            "going towards.”, “The robot was lazy.”, “The robot put forth its best effort.”, “The robot tried "
+            "to help me.”, “The robot did not cooperate with me.”, “The robot wanted to make the task easier "
+            "for me.”, “The robot did not care about supporting me.”, “What did the robot contribute to the "
+            "team's effort?”")
+
+
+def test_an_answer_to_an_open_question_has_the_limits_of_free_text(settings, catalog, db_url) -> None:
+    with app_with(settings, catalog, with_open_questions(catalog)) as c:
+        sid, index = session_on(c, db_url, "tasc-nav1", "questionnaire")
+        base = every_statement(catalog) | {"contribution": "Bags."}
+        # The form names the question; the API's body check names the field (as for "why").
+        too_long = c.post(f"/play/{sid}/pages/{index}", data=base | {"fluency": "a" * 5001})
+        assert too_long.status_code == 422 and (
+            "Your answer to “How fluent was the teamwork?” is 5,001 characters long; the most allowed is 5,000"
+            in too_long.text)
+        api = c.post(f"/api/sessions/{sid}/pages/{index}", json={"answers": base | {"fluency": "a" * 5001}})
+        assert api.status_code == 422 and api.json()["detail"] == (
+            "answers.fluency: the value is 5,001 characters long; the most allowed is 5,000")
+        control = c.post(f"/play/{sid}/pages/{index}", data=base | {"fluency": "ok\x00"})
+        assert control.status_code == 422 and (
+            "Your answer to “How fluent was the teamwork?” holds the control character U+0000" in control.text)
+        unknown = c.post(f"/api/sessions/{sid}/pages/{index}", json={"answers": base | {"fluenzy": "x"}})
+        assert unknown.status_code == 422 and unknown.json()["detail"] == (
+            "This page has no statements or questions called fluenzy.")
+        assert responses_of(db_url, sid) == []
+        # 5,001 characters as sent, 5,000 once CR LF is one line break (as the textarea counted them).
+        fits = "a" * 2499 + "\r\n" + "b" * 2500
+        ok = c.post(f"/play/{sid}/pages/{index}", data=base | {"fluency": fits}, follow_redirects=False)
+        assert ok.status_code == 303
+    stored = {r.item_id: r for r in responses_of(db_url, sid)}
+    assert stored["fluency"].text == "a" * 2499 + "\n" + "b" * 2500 and len(stored["fluency"].text) == 5000
+    assert "performance" not in stored  # an optional question left blank has no row

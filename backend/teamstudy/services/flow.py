@@ -6,6 +6,7 @@ stale or repeated submission cannot skip ahead or go back.
 from __future__ import annotations
 
 import re
+from collections.abc import Collection
 from typing import Any
 
 from sqlalchemy.orm import Session
@@ -14,7 +15,7 @@ from teamstudy.core.text_fields import ANSWERS_MAX, FREE_TEXT_MAX, ITEM_ID_MAX, 
 from teamstudy.db.models import Response, StudySession
 from teamstudy.core.clock import utcnow
 from teamstudy.services.errors import InvalidRequest
-from teamstudy.study.schema import StudyConfig
+from teamstudy.study.schema import OpenQuestion, StudyConfig
 from teamstudy.study.teammates import preference_choices
 
 __all__ = ["AGE_MESSAGE", "advance", "current_page", "record_answers", "unanswered"]
@@ -56,8 +57,9 @@ def _int_in(raw: str, low: int, high: int) -> int:
 # How the error names an answer to the participant.
 ANSWER_NAMES = {"why": "explaining your choice", "gender_text": "in the self-description"}
 AGE_RANGE = (18, 120)
-# The fields each fixed form page asks (the questionnaire's are its items); any other is refused,
-# as on the questionnaire, so that the API and the forms store only what was asked.
+# The fields each fixed form page asks (the questionnaire's are its items and open questions);
+# any other is refused, as on the questionnaire, so that the API and the forms store only what
+# was asked.
 PAGE_FIELDS = {
     "consent": {"agree"}, "post_study": {"choice", "why"}, "demographics": {"age", "gender", "gender_text"},
     "instructions": set(), "practice_over": set(), "new_teammate": set(),
@@ -65,32 +67,47 @@ PAGE_FIELDS = {
 AGE_MESSAGE = f"Please enter your age as a number from {AGE_RANGE[0]} to {AGE_RANGE[1]}."
 
 
-def _check_sizes(answers: dict[str, str]) -> None:
+def _check_sizes(answers: dict[str, str], names: dict[str, str]) -> None:
     """Every answer within the declared limits (core.text_fields), the same for the API and the
-    forms: too long, or a control character, is refused whole, never cut."""
+    forms: too long, or a control character, is refused whole, never cut. ``names`` says how the
+    error names an answer (ANSWER_NAMES, and a questionnaire's open questions by their text)."""
     if len(answers) > ANSWERS_MAX:
         raise InvalidRequest(f"{len(answers)} answers on one page; the most allowed is {ANSWERS_MAX}")
     try:
         for key, value in answers.items():
             check_text(key, max_length=ITEM_ID_MAX, what="an answer's name")
             check_text(value, max_length=FREE_TEXT_MAX, multiline=True,
-                       what=f"Your answer {ANSWER_NAMES.get(key, repr(key))}")
+                       what=f"Your answer {names.get(key, repr(key))}")
     except TextRefused as exc:
         raise InvalidRequest(str(exc)) from None
 
 
-def _given(answers: dict[str, str]) -> dict[str, str]:
-    return {k: v for k, v in answers.items() if v not in (None, "")}
+def _open_questions(config: StudyConfig, page: dict[str, Any]) -> list[OpenQuestion]:
+    """The open questions a page asks (a questionnaire's; none on any other page)."""
+    if page["kind"] == "questionnaire" and config.questionnaire is not None:
+        return list(config.questionnaire.open_questions)
+    return []
+
+
+def _given(answers: dict[str, str], open_ids: Collection[str] = ()) -> dict[str, str]:
+    """The answers that are not blank. An open question's answer of nothing but white space (a
+    textarea with only line breaks, say) is blank too: it says nothing, and a required question
+    must not be passed with it."""
+    return {k: v for k, v in answers.items()
+            if v not in (None, "") and not (k in open_ids and not v.strip())}
 
 
 def unanswered(config: StudyConfig, page: dict[str, Any], answers: dict[str, str]) -> list[str]:
-    """The required questions of a page left blank in ``answers`` (item ids; ``choice``, ``age``,
-    ``gender``), in the page's order: what the server refuses and the page marks."""
-    given = _given(answers)
+    """The required questions of a page left blank in ``answers`` (item ids, then open question
+    ids; ``choice``, ``age``, ``gender``), in the page's order: what the server refuses and the
+    page marks."""
     kind = page["kind"]
     if kind == "questionnaire" and config.questionnaire is not None:
         q = config.questionnaire
-        return [i.id for i in q.items if q.is_required(i) and i.id not in given]
+        given = _given(answers, {o.id for o in q.open_questions})
+        return ([i.id for i in q.items if q.is_required(i) and i.id not in given]
+                + [o.id for o in q.open_questions if o.required and o.id not in given])
+    given = _given(answers)
     if kind == "post_study" and config.post_study is not None and config.post_study.required:
         return [] if "choice" in given else ["choice"]
     if kind == "demographics" and config.demographics is not None and config.demographics.required:
@@ -106,10 +123,11 @@ def _quoted(texts: list[str]) -> str:
 def _questionnaire_rows(config: StudyConfig, page: dict[str, Any], given: dict[str, str]) -> list[Row]:
     q = config.questionnaire
     assert q is not None
-    known = {i.id for i in q.items}
+    known = {i.id for i in q.items} | {o.id for o in q.open_questions}
     unknown = sorted(set(given) - known)
     if unknown:
-        raise InvalidRequest(f"This page has no statements called {', '.join(unknown)}.")
+        what = "statements or questions" if q.open_questions else "statements"
+        raise InvalidRequest(f"This page has no {what} called {', '.join(unknown)}.")
     rows: list[Row] = []
     off_scale: list[str] = []
     for item in q.items:
@@ -124,10 +142,15 @@ def _questionnaire_rows(config: StudyConfig, page: dict[str, Any], given: dict[s
     missing = unanswered(config, page, given)
     if missing:
         texts = [i.text for i in q.items if i.id in missing]
-        if len(texts) == 1:
-            raise InvalidRequest(f"Please answer this statement before you continue: {_quoted(texts)}")
-        raise InvalidRequest(f"Please answer every statement before you continue. Not answered yet "
-                             f"({len(texts)}): {_quoted(texts)}")
+        questions = [o.text for o in q.open_questions if o.id in missing]
+        if len(texts) + len(questions) == 1:
+            what = "statement" if texts else "question"
+            raise InvalidRequest(f"Please answer this {what} before you continue: {_quoted(texts + questions)}")
+        what = ("statement and question" if texts and questions else "statement" if texts else "question")
+        raise InvalidRequest(f"Please answer every {what} before you continue. Not answered yet "
+                             f"({len(texts) + len(questions)}): {_quoted(texts + questions)}")
+    # Free text, stored as the participant sent it (CR LF as LF: see record_answers).
+    rows += [(o.id, None, given[o.id]) for o in q.open_questions if o.id in given]
     return rows
 
 
@@ -184,8 +207,9 @@ def _answers_for(config: StudyConfig, page: dict[str, Any], answers: dict[str, s
     (InvalidRequest naming them), and so is an answer off its scale; optional ones left blank are
     simply absent (an incomplete questionnaire is then an exclusion rule, applied at export)."""
     kind = page["kind"]
-    _check_sizes(answers)
-    given = _given(answers)
+    asked = _open_questions(config, page)
+    _check_sizes(answers, ANSWER_NAMES | {o.id: f"to “{o.text}”" for o in asked})
+    given = _given(answers, {o.id for o in asked})
     if kind in PAGE_FIELDS:
         unknown = sorted(set(given) - PAGE_FIELDS[kind])
         if unknown:

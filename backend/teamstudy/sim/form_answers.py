@@ -10,6 +10,12 @@ The server refuses a page whose required questions are blank (see services/flow.
 ``incomplete`` participant sends its blanks all the same; where the items are required the page
 comes back naming them and the participant, prompted, answers them (``fill_required``), so only a
 study with optional items ends up with an incomplete questionnaire and its exclusion.
+
+A questionnaire's open questions (the view's ``form["open_questions"]``: ``[{"id", "text",
+"required"}]``) are answered after the statements with one of OPEN_TEXT each, drawn from the
+same generator; an ``incomplete`` participant leaves them blank (prompted, it answers the required
+ones). A form without open questions draws exactly what it drew before they existed, so that
+simulated TASC studies export the same data.
 """
 
 from __future__ import annotations
@@ -19,7 +25,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["BEHAVIOURS", "answer_form", "fill_required"]
+__all__ = ["BEHAVIOURS", "OPEN_TEXT", "answer_form", "fill_required"]
 
 BEHAVIOURS = ("straight_line", "fail_attention", "incomplete", "refresh", "repeat_worker")
 ASKED = re.compile(r"select (.+?) for this statement", re.IGNORECASE)
@@ -28,6 +34,14 @@ FREE_TEXT = [
     "It moved the heavy blocks for me.",
     "=HYPERLINK(\"http://example.invalid\") it was fine",  # spreadsheet-formula text, neutralized on export
     "No strong preference.",
+]
+#: Answers to open questions: one over two lines (a textarea sends CR LF; the API keeps LF) and
+#: one a spreadsheet would read as a formula (neutralized on export).
+OPEN_TEXT = [
+    "It fetched the next bag before I needed it.",
+    "It waited for me at first.\nLater it kept up well.",
+    "+1 it did its share of the work",
+    "We rarely got in each other's way.",
 ]
 
 
@@ -63,6 +77,9 @@ def answer_form(form: dict[str, Any], rng: np.random.Generator, behaviour: str |
             plain = [i["id"] for i in form["items"] if _asked_point(i["text"], labels) is None]
             for item_id in plain[:2]:
                 del answers[item_id]
+        else:
+            for question in form.get("open_questions", []):
+                answers[question["id"]] = _open_answer(rng)
         return answers
     if kind == "post_study":
         if behaviour == "incomplete":
@@ -72,6 +89,10 @@ def answer_form(form: dict[str, Any], rng: np.random.Generator, behaviour: str |
     if kind == "demographics":
         return {"age": str(int(rng.integers(19, 70))), "gender": str(int(rng.integers(1, len(form["genders"]) + 1)))}
     return {}
+
+
+def _open_answer(rng: np.random.Generator) -> str:
+    return OPEN_TEXT[int(rng.integers(len(OPEN_TEXT)))]
 
 
 def fill_required(form: dict[str, Any], answers: dict[str, str], rng: np.random.Generator) -> dict[str, str]:
@@ -85,6 +106,9 @@ def fill_required(form: dict[str, Any], answers: dict[str, str], rng: np.random.
             if item.get("required", True) and not filled.get(item["id"]):
                 asked = _asked_point(item["text"], labels)
                 filled[item["id"]] = str(asked if asked is not None else int(rng.integers(2, points + 1)))
+        for question in form.get("open_questions", []):
+            if question.get("required") and not filled.get(question["id"], "").strip():
+                filled[question["id"]] = _open_answer(rng)
     elif kind == "post_study" and form.get("required", True) and not filled.get("choice"):
         filled["choice"] = str(int(rng.integers(1, len(form["choices"]) + 1)))
     elif kind == "demographics" and form.get("required"):

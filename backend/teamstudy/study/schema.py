@@ -25,6 +25,7 @@ from teamstudy.agents.plugin import AgentParams
 from teamstudy.agents.registry import AGENTS
 from teamstudy.core.allowed_urls import completion_url_problem
 from teamstudy.core.settings import get_settings
+from teamstudy.core.text_fields import ANSWERS_MAX
 
 from teamstudy.study.validation_messages import located_messages
 from teamstudy.tasks.params import Location, located_problems, repeats
@@ -32,7 +33,7 @@ from teamstudy.tasks.registry import PLUGINS, params_model, plugin
 
 __all__ = [
     "COMPILED", "AgentSection", "Assignment", "Condition", "Consent", "DEFAULT_ROBOTS", "Demographics", "Exclusions",
-    "LikertItem", "PostStudy", "Questionnaire", "Recruitment", "Robot", "StudyConfig",
+    "LikertItem", "OpenQuestion", "PostStudy", "Questionnaire", "Recruitment", "Robot", "StudyConfig",
     "TaskConfig", "WeightsConfig",
 ]
 
@@ -264,8 +265,35 @@ class LikertItem(StrictModel):
     required: bool | None = None
 
 
+class OpenQuestion(StrictModel):
+    """An open-ended question asked after the statements, on the same page (Chaski, section 4.2:
+    "three open ended questions addressing the robot's performance, the robot's contribution to
+    the team effort, and the fluency of the teamwork").
+
+    The answer is free text with the limits of the post-study ``why`` (core/text_fields.py),
+    stored as a ``Response`` with ``text``. The paper does not say whether its open questions had
+    to be answered; like ``why`` they are optional unless the question says ``required: true``
+    (the questionnaire's own ``required`` is about its statements). A blank answer to an optional
+    question is simply absent and does not count for the incomplete_questionnaire exclusion,
+    which is about the scored statements.
+    """
+
+    id: Slug
+    # The textarea's label: required, and not blank (a field without a label cannot be named).
+    text: str
+    required: bool = False
+
+    @field_validator("text")
+    @classmethod
+    def _a_label_a_participant_can_read(cls, text: str) -> str:
+        if not text.strip():
+            raise ValueError("an open question needs a text (the label of its answer box)")
+        return text
+
+
 class Questionnaire(StrictModel):
-    """A Likert questionnaire given after each condition (the paper's Table I, adapted per task)."""
+    """A Likert questionnaire given after each condition (the paper's Table I, adapted per task),
+    optionally followed by open questions on the same page (OpenQuestion)."""
 
     title: str = "About the robot teammate"
     intro: str = ""
@@ -275,18 +303,37 @@ class Questionnaire(StrictModel):
     # the unanswered ones); ``false`` lets the participant skip any item that does not say
     # otherwise. A skipped item still counts for the incomplete_questionnaire exclusion.
     required: bool = True
+    # Shown after the statements as text boxes; their ids share the items' namespace (both are
+    # the page's form field names). Left out of the snapshot when empty, so that a questionnaire
+    # without open questions keeps its configuration hash.
+    open_questions: list[OpenQuestion] = []
 
     def is_required(self, item: LikertItem) -> bool:
         return self.required if item.required is None else item.required
 
+    @model_serializer(mode="wrap")
+    def _without_empty_open_questions(self, handler: Any) -> dict[str, Any]:
+        data = handler(self)
+        if data.get("open_questions", 0) == []:
+            del data["open_questions"]
+        return data  # type: ignore[no-any-return]
+
     @model_validator(mode="after")
     def _check_items(self) -> Questionnaire:
-        problems: list[tuple[Location, str]] = _repeats(
-            "item id", [i.id for i in self.items], "items", prefix=("items",), suffix=("id",))
+        ids = [i.id for i in self.items] + [o.id for o in self.open_questions]
+        places = [("items", i) for i in range(len(self.items))] + [
+            ("open_questions", j) for j in range(len(self.open_questions))]
+        problems: list[tuple[Location, str]] = [
+            ((*places[i], "id"), f"{'item' if i < len(self.items) else 'question'} id {ids[i]!r} is used "
+                                 f"twice (first at {places[j][0]}[{places[j][1]}])")
+            for i, j in repeats(ids)]
         for i, item in enumerate(self.items):
             if item.attention_answer is not None and item.attention_answer > self.scale.points:
                 problems.append((("items", i, "attention_answer"),
                                  f"item {item.id}: attention_answer {item.attention_answer} is off the scale"))
+        if len(ids) > ANSWERS_MAX:
+            problems.append((("open_questions",), f"{len(self.items)} statements and {len(self.open_questions)} "
+                             f"open questions on one page; the most a page may ask is {ANSWERS_MAX}"))
         if problems:
             raise located_problems(problems)
         return self
