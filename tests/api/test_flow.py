@@ -150,3 +150,64 @@ def test_nav2_predictions_questionnaire_scoring_and_prolific_return(client, db_u
 
 def test_neutralize() -> None:
     assert [neutralize(v) for v in ("=1+1", "+A", "-2", "@x", "ok", -2.5)] == ["'=1+1", "'+A", "'-2", "'@x", "ok", -2.5]
+
+
+def test_open_questions_are_stored_as_text_and_exported_in_survey_csv(settings, catalog, db_url, tmp_path) -> None:
+    import numpy as np
+
+    from teamstudy.db.models import Response, StudySession
+    from teamstudy.sim.form_answers import OPEN_TEXT, answer_form, fill_required
+    from tests.api.test_form_pages import OPEN_QUESTIONS, app_with, with_open_questions
+    from tests.api.test_input_limits import session_on
+
+    with app_with(settings, catalog, with_open_questions(catalog)) as c:
+        # A participant's answers: one over two lines (the browser sends CR LF), one a formula.
+        sid, index = session_on(c, db_url, "tasc-nav1", "questionnaire")
+        likert = {i.id: "4" for i in catalog.studies["tasc-nav1"].questionnaire.items} | {"check": "2"}
+        answers = likert | {"performance": "Quick.\r\nAnd careful.", "contribution": "=1+1 bags", "fluency": ""}
+        assert c.post(f"/play/{sid}/pages/{index}", data=answers, follow_redirects=False).status_code == 303
+
+        # A simulated participant, from the view's form (which carries the open questions as
+        # ``open_questions``; built here from the study so that this test does not depend on it).
+        sim, index = session_on(c, db_url, "tasc-nav1", "questionnaire")
+        form = c.get(f"/api/sessions/{sim}").json()["form"]
+        form = {**form, "open_questions": [{"required": False, **q} for q in OPEN_QUESTIONS]}
+        plain = {k: v for k, v in form.items() if k != "open_questions"}
+        # The statements are drawn as before open questions existed (the TASC data stay the same),
+        # then one of OPEN_TEXT per question, in order.
+        careful = answer_form(form, np.random.default_rng(5), None)
+        before = np.random.default_rng(5)
+        assert {k: careful[k] for k in likert} == answer_form(plain, before, None)
+        assert [careful[q["id"]] for q in OPEN_QUESTIONS] == [OPEN_TEXT[int(before.integers(4))] for _ in range(3)]
+        # Incomplete: two statements and every open question left blank; prompted, it answers the
+        # required ones only.
+        rng = np.random.default_rng(6)
+        sent = answer_form(form, rng, "incomplete")
+        assert not {"performance", "contribution", "fluency"} & set(sent)
+        refused = c.post(f"/api/sessions/{sim}/pages/{index}", json={"answers": sent})
+        assert refused.status_code == 422 and refused.json()["detail"].endswith(
+            "“What did the robot contribute to the team's effort?”")
+        filled = fill_required(form, sent, rng)
+        assert set(filled) - set(sent) == {"mr1", "mr2", "contribution"} and filled["contribution"] in OPEN_TEXT
+        assert c.post(f"/api/sessions/{sim}/pages/{index}", json={"answers": filled}).status_code == 200
+
+    with session_factory(db_url)() as db:
+        condition = db.get(StudySession, sid).pages[index]["condition"]
+        rows = db.scalars(select(Response).where(Response.session_id == sid, Response.text.is_not(None))
+                          .order_by(Response.id)).all()
+        stored = [(r.page_index, r.page, r.condition, r.item_id, r.value, r.text) for r in rows]
+        assert stored == [(index, "questionnaire", condition, "performance", None, "Quick.\nAnd careful."),
+                          (index, "questionnaire", condition, "contribution", None, "=1+1 bags")]
+        sim_text = {r.item_id: r.text for r in db.scalars(select(Response).where(Response.session_id == sim))
+                    if r.text is not None}
+        assert sim_text == {"contribution": filled["contribution"]}
+        export_all(db, tmp_path, key=b"k")
+    with open(tmp_path / "survey.csv", newline="", encoding="utf-8") as fh:
+        survey = [r for r in csv.DictReader(fh) if r["session_id"] == sid]
+    fields = ("condition", "page", "row_type", "item_id", "subscale", "reverse", "raw", "scored", "text")
+    opened = [tuple(r[f] for f in fields) for r in survey if r["item_id"] in ("performance", "contribution", "fluency")]
+    assert opened == [(condition, "questionnaire", "item", "performance", "", "0", "", "", "Quick.\nAnd careful."),
+                      (condition, "questionnaire", "item", "contribution", "", "0", "", "", "'=1+1 bags")]
+    # The subscale means are the statements' alone (every answer 4; reverse items score 6 - 4).
+    means = {r["item_id"]: float(r["scored"]) for r in survey if r["row_type"] == "subscale"}
+    assert means == {"MR": (4 + 2 + 4) / 3, "CJA": (2 + 4) / 2, "CMS": (4 + 2 + 4 + 2) / 4}

@@ -202,3 +202,65 @@ def test_a_phone_is_asked_to_use_a_computer_and_the_shipped_studies_take_phones(
         expect(page.get_by_role("heading", name="Consent to take part")).to_be_visible()
     finally:
         desktop.close()
+
+
+OPEN_QUESTIONS_YAML = """
+  open_questions:              # Chaski 4.2: performance, contribution, fluency
+    - {id: performance, text: "How would you describe the robot's performance?"}
+    - {id: contribution, text: "What did the robot contribute to the team's effort?", required: true}
+    - {id: fluency, text: "How fluent was the teamwork?"}
+"""
+
+
+@pytest.fixture(scope="module")
+def open_questions_server(tmp_path_factory: pytest.TempPathFactory, app_server: AppServer) -> Iterator[tuple[str, str]]:
+    """`teamstudy serve` with a copy of nav 1 whose questionnaire ends with three open questions."""
+    studies = tmp_path_factory.mktemp("open") / "studies"
+    studies.mkdir()
+    text = (REPO_ROOT / "studies" / "tasc-nav1.yaml").read_text()
+    last_item = next(line for line in text.splitlines() if line.startswith("    - {id: cms4,"))
+    (studies / "tasc-nav1.yaml").write_text(text.replace(last_item + "\n", last_item + OPEN_QUESTIONS_YAML))
+    with app_server("open", STUDIES_DIR=str(studies)) as served:
+        yield served
+
+
+def test_open_questions_are_labelled_text_boxes_that_keep_a_long_answer(page: Page, open_questions_server,
+                                                                       tmp_path: Path) -> None:
+    base, db_url = open_questions_server
+    page.set_viewport_size({"width": 390, "height": 844})
+    sid = session_at(base, db_url, "tasc-nav1", "questionnaire")
+    page.goto(f"{base}/play/{sid}")
+    performance = page.get_by_role("textbox", name="How would you describe the robot's performance? (optional)",
+                                   exact=True)
+    contribution = page.get_by_role("textbox", name="What did the robot contribute to the team's effort?", exact=True)
+    fluency = page.get_by_role("textbox", name="How fluent was the teamwork? (optional)", exact=True)
+    for box in (performance, contribution, fluency):
+        expect(box).to_be_visible()
+        expect(box).to_have_attribute("maxlength", "5000")
+    fits(page)
+    # A long answer over many lines: 5,000 characters as the page counts them (a line break is one).
+    lines = [f"Line {n}: the robot brought the next bag while I was still building." for n in range(1, 200)]
+    long = "\n".join(lines)[:5000]
+    assert len(long) == 5000 and long.count("\n") == 73  # the browser sends 73 CR LF: 5,073 characters
+    for text in page.locator("fieldset.item legend .statement").all_inner_texts():
+        if text == STATEMENTS["cja1"]:
+            continue  # left blank, with the required open question
+        answer = "Disagree" if "select Disagree" in text else "Agree"
+        page.get_by_role("group", name=text).get_by_role("radio", name=answer, exact=True).check()
+    performance.fill(long)
+    page.click("#continue")
+    alert = page.get_by_role("alert")
+    expect(alert).to_contain_text(f"Not answered yet (2): “{STATEMENTS['cja1']}”, "
+                                  "“What did the robot contribute to the team's effort?”")
+    expect(page.locator("#question-contribution.missing .missing-note")).to_have_text("Please answer this question.")
+    expect(contribution).to_have_accessible_description("⚠ Please answer this question.")  # the note's sign is CSS
+    expect(performance).to_have_value(long)  # kept whole, line breaks and all
+    fits(page)
+    page.screenshot(path=str(tmp_path / "open-questions-refused-phone.png"), full_page=True)
+    page.get_by_role("group", name=STATEMENTS["cja1"]).get_by_role("radio", name="Disagree", exact=True).check()
+    contribution.fill("It fetched three bags.\nAnd it waited when I was slow.")
+    page.click("#continue")
+    expect(page.get_by_role("heading", name="About you")).to_be_visible()
+    with session_factory(db_url)() as db:
+        texts = {r.item_id: r.text for r in db.query(Response).filter(Response.session_id == sid) if r.text}
+    assert texts == {"performance": long, "contribution": "It fetched three bags.\nAnd it waited when I was slow."}
