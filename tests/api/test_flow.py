@@ -167,11 +167,10 @@ def test_open_questions_are_stored_as_text_and_exported_in_survey_csv(settings, 
         answers = likert | {"performance": "Quick.\r\nAnd careful.", "contribution": "=1+1 bags", "fluency": ""}
         assert c.post(f"/play/{sid}/pages/{index}", data=answers, follow_redirects=False).status_code == 303
 
-        # A simulated participant, from the view's form (which carries the open questions as
-        # ``open_questions``; built here from the study so that this test does not depend on it).
+        # A simulated participant, from the view's form, which carries the open questions.
         sim, index = session_on(c, db_url, "tasc-nav1", "questionnaire")
         form = c.get(f"/api/sessions/{sim}").json()["form"]
-        form = {**form, "open_questions": [{"required": False, **q} for q in OPEN_QUESTIONS]}
+        assert form["open_questions"] == [{"required": False, **q} for q in OPEN_QUESTIONS]
         plain = {k: v for k, v in form.items() if k != "open_questions"}
         # The statements are drawn as before open questions existed (the TASC data stay the same),
         # then one of OPEN_TEXT per question, in order.

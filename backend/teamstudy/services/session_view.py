@@ -52,7 +52,9 @@ def _form(runtime: StudyRuntime, page: dict[str, Any], order: list[str]) -> dict
         q = config.questionnaire
         return {"kind": kind, "points": q.scale.points, "labels": q.scale.labels,
                 "teammate": _robot(robots[page["condition"]]),
-                "items": [{"id": i.id, "text": i.text, "required": q.is_required(i)} for i in q.items]}
+                "items": [{"id": i.id, "text": i.text, "required": q.is_required(i)} for i in q.items],
+                "open_questions": [{"id": o.id, "text": o.text, "required": o.required}
+                                   for o in q.open_questions]}
     if kind == "post_study" and config.post_study is not None:
         return {"kind": kind, "question": config.post_study.question,
                 "choices": preference_choices(config, order), "required": config.post_study.required}
