@@ -18,7 +18,7 @@ from contextlib import contextmanager
 from datetime import datetime, timedelta, timezone
 from typing import Protocol
 
-__all__ = ["Clock", "SystemClock", "VirtualClock", "current_clock", "now_ms", "use_clock", "utcnow"]
+__all__ = ["Clock", "SystemClock", "VirtualClock", "current_clock", "now_ms", "use_clock", "utc_at", "utcnow"]
 
 EPOCH = datetime(1970, 1, 1, tzinfo=timezone.utc)
 
@@ -97,3 +97,8 @@ def now_ms() -> int:
 
 def utcnow() -> datetime:
     return _current.utcnow()
+
+
+def utc_at(ms: int) -> datetime:
+    """The time ``ms`` (milliseconds since the Unix epoch, as ``now_ms`` gives), timezone-aware."""
+    return EPOCH + timedelta(milliseconds=ms)

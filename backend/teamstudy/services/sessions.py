@@ -16,7 +16,7 @@ from sqlalchemy import select
 from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session
 
-from teamstudy.core.clock import now_ms, utcnow
+from teamstudy.core.clock import now_ms, utc_at, utcnow
 from teamstudy.core.ids import new_hex, new_seed, new_token, new_uuid
 from teamstudy.core.worker_identity import PLATFORMS
 from teamstudy.db.models import ConfigSnapshot, EntryLog, StudySession, Trial
@@ -254,8 +254,9 @@ def get_session_view(
         session = _load(db, session_id, lock=False)
         runtime = catalog.runtime_for(db, session.config_hash)
         if seen and session.status == "active":
-            if hasattr(runtime.adapter, "advance"):
-                session = _load(db, session_id, lock=True)  # the timeline may move: lock first
+            if hasattr(runtime.adapter, "advance"):  # the timeline may move: lock, and read again
+                session = db.get(StudySession, session_id, with_for_update=True, populate_existing=True)
+                assert session is not None
                 _advance_timeline(db, session, runtime)
             session.last_seen_at = utcnow()
             db.commit()
@@ -285,9 +286,16 @@ def _advance_timeline(db: Session, session: StudySession, runtime: StudyRuntime)
 def _finish_trial(db: Session, session: StudySession, runtime: StudyRuntime, trial: Trial,
                   play: TrialPlay) -> None:
     db.flush()  # the trial's last steps are part of its measures
-    set_measures(trial, dict(runtime.adapter.measures(play)))
-    trial.ended_at = utcnow()
-    trial.task_time_ms = now_ms() - (trial.started_ms or 0)
+    measures = dict(runtime.adapter.measures(play))
+    # A timed task says when its trial ended (its last event may have fallen due before the request
+    # that applied it); otherwise it ends now.
+    ended_ms = measures.pop("ended_ms", None)
+    set_measures(trial, measures)
+    if ended_ms is None:
+        trial.ended_at, ended_ms = utcnow(), now_ms()
+    else:
+        trial.ended_at = utc_at(int(ended_ms))
+    trial.task_time_ms = int(ended_ms) - (trial.started_ms or 0)
     session.current_trial = trial.trial_index + 1
     page = session.pages[session.page_index]
     if page["kind"] == "trials" and trial.trial_index == page["trials"][-1]:
@@ -349,8 +357,13 @@ def _active_trial(db: Session, catalog: StudyCatalog, session_id: str):  # type:
     session, runtime, conflict = _open(db, catalog, session_id)
     if session.status != "active":
         raise conflict("this session is over")
-    if hasattr(runtime.adapter, "advance") and _advance_timeline(db, session, runtime) is None:
-        db.commit()  # what fell due is kept, and the event comes too late for the trial
+    if hasattr(runtime.adapter, "advance"):
+        # What fell due is kept whatever becomes of the event (a refused event must not undo it,
+        # nor its 409 show a state that was not stored); then the row is locked again.
+        _advance_timeline(db, session, runtime)
+        db.commit()
+        session = db.get(StudySession, session_id, with_for_update=True, populate_existing=True)
+        assert session is not None
     trial = _trial(db, session, session.current_trial)
     if trial is None or session.pages[session.page_index]["kind"] != "trials":
         raise conflict("no trial is running: finish the current page first")

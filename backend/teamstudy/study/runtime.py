@@ -40,7 +40,6 @@ class StudyRuntime:
             build = agent_plugin(section.type).build
             self.agents.update(build(self.task, section, conditions, cache_dir, task_section))
         self.setup = PlaySetup(
-            robot_knows_goal=config.agent.robot_knows_goal,
             participant_knows_goal=config.task.participant_knows_goal,
             predict_robot_goal=config.predict_robot_goal,
         )

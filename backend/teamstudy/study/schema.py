@@ -175,7 +175,7 @@ def _agent_section(value: Any) -> AgentParams:
     if not isinstance(value, dict):
         raise ValueError("agent must be a mapping (type: ... and its settings)")
     kind = value.get("type", "tasc")
-    if kind not in AGENTS:
+    if not isinstance(kind, str) or kind not in AGENTS:
         raise located_problems([(("type",), f"unknown agent type {kind!r}; known: {', '.join(AGENTS)}")])
     model = AGENTS[kind].config_model
     try:
@@ -510,7 +510,6 @@ class StudyConfig(StrictModel):
         problems += _repeats("page", list(self.pages), "pages", prefix=("pages",))
         if "conditions" not in self.pages:
             problems.append((("pages",), "pages: 'conditions' (the trials) is required"))
-        problems += task.study_problems(self.model_dump(mode="json"))
         problems += self._teammate_problems(task.agents)
         if problems:
             raise located_problems(problems)
@@ -521,13 +520,20 @@ class StudyConfig(StrictModel):
         return condition.agent if condition.agent is not None else self.agent
 
     def _teammate_problems(self, task_agents: tuple[str, ...]) -> list[tuple[Location, str]]:
-        """Every condition's teammate can play the task, and has what its teammate needs."""
-        problems: list[tuple[Location, str]] = []
+        """Every condition's teammate can play the task, and has what its teammate needs (the
+        task's rules for each ``agent:`` section in use, the study's and each condition's own)."""
+        task = plugin(self.task.type)
+        sections: list[tuple[Location, AgentParams]] = [(("agent",), self.agent)] + [
+            (("conditions", k, "agent"), c.agent) for k, c in enumerate(self.conditions) if c.agent is not None]
+        problems: list[tuple[Location, str]] = [
+            ((*where, *loc), message) for where, section in sections
+            for loc, message in task.agent_problems(section.model_dump(mode="json"))]
         for k, condition in enumerate(self.conditions):
             kind = self.agent_for(condition).type  # type: ignore[attr-defined]
             where: Location = ("conditions", k, "agent") if condition.agent is not None else ("agent", "type")
             if kind not in task_agents:
-                problems.append((where, f"{self.task.type} is played with {', '.join(task_agents)}, not {kind}"))
+                if condition.agent is not None or k == 0:  # the study's own section: said once
+                    problems.append((where, f"{self.task.type} is played with {', '.join(task_agents)}, not {kind}"))
                 continue
             problems += [(("conditions", k, *loc), message) for loc, message
                          in AGENTS[kind].condition_problems(condition.model_dump(mode="json"))]

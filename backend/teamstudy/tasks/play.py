@@ -110,7 +110,6 @@ class TrialPlay:
 class PlaySetup:
     """What a study says about how its trials are played, beyond the task's own parameters."""
 
-    robot_knows_goal: bool = False
     participant_knows_goal: bool = True
     predict_robot_goal: bool = False
 

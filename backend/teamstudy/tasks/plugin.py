@@ -15,8 +15,9 @@ A plug-in holds:
 - ``trial_columns``: its columns of ``trials.csv``, filled from the trial's measures
   (``trial_values``);
 - ``dictionary``: its section of the data dictionary (markdown);
-- ``study_problems``: rules that tie its parameters to the rest of a study (e.g. the navigation
-  task needs ``agent.effort``), given the study as a plain mapping;
+- ``agent_problems``: rules that tie a teammate's section to the task (e.g. TASC on the navigation
+  task needs ``effort``), given one ``agent:`` section as a plain mapping (the study's, and each
+  condition's own), with locations inside that section;
 - ``snapshot_extras``: what the configuration snapshot keeps beside the study (under
   ``compiled``), computed from the task's parameters (e.g. a compiled plan), so that the export
   alone is enough to check the data against it;
@@ -86,8 +87,8 @@ class TaskPlugin:
     trial_columns: tuple[str, ...] = ()
     trial_values: Callable[[Mapping[str, Any], Sequence[Any]], Mapping[str, Any]] = field(
         default=lambda measures, predictions: {})
-    study_problems: Callable[[Mapping[str, Any]], list[tuple[Location, str]]] = field(
-        default=lambda study: [])
+    agent_problems: Callable[[Mapping[str, Any]], list[tuple[Location, str]]] = field(
+        default=lambda section: [])
     asks_predictions: bool = False
     snapshot_extras: Callable[[Mapping[str, Any]], dict[str, Any]] = field(default=lambda params: {})
     extra_exports: tuple[ExportFile, ...] = ()

@@ -60,6 +60,8 @@ class TascAgent:
     goal_values : (G, S) array, V_{G_i}(s) from each goal's solved MDP, goals in domain order.
     weights : the condition's weights.
     effort_table : Pr[E | a] per action name.
+    robot_knows_goal : told the trial's goal (nav 2) rather than inferring it; the task's play
+        adapter reads it to pass the goal to ``decide`` and to skip the belief update.
     """
 
     def __init__(
@@ -68,8 +70,10 @@ class TascAgent:
         goal_values: np.ndarray,
         weights: Weights,
         effort_table: Mapping[str, float],
+        robot_knows_goal: bool = False,
     ) -> None:
         self.domain = domain
+        self.robot_knows_goal = robot_knows_goal
         self.goal_values = np.asarray(goal_values, dtype=np.float64)
         self.weights = weights
         self.effort_table = dict(effort_table)

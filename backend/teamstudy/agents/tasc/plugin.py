@@ -5,30 +5,41 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from pathlib import Path
-from typing import Any
+from typing import Any, Protocol
 
 import numpy as np
 
 from teamstudy.agents.plugin import AgentParams, AgentPlugin
-from teamstudy.agents.tasc.agent import TascAgent, Weights
+from teamstudy.agents.tasc.agent import TascAgent, TascDomain, Weights
 from teamstudy.agents.tasc.config import TascConfig
 from teamstudy.agents.tasc.solutions import solved_goals
 from teamstudy.tasks.params import Location
 
-__all__ = ["PLUGIN", "build_tasc"]
+__all__ = ["PLUGIN", "TascTask", "build_tasc"]
 
 
-def build_tasc(task: Any, config: AgentParams, conditions: Mapping[str, Mapping[str, Any]],
+class TascTask(TascDomain, Protocol):
+    """What TASC needs of a task to be built for it: every goal's MDP, and Pr[E | a] per action
+    from the study's ``agent.effort`` (None when the study gives none: the task's own table)."""
+
+    @property
+    def goal_mdps(self) -> Mapping[str, Any]: ...
+
+    def effort_for(self, study_table: Mapping[str, float] | None) -> Mapping[str, float]: ...
+
+
+def build_tasc(task: TascTask, config: AgentParams, conditions: Mapping[str, Mapping[str, Any]],
                cache_dir: Path | None, task_section: Mapping[str, Any]) -> dict[str, TascAgent]:
-    """A TascAgent per condition; the effort table is the study's (``agent.effort``, per action or
-    per action kind) or, without one, the task's own (the tower's, from sizes and distances)."""
+    """A TascAgent per condition, over the task's solved goal MDPs, with the effort table the task
+    reads from the study's ``agent.effort`` (the grid: per action or per action kind) or its own
+    (the tower: from sizes and distances)."""
     assert isinstance(config, TascConfig)
     solutions = solved_goals(task, task_section, config.solver, cache_dir)
     values = np.stack([solutions[g].values for g in task.goal_names])
-    effort = dict(task.effort_table) if config.effort is None else task.expand_effort(config.effort)
+    effort = task.effort_for(config.effort)
     return {
         name: TascAgent(task, values, Weights(c["weights"]["value"], c["weights"]["effort"],
-                                              c["weights"]["legibility"]), effort)
+                                              c["weights"]["legibility"]), effort, config.robot_knows_goal)
         for name, c in conditions.items()
     }
 

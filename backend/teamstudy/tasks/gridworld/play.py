@@ -19,6 +19,9 @@ __all__ = ["GridPlay", "GridTeammate"]
 class GridTeammate(Protocol):
     """What the navigation task asks of its robot (TASC provides it)."""
 
+    #: Told the trial's goal (nav 2's robot) rather than inferring it from the participant's moves.
+    robot_knows_goal: bool
+
     def initial_belief(self, robot_goal: int | None) -> np.ndarray: ...
 
     def decide(self, state: Hashable, belief: np.ndarray, robot_goal: int | None = None) -> Any: ...
@@ -80,7 +83,7 @@ class GridPlay:
         self.setup = setup
 
     def _told(self, play: TrialPlay) -> int | None:
-        return self.task.goal_names.index(play.goal) if self.setup.robot_knows_goal else None
+        return self.task.goal_names.index(play.goal) if self.teammates[play.condition].robot_knows_goal else None
 
     def _robot_move(self, play: TrialPlay, state: GridTrial) -> tuple[GridTrial, StepOutcome]:
         decision = self.teammates[play.condition].decide(state.position, np.array(play.belief),
@@ -136,7 +139,7 @@ class GridPlay:
         state, outcome = state.step(spec, "human", action)
         _record(play, outcome, None)
         events = [_event(outcome)]
-        if not self.setup.robot_knows_goal:
+        if not self.teammates[play.condition].robot_knows_goal:
             teammate = self.teammates[play.condition]
             play.belief = teammate.update_belief(before, state.position, np.array(play.belief)).tolist()
         robot_moved = False

@@ -29,11 +29,14 @@ def _trial_values(measures: Mapping[str, Any], predictions: Sequence[Any]) -> di
             "confidence_changes": changes}
 
 
-def _study_problems(study: Mapping[str, Any]) -> list[tuple[Location, str]]:
-    effort = (study.get("agent") or {}).get("effort")
+def _agent_problems(section: Mapping[str, Any]) -> list[tuple[Location, str]]:
+    """TASC on the grid needs its effort table, Pr[E|a] per action or per action kind."""
+    if section.get("type") != "tasc":
+        return []
+    effort = section.get("effort")
     if effort is None:
-        return [(("agent",), "agent.effort is required for gridworld-v1 (Pr[E|a] per action kind)")]
-    return [(("agent", "effort", *loc), message) for loc, message in cost_table_problems(effort)]
+        return [((), "agent.effort is required for gridworld-v1 (Pr[E|a] per action kind)")]
+    return [(("effort", *loc), message) for loc, message in cost_table_problems(effort)]
 
 
 PLUGIN = TaskPlugin(
@@ -47,6 +50,6 @@ PLUGIN = TaskPlugin(
     dictionary=Path(__file__).with_name("data_dictionary.md"),
     trial_columns=("human_counter_moves", "first_correct_prediction", "confidence_changes"),
     trial_values=_trial_values,
-    study_problems=_study_problems,
+    agent_problems=_agent_problems,
     asks_predictions=True,
 )

@@ -111,9 +111,12 @@ class GridworldTask:
         return self.spec.goal_names
 
     @staticmethod
-    def expand_effort(table: dict[str, float]) -> dict[str, float]:
-        """Pr[E | a] for every action, from a study's table per action or per action kind."""
-        return expand_costs(table)
+    def effort_for(study_table: Mapping[str, float] | None) -> dict[str, float]:
+        """Pr[E | a] for every action, from a study's table per action or per action kind (the
+        study check requires one for this task)."""
+        if study_table is None:
+            raise ValueError("gridworld-v1 has no effort table of its own: agent.effort is required")
+        return expand_costs(dict(study_table))
 
     def initial_state(self) -> Cell:
         return self.spec.start

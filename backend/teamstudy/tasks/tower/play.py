@@ -30,6 +30,9 @@ AREAS = ("storage", "prep", "table")
 class TowerTeammate(Protocol):
     """What the tower asks of its robot (TASC provides it)."""
 
+    #: Told the trial's goal (nav 2's robot) rather than inferring it from the participant's moves.
+    robot_knows_goal: bool
+
     def initial_belief(self, robot_goal: int | None) -> np.ndarray: ...
 
     def decide_simultaneous(self, state: Hashable, belief: np.ndarray, block: int | None) -> Any: ...
@@ -59,7 +62,7 @@ class TowerPlay:
         self.setup = setup
 
     def begin(self, play: TrialPlay) -> tuple[bool, list[dict[str, Any]]]:
-        told = self.task.goal_names.index(play.goal) if self.setup.robot_knows_goal else None
+        told = self.task.goal_names.index(play.goal) if self.teammates[play.condition].robot_knows_goal else None
         play.belief = self.teammates[play.condition].initial_belief(told).tolist()
         play.state = {
             "table": [], "prep": [], "exhaustion": 0.0, "restarts": 0, "reward": 0.0,
@@ -177,7 +180,7 @@ class TowerPlay:
             spec.goal_reward if built else 0.0, decision=pending["decision"], details={"void": void},
         ))
         play.next_step += 1
-        if not self.setup.robot_knows_goal:
+        if not self.teammates[play.condition].robot_knows_goal:
             teammate = self.teammates[play.condition]
             play.belief = teammate.update_belief(state, after_human, np.array(play.belief)).tolist()
 

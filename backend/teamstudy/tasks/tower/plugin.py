@@ -20,10 +20,9 @@ def _trial_values(measures: Mapping[str, Any], predictions: Sequence[Any]) -> di
     return {"exhaustion_pct": measures.get("exhaustion"), "restarts": measures.get("restarts")}
 
 
-def _study_problems(study: Mapping[str, Any]) -> list[tuple[Location, str]]:
-    if (study.get("agent") or {}).get("effort") is not None:
-        return [(("agent", "effort"),
-                 "agent.effort is not used by tower-v1: effort comes from block sizes and distances")]
+def _agent_problems(section: Mapping[str, Any]) -> list[tuple[Location, str]]:
+    if section.get("effort") is not None:
+        return [(("effort",), "agent.effort is not used by tower-v1: effort comes from block sizes and distances")]
     return []
 
 
@@ -38,5 +37,5 @@ PLUGIN = TaskPlugin(
     dictionary=Path(__file__).with_name("data_dictionary.md"),
     trial_columns=("exhaustion_pct", "restarts"),
     trial_values=_trial_values,
-    study_problems=_study_problems,
+    agent_problems=_agent_problems,
 )

@@ -95,6 +95,12 @@ class TowerTask:
     def action_block(action: str) -> int | None:
         return rules.action_block(action)
 
+    def effort_for(self, study_table: Mapping[str, float] | None) -> dict[str, float]:
+        """The tower's own effort table; a study's is refused (the study check says so first)."""
+        if study_table is not None:
+            raise ValueError("tower-v1 computes effort from block sizes and distances: agent.effort is not used")
+        return dict(self.effort_table)
+
     @cached_property
     def effort_table(self) -> dict[str, float]:
         """Pr[E|a] = (size_b / largest size) x (distance moved / largest distance); idle 0."""
