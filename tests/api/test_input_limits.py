@@ -140,6 +140,9 @@ def test_step_indices_and_names_are_bounded(client) -> None:
                  {"step_index": 0, "action": "idle", "type": None}):
         body = {"type": "move", **body}
         assert client.post(f"/api/sessions/{sid}/events", json=body).status_code == 422
+    r = client.post(f"/api/sessions/{sid}/events", json={"step_index": 0, "action": "idle"})
+    assert r.status_code == 422
+    assert "type must say which event this is: one of move, predict, press, drop" in r.json()["detail"]
     r = client.post(f"/api/sessions/{sid}/pages/0", json={"answers": {str(i): "1" for i in range(201)}})
     assert r.status_code == 422
 

@@ -66,6 +66,8 @@ def test_the_document_names_errors_and_choices(client) -> None:
     assert models["PredictEvent"]["properties"]["goal"]["enum"] == ["A", "B", "C", "D"]  # the tower asks none
     # One route takes every task's events, told apart by their type.
     body = doc["paths"]["/api/sessions/{session_id}/events"]["post"]["requestBody"]["content"]["application/json"]["schema"]
-    assert sorted(body["discriminator"]["mapping"]) == ["drop", "move", "predict", "press"]
+    variants = {ref["$ref"].rsplit("/", 1)[-1] for ref in body["oneOf"]}
+    assert variants == {"MoveEvent", "PredictEvent", "PressEvent", "DropEvent"}
+    assert models["DropEvent"]["properties"]["type"]["const"] == "drop"
     condition = models["NewSession"]["properties"]["condition"]["anyOf"][0]
     assert condition["enum"] == ["effort", "equal", "legibility", "value"]

@@ -8,19 +8,31 @@ from __future__ import annotations
 
 from typing import Annotated, Any, Union
 
-from pydantic import Field
+from pydantic import Discriminator, Tag
 from sqlalchemy import select
 from sqlalchemy.orm import Session
 
 from teamstudy.core.clock import now_ms
 from teamstudy.db.models import Prediction, Step, StudySession, Trial
 from teamstudy.tasks.play import PlayedStep, TrialPlay
-from teamstudy.tasks.registry import event_models
+from teamstudy.tasks.registry import PLUGINS, event_models
 
 __all__ = ["EventBody", "MEASURE_COLUMNS", "measures_of", "play_of", "set_measures", "store_play"]
 
 #: A participant event of any registered task, told apart by its ``type`` (one route takes them all).
-EventBody = Annotated[Union[event_models()], Field(discriminator="type")]  # type: ignore[valid-type]
+EVENT_TYPES = tuple(t for p in PLUGINS.values() for t in p.event_types)
+
+
+def _event_type(body: Any) -> str | None:
+    kind = body.get("type") if isinstance(body, dict) else getattr(body, "type", None)
+    return kind if isinstance(kind, str) and kind in EVENT_TYPES else None
+
+
+EventBody = Annotated[  # type: ignore[valid-type]
+    Union[tuple(Annotated[m, Tag(t)] for m, t in zip(event_models(), EVENT_TYPES))],
+    Discriminator(_event_type, custom_error_type="event_type",
+                  custom_error_message=f"type must say which event this is: one of {', '.join(EVENT_TYPES)}"),
+]
 
 #: The measures with a column of their own; a task's other measures go to ``Trial.measures``.
 MEASURE_COLUMNS = ("status", "reward", "path_length", "human_moves", "robot_moves", "counter_moves",
