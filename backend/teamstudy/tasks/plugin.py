@@ -36,7 +36,19 @@ import numpy as np
 from teamstudy.tasks.params import Location
 from teamstudy.tasks.play import PlayAdapter, PlaySetup, TaskEvent
 
-__all__ = ["ExportFile", "SimulatedParticipant", "TaskPlugin"]
+__all__ = ["ExportFile", "PlayableTask", "SimulatedParticipant", "TaskPlugin"]
+
+
+class PlayableTask(Protocol):
+    """What the session service asks of a built task (``task_class.from_params(...)``): its goals.
+
+    A session's test trials play ``goal_names`` (each once, in random or YAML order; a name may
+    repeat: the assembly task plays "all" twice); its practice trials draw from
+    ``practice_goal_names`` when the task has it (else from ``goal_names``).
+    """
+
+    @property
+    def goal_names(self) -> tuple[str, ...]: ...
 
 
 @dataclass(frozen=True)

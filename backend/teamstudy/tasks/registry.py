@@ -8,7 +8,7 @@ from typing import Any
 
 from teamstudy.tasks.gridworld.plugin import PLUGIN as GRIDWORLD
 from teamstudy.tasks.params import TaskParams
-from teamstudy.tasks.plugin import TaskPlugin
+from teamstudy.tasks.plugin import PlayableTask, TaskPlugin
 from teamstudy.tasks.play import TaskEvent
 from teamstudy.tasks.task_size import TaskSize
 from teamstudy.tasks.tower.plugin import PLUGIN as TOWER
@@ -21,7 +21,7 @@ PLUGINS: dict[str, TaskPlugin] = {p.task_id: p for p in (
 )}
 
 #: A built task (each plug-in's ``task_class``); the layers above use it through the plug-in.
-Task = Any
+Task = PlayableTask
 
 
 def plugin(task_id: str) -> TaskPlugin:
