@@ -6,6 +6,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
+from teamstudy.tasks.assembly.plugin import PLUGIN as ASSEMBLY
 from teamstudy.tasks.gridworld.plugin import PLUGIN as GRIDWORLD
 from teamstudy.tasks.params import TaskParams
 from teamstudy.tasks.plugin import TaskPlugin
@@ -18,6 +19,7 @@ __all__ = ["PLUGINS", "Task", "build_task", "event_models", "estimate_size", "pa
 PLUGINS: dict[str, TaskPlugin] = {p.task_id: p for p in (
     GRIDWORLD,
     TOWER,
+    ASSEMBLY,
 )}
 
 #: A built task (each plug-in's ``task_class``); the layers above use it through the plug-in.

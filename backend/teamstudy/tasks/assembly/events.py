@@ -1,0 +1,40 @@
+"""The assembly page's events: the participant begins and ends an activity, and (explicit
+teaming) commands the robot to bring a bag.
+
+``step_index`` counts the participant's own events (robot events do not move it, so a page is not
+stale each time the robot acts); each event is also idempotent by its content: a second ``end``
+of the same activity, a second ``begin``, a command while the robot is busy are refused (409).
+"""
+
+from __future__ import annotations
+
+from typing import Literal
+
+from pydantic import Field
+
+from teamstudy.tasks.play import TaskEvent
+
+__all__ = ["BeginEvent", "CommandEvent", "EndEvent"]
+
+ACTIVITY = r"^(fetch:[A-Za-z0-9_]{1,40}|build:[A-Za-z0-9_]{1,40}:[A-Za-z0-9_]{1,40})$"
+
+
+class BeginEvent(TaskEvent):
+    """The participant begins an activity (``build:S1:middle``, ``fetch:blue_squares``)."""
+
+    type: Literal["begin"]
+    activity: str = Field(pattern=ACTIVITY, max_length=100)
+
+
+class EndEvent(TaskEvent):
+    """The participant ends the activity under way (refused before its lower bound)."""
+
+    type: Literal["end"]
+    activity: str = Field(pattern=ACTIVITY, max_length=100)
+
+
+class CommandEvent(TaskEvent):
+    """"Robot, bring me the ...": explicit teaming only, accepted while the robot is free."""
+
+    type: Literal["command"]
+    bag: str = Field(pattern=r"^[A-Za-z0-9_]{1,40}$")
