@@ -21,7 +21,7 @@ task:
   params:
     # Scales every duration of Table 1. The paper's trials took 11-15 minutes; 0.4 makes a trial
     # last about 3-4 minutes (the simulated participants, who draw every duration within Table 1's
-    # bounds, take 3.6 minutes on average; a page's participant who builds at the pace of the
+    # bounds, took 3.9 (explicit robot) and 3.7 (a greedy implicit robot) minutes on average over 200 trials each; a page's participant who builds at the pace of the
     # progress bars, about 3), so that a crowd session with its practice stays near 15 minutes.
     time_scale: 0.4
     practice_structure: S2        # the shortest structure (two parts, one bag)
@@ -29,8 +29,8 @@ task:
     # 15% lower than the pilot study best completion time". Ours is 15% below the best completion
     # time of simulated participants: tests/unit/tasks/test_assembly_best_time.py plays 200
     # simulated trials per condition (seeds 0-199) on a virtual clock with the explicit robot and
-    # with a greedy implicit stand-in; the best was TBD s, and 0.85 x that is this figure.
-    best_time_s: 150.0
+    # with a greedy implicit stand-in; the best was 192.5 s, and 0.85 x 192.5 = 163.7 s.
+    best_time_s: 163.7
     human_bags_between_structures: 1   # rule 2
     # Table 1: retrieval 15-30 s (human), 65-120 s (robot), for every bag (the defaults).
     bags:
