@@ -1,0 +1,264 @@
+// The assembly task page. The server owns the timeline: this page sends the participant's updates
+// (begin, end, command), polls the session about once a second (sooner when a robot event falls
+// due), and animates from the schedule it receives, on the server's clock (view.trial.now_ms, taken
+// when the view arrived). An activity's end is sent when its bar (which fills over the activity's
+// lower bound) is full and, for a build, every piece is placed: an honest page never ends early.
+import { api } from "../api.js";
+import { fail, hideOverlay, partOver, setPhase, showOverlay, showTeammate } from "../page.js";
+import { placeRobot } from "./robot.js";
+import { buildBags, buildPieces, buildStructures, swatch } from "./workspace.js";
+
+const root = document.querySelector(".play");
+const sid = root.dataset.session;
+const $ = (id) => document.getElementById(id);
+const els = {
+  turn: $("turn"), feedback: $("feedback"), progress: $("progress"), score: $("score"),
+  workspace: $("workspace"), bags: $("bags"), table: $("table"), structures: $("structures"),
+  robot: $("robot"), bubble: $("bubble"), work: $("work"), workTitle: $("work-title"), tray: $("tray"),
+  outline: $("outline"), bar: $("bar"), barFill: $("bar-fill"), commands: $("commands"),
+  commandButtons: $("command-buttons"), overlayButton: $("overlay-button"),
+};
+
+let view = null;
+let receivedAt = 0;
+let inFlight = false;
+let bagEls = null;
+let board = null; // {parts, tableBags, goal}
+let work = null; // the participant's activity under way, as this page shows it
+let poll = null;
+const bagsByName = new Map();
+
+const now = () => view.trial.now_ms + (performance.now() - receivedAt); // ms since the trial's start
+
+function take(v) {
+  view = v;
+  receivedAt = performance.now();
+  render();
+}
+
+function label(activity) {
+  const [kind, a, b] = activity.split(":");
+  if (kind === "fetch") return `the ${bagsByName.get(a).label}`;
+  const s = view.task.structures.find((x) => x.name === a);
+  return `the ${b} of ${s.label}`;
+}
+
+function outcomeText(prev) {
+  if (!prev || prev.completion_s === undefined || prev.completion_s === null) return "";
+  return `Finished in ${Math.round(prev.completion_s)} s. Best time so far: ${Math.round(prev.best_time_s)} s. `;
+}
+
+// ---- rendering the server's view ---------------------------------------------------------------
+
+function render() {
+  const v = view;
+  showTeammate(v);
+  if (!bagEls) {
+    for (const b of v.task.bags) bagsByName.set(b.name, b);
+    bagEls = buildBags(v.task, els.bags, els.table, (name) => begin(`fetch:${name}`));
+    buildCommands(v.task);
+  }
+  if (partOver(v, outcomeText(v.previous_trial))) { stopPolling(); work = null; els.work.hidden = true; return; }
+  const t = v.trial;
+  els.progress.textContent = t.label;
+  const goal = (t.structures_to_build || []).join(",");
+  if (!board || board.goal !== goal) {
+    board = { ...buildStructures(v.task, t.structures_to_build || [], els.structures, (a) => begin(a)), goal };
+  }
+  if (v.status === "ready") {
+    work = null;
+    els.work.hidden = true;
+    showOverlay(`${outcomeText(v.previous_trial)}Build ${t.practice ? "this structure" : "all three structures"} as fast as you can.`,
+      `Start ${t.label.replace(/^Practice\b/, "practice").replace(/^Trial\b/, "trial")}`);
+    els.turn.textContent = "";
+    setPhase("ready");
+    els.overlayButton.focus();
+    stopPolling();
+    return;
+  }
+  hideOverlay();
+  document.body.dataset.step = String(t.step_index);
+  for (const p of t.parts) {
+    const shown = board.parts.get(p.activity);
+    shown.el.className = `part ${p.state}`;
+    shown.button.hidden = p.state !== "waiting";
+    shown.button.disabled = !p.may_begin || inFlight || !!t.human;
+    shown.button.title = p.why_not || "";
+  }
+  const atTable = [];
+  for (const b of t.bags) {
+    const el = bagEls.get(b.name);
+    el.disabled = !b.may_fetch || inFlight || !!t.human;
+    el.classList.toggle("gone", b.place === "table");
+    el.setAttribute("aria-label", `${bagsByName.get(b.name).label}: ${placeText(b)}`);
+    if (b.place === "table") atTable.push(b.name);
+  }
+  board.tableBags.replaceChildren(...atTable.map((name) => {
+    const chip = document.createElement("span");
+    chip.className = "table-bag";
+    chip.append(swatch(bagsByName.get(name)), bagsByName.get(name).label);
+    return chip;
+  }));
+  els.commands.hidden = !t.takes_commands;
+  for (const button of els.commandButtons.children) {
+    const b = t.bags.find((x) => x.name === button.dataset.bag);
+    button.hidden = !b.needed;
+    button.disabled = !b.may_command || inFlight;
+  }
+  showWork(t.human);
+  instruct();
+  setPhase(inFlight ? "busy" : t.human ? "working" : "your-turn");
+  schedulePoll();
+}
+
+function placeText(b) {
+  if (b.place === "table") return "at the table";
+  if (b.place === "robot") return "the robot is bringing it";
+  if (b.place === "human") return "you are bringing it";
+  return b.may_fetch ? "on the floor: press or drag it to the table to fetch it" : `on the floor${b.why_not ? ` (${b.why_not})` : ""}`;
+}
+
+function buildCommands(task) {
+  for (const b of task.bags) {
+    const button = document.createElement("button");
+    button.type = "button";
+    button.dataset.bag = b.name;
+    button.textContent = `Robot, bring me the ${b.label}`;
+    button.addEventListener("click", () => send("command", { bag: b.name }));
+    els.commandButtons.appendChild(button);
+  }
+}
+
+// The instruction line: what to do next.
+function instruct() {
+  const t = view.trial;
+  let text;
+  if (work) {
+    const left = work.pieces - work.placed;
+    if (work.kind === "build" && left > 0) text = `Place the pieces of ${label(work.activity)} in the outline (${left} left).`;
+    else if (work.kind === "build") text = "Hold on: the part is finished when the bar is full.";
+    else text = `You are walking to fetch ${label(work.activity)}…`;
+  } else {
+    const build = t.parts.find((p) => p.may_begin);
+    const fetch = t.bags.find((b) => b.may_fetch);
+    const next = t.parts.find((p) => p.state === "waiting");
+    if (build) text = `Press Build on ${label(build.activity)}.`;
+    else if (fetch) text = `${next && next.why_not ? `${next.why_not[0].toUpperCase()}${next.why_not.slice(1)}. ` : ""}Fetch a bag: drag it onto the table, or press it.`;
+    else if (t.takes_commands && t.bags.some((b) => b.may_command)) text = "Ask the robot to bring a bag you need.";
+    else text = next && next.why_not ? `Wait: ${next.why_not}.` : "Wait for the robot.";
+  }
+  els.turn.textContent = text;
+}
+
+// ---- the participant's activity ----------------------------------------------------------------
+
+function showWork(human) {
+  if (!human) { work = null; els.work.hidden = true; return; }
+  if (work && work.activity === human.activity && work.begin === human.begin_ms) return;
+  const kind = human.activity.split(":")[0];
+  work = { activity: human.activity, kind, begin: human.begin_ms, lo: human.bounds_ms[0], pieces: 0, placed: 0, sent: false };
+  els.work.hidden = false;
+  els.workTitle.textContent = kind === "build" ? `Building ${label(human.activity)}` : `Fetching ${label(human.activity)}`;
+  if (kind === "build") {
+    const part = view.task.structures.flatMap((s) => s.parts).find((p) => p.activity === human.activity);
+    const bag = part.bags.length ? bagsByName.get(part.bags[0]) : null;
+    work.pieces = part.pieces;
+    buildPieces(part.pieces, bag ? bag.color : "#8a94a6", els.tray, els.outline, placed);
+    const first = els.tray.querySelector("button");
+    if (first) first.focus({ preventScroll: true });
+  } else {
+    els.tray.replaceChildren();
+    els.outline.replaceChildren();
+    const bag = bagEls.get(human.activity.split(":")[1]);
+    bag.style.transform = "";
+    const from = bag.getBoundingClientRect(), to = els.table.getBoundingClientRect();
+    work.dx = to.left + to.width / 2 - from.left - from.width / 2;
+    work.dy = to.top + to.height / 2 - from.top - from.height / 2;
+  }
+}
+
+function placed() {
+  if (!work) return;
+  const slot = els.outline.children[work.placed];
+  if (slot) slot.classList.add("filled");
+  work.placed += 1;
+  const next = els.tray.querySelector("button");
+  if (next) next.focus({ preventScroll: true });
+  instruct();
+}
+
+function tick() {
+  requestAnimationFrame(tick);
+  if (!view || !view.trial || view.status !== "playing") return;
+  const t = now();
+  if (work) {
+    const f = Math.min(1, (t - work.begin) / Math.max(1, work.lo));
+    els.barFill.style.width = `${Math.round(f * 100)}%`;
+    els.bar.setAttribute("aria-valuenow", String(Math.round(f * 100)));
+    els.bar.classList.toggle("full", f >= 1);
+    if (work.kind === "fetch") {
+      const bag = bagEls.get(work.activity.split(":")[1]);
+      bag.style.transform = `translate(${Math.round(work.dx * f)}px, ${Math.round(work.dy * f)}px)`;
+      bag.classList.add("moving");
+    }
+    if (f >= 1 && work.placed >= work.pieces && !work.sent && !inFlight) {
+      work.sent = true;
+      send("end", { activity: work.activity });
+    }
+  } else {
+    for (const el of bagEls.values()) if (el.classList.contains("moving")) { el.classList.remove("moving"); el.style.transform = ""; }
+  }
+  const robot = view.trial.robot;
+  const bagEl = robot ? bagEls.get(robot.activity.split(":")[1]) : null;
+  const carrying = placeRobot(els.robot, els.workspace, els.table, bagEl, robot, t);
+  if (bagEl) bagEl.classList.toggle("gone", carrying);
+  const last = view.trial.robot_last;
+  els.bubble.textContent = robot ? robot.say : last && t - last.end_ms < 4000 ? last.say : "";
+}
+
+// ---- requests ----------------------------------------------------------------------------------
+
+async function send(type, fields) {
+  if (inFlight) return;
+  inFlight = true;
+  setPhase("busy");
+  els.feedback.textContent = "";
+  try {
+    const next = await api.event(sid, type, view.trial.step_index, fields);
+    inFlight = false;
+    take(next);
+  } catch (err) {
+    inFlight = false;
+    if (work) work.sent = false;
+    fail(err, take);
+    if (err.body && err.body.detail) els.feedback.textContent = err.body.detail;
+  }
+}
+
+function begin(activity) {
+  send("begin", { activity });
+}
+
+function stopPolling() {
+  clearTimeout(poll);
+  poll = null;
+}
+
+function schedulePoll() {
+  stopPolling();
+  const due = view.trial.next_due_ms;
+  const wait = due === null || due === undefined ? 1000 : Math.max(50, Math.min(1000, due - now() + 30));
+  poll = setTimeout(() => {
+    if (inFlight) { schedulePoll(); return; }
+    api.session(sid).then((v) => { if (!inFlight) take(v); }, (err) => { fail(err, take); schedulePoll(); });
+  }, wait);
+}
+
+els.overlayButton.addEventListener("click", () => {
+  if (document.body.dataset.phase !== "ready") return;
+  setPhase("busy");
+  api.startTrial(sid, view.trial.index).then(take, (err) => fail(err, take));
+});
+
+api.session(sid).then(take, (err) => fail(err, take));
+requestAnimationFrame(tick);

@@ -1,0 +1,20 @@
+// The robot's avatar travels from its place at the table to the bag it fetches and back, over the
+// fetch's scheduled interval on the server's clock: out in the first half, back in the second.
+
+export function placeRobot(el, workspace, home, bagEl, activity, now) {
+  const w = workspace.getBoundingClientRect();
+  const at = (box) => ({ x: box.left - w.left + box.width / 2 - 20, y: box.top - w.top + box.height / 2 - 26 });
+  const start = at(home.getBoundingClientRect());
+  let pos = start;
+  let carrying = false;
+  if (activity && bagEl) {
+    const f = Math.max(0, Math.min(1, (now - activity.begin_ms) / Math.max(1, activity.due_ms - activity.begin_ms)));
+    const bag = at(bagEl.getBoundingClientRect());
+    const k = f < 0.5 ? 2 * f : 2 - 2 * f;
+    pos = { x: start.x + (bag.x - start.x) * k, y: start.y + (bag.y - start.y) * k };
+    carrying = f >= 0.5;
+  }
+  el.style.transform = `translate(${Math.round(pos.x)}px, ${Math.round(pos.y)}px)`;
+  el.classList.toggle("carrying", carrying);
+  return carrying;
+}
