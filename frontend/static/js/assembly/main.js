@@ -169,11 +169,6 @@ function showWork(human) {
   } else {
     els.tray.replaceChildren();
     els.outline.replaceChildren();
-    const bag = bagEls.get(human.activity.split(":")[1]);
-    bag.style.transform = "";
-    const from = bag.getBoundingClientRect(), to = els.table.getBoundingClientRect();
-    work.dx = to.left + to.width / 2 - from.left - from.width / 2;
-    work.dy = to.top + to.height / 2 - from.top - from.height / 2;
   }
 }
 
@@ -197,8 +192,13 @@ function tick() {
     els.bar.setAttribute("aria-valuenow", String(Math.round(f * 100)));
     els.bar.classList.toggle("full", f >= 1);
     if (work.kind === "fetch") {
+      // Measured every frame from where the bag lies, so a resized page (a phone turned) keeps it on its way.
       const bag = bagEls.get(work.activity.split(":")[1]);
-      bag.style.transform = `translate(${Math.round(work.dx * f)}px, ${Math.round(work.dy * f)}px)`;
+      bag.style.transform = "";
+      const from = bag.getBoundingClientRect(), to = els.table.getBoundingClientRect();
+      const dx = (to.left + to.width / 2 - from.left - from.width / 2) * f;
+      const dy = (to.top + Math.min(40, to.height / 2) - from.top - from.height / 2) * f;
+      bag.style.transform = `translate(${Math.round(dx)}px, ${Math.round(dy)}px)`;
       bag.classList.add("moving");
     }
     if (f >= 1 && work.placed >= work.pieces && !work.sent && !inFlight) {

@@ -40,12 +40,13 @@ export function draggable(el, target, onDrop, onPress) {
     if (el.disabled || e.button > 0) return;
     drag = { x: e.clientX, y: e.clientY, id: e.pointerId };
     dragged = false;
+    el.setPointerCapture(e.pointerId); // the pointer soon leaves a small element: keep its moves
   });
   el.addEventListener("pointermove", (e) => {
     if (!drag || e.pointerId !== drag.id) return;
     const dx = e.clientX - drag.x, dy = e.clientY - drag.y;
     if (!dragged && Math.hypot(dx, dy) < 8) return;
-    if (!dragged) { dragged = true; el.setPointerCapture(e.pointerId); el.classList.add("dragging"); }
+    if (!dragged) { dragged = true; el.classList.add("dragging"); }
     el.style.transform = `translate(${dx}px, ${dy}px)`;
     target.classList.toggle("drop-ok", over(target, e));
   });
@@ -94,6 +95,7 @@ export function buildStructures(task, goalNames, container, onBuild) {
     container.appendChild(col);
   }
   const tableBags = h("div", "table-bags");
+  tableBags.setAttribute("role", "group");
   tableBags.setAttribute("aria-label", "Bags at the table");
   container.appendChild(tableBags);
   return { parts, tableBags };
