@@ -20,9 +20,10 @@ task:
   participant_knows_goal: true
   params:
     # Scales every duration of Table 1. The paper's trials took 11-15 minutes; 0.4 makes a trial
-    # last about 3-4 minutes (the simulated participants, who draw every duration within Table 1's
-    # bounds, took 3.9 (explicit robot) and 3.7 (a greedy implicit robot) minutes on average over 200 trials each; a page's participant who builds at the pace of the
-    # progress bars, about 3), so that a crowd session with its practice stays near 15 minutes.
+    # last about 3-4 minutes: simulated participants, who draw every duration within Table 1's
+    # bounds, took 3.9 (explicit robot) and 3.7 (a greedy implicit stand-in) minutes on average
+    # over 200 trials each; a participant who builds at the pace of the progress bars (the lower
+    # bounds) takes about 3. A crowd session with its practice then stays near 15 minutes.
     time_scale: 0.4
     practice_structure: S2        # the shortest structure (two parts, one bag)
     # "Best time so far", shown after each trial: the paper gave participants a benchmark "about

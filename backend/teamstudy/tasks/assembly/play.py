@@ -333,7 +333,7 @@ class AssemblyPlay:
         data = run.data
         executed = _executed(data)
         spec = self.spec
-        human, robot = current_activity(executed, "human"), current_activity(executed, "robot")
+        human = current_activity(executed, "human")
         allowed = set(may_begin(spec, play.goal, executed, "human"))
         parts = []
         for s in goal_structures(spec, play.goal):
@@ -368,9 +368,9 @@ class AssemblyPlay:
             "human": None if human is None else {
                 "activity": human.activity, "begin_ms": human.begin_ms,
                 "bounds_ms": list(spec.bounds("human", human.activity))},
-            "robot": None if robot is None else {
-                "activity": robot.activity, "begin_ms": robot.begin_ms, "due_ms": robot_record["due_ms"],
-                "say": _say(spec, robot.activity, False)},
+            "robot": None if robot_record is None else {
+                "activity": robot_record["activity"], "begin_ms": robot_record["begin_ms"],
+                "due_ms": robot_record["due_ms"], "say": _say(spec, robot_record["activity"], False)},
             "robot_last": None if last_robot is None else {
                 "activity": last_robot["activity"], "end_ms": last_robot["end_ms"],
                 "say": _say(spec, last_robot["activity"], True)},

@@ -1,10 +1,11 @@
-// The robot's avatar travels from its place at the table to the bag it fetches and back, over the
+// The robot's avatar travels from its place at the table's right end to the bag it fetches and back, over the
 // fetch's scheduled interval on the server's clock: out in the first half, back in the second.
 
 export function placeRobot(el, workspace, home, bagEl, activity, now) {
   const w = workspace.getBoundingClientRect();
   const at = (box) => ({ x: box.left - w.left + box.width / 2 - 20, y: box.top - w.top + box.height / 2 - 26 });
-  const start = at(home.getBoundingClientRect());
+  const t = home.getBoundingClientRect();
+  const start = { x: t.right - w.left - 48, y: t.top - w.top + 36 }; // its place: the table's right end
   let pos = start;
   let carrying = false;
   if (activity && bagEl) {
