@@ -53,6 +53,7 @@ function outcomeText(prev) {
 function render() {
   const v = view;
   showTeammate(v);
+  if (v.teammate) els.workspace.style.setProperty("--teammate", v.teammate.color); // the avatar and its bubble
   if (!bagEls) {
     for (const b of v.task.bags) bagsByName.set(b.name, b);
     bagEls = buildBags(v.task, els.bags, els.table, (name) => begin(`fetch:${name}`));
