@@ -14,6 +14,7 @@ from schemathesis.checks import (
     status_code_conformance,
 )
 
+from teamstudy.tasks.registry import PLUGINS
 from teamstudy.main import create_app
 
 TOKEN = "s3cret-token"
@@ -67,7 +68,8 @@ def test_the_document_names_errors_and_choices(client) -> None:
     # One route takes every task's events, told apart by their type.
     body = doc["paths"]["/api/sessions/{session_id}/events"]["post"]["requestBody"]["content"]["application/json"]["schema"]
     variants = {ref["$ref"].rsplit("/", 1)[-1] for ref in body["oneOf"]}
-    assert variants == {"MoveEvent", "PredictEvent", "PressEvent", "DropEvent"}
+    assert {"MoveEvent", "PredictEvent", "PressEvent", "DropEvent"} <= variants
+    assert len(variants) == sum(len(p.events) for p in PLUGINS.values())
     assert models["DropEvent"]["properties"]["type"]["const"] == "drop"
     condition = models["NewSession"]["properties"]["condition"]["anyOf"][0]
-    assert condition["enum"] == ["effort", "equal", "legibility", "value"]
+    assert condition["enum"] == ["effort", "equal", "explicit", "implicit", "legibility", "value"]

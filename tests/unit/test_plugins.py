@@ -175,8 +175,11 @@ PLUGIN_MODULES = sorted(p for kind in ("tasks", "agents") for d in (PACKAGE / ki
 @pytest.mark.parametrize("path", PLUGIN_MODULES, ids=lambda p: str(p.relative_to(PACKAGE)))
 def test_a_plugin_names_no_other_plugin(path: Path) -> None:
     """A task package knows no other task and no teammate; a teammate reaches its task through the
-    protocol the task declares, never by importing a task package (the registries join them)."""
+    protocol the task publishes (its ``teammate`` module, the only one of a task a teammate may
+    import), never through the task's own code (the registries join them)."""
     own = "teamstudy." + ".".join(path.relative_to(PACKAGE).parts[:2])
+    is_teammate = path.relative_to(PACKAGE).parts[0] == "agents"
     for name in _named_imports(path):
         named = [p for p in PLUGIN_PACKAGES if (name == p or name.startswith(p + ".")) and p != own]
-        assert not named, f"{path.relative_to(PACKAGE)} imports {name}"
+        published = is_teammate and name.startswith("teamstudy.tasks.") and name.endswith(".teammate")
+        assert not named or published, f"{path.relative_to(PACKAGE)} imports {name}"

@@ -40,14 +40,24 @@ PARTICIPANT_COLUMNS = [
     "status", "simulated", "excluded", "exclusion_reasons", "worker_id", "assignment_id", "hit_id",
     "prolific_study_id", "prolific_session_id", "seed", "created_at", "finished_at", "config_hash",
 ]
-# The shared columns, then each registered task's own (tasks/plugin.py), in registry order.
-TRIAL_COLUMNS = [
+# The shared columns; each task's own (tasks/plugin.py) go between them, in registry order (see
+# trial_columns).
+TRIAL_COLUMNS_HEAD = [
     "participant_id", "session_id", "study", "condition", "trial_index", "practice", "goal",
     "status", "reward", "task_time_s", "path_length", "human_moves", "robot_moves",
-    *(c for p in PLUGINS.values() for c in p.trial_columns),
-    "started_at", "ended_at", "config_hash", "simulated", "excluded",
 ]
-TASK_TRIAL_COLUMNS = [c for p in PLUGINS.values() for c in p.trial_columns]
+TRIAL_COLUMNS_TAIL = ["started_at", "ended_at", "config_hash", "simulated", "excluded"]
+
+
+def trial_columns(task_ids: set[str]) -> list[str]:
+    """The task columns of a trials.csv that holds trials of ``task_ids``: those tasks' own, and
+    always the TASC tasks' (every export has had them since the first, and scripts expect them)."""
+    return [c for task_id, p in PLUGINS.items() if p.always_exported or task_id in task_ids
+            for c in p.trial_columns]
+
+
+#: trials.csv's columns when it holds only TASC trials.
+TRIAL_COLUMNS = [*TRIAL_COLUMNS_HEAD, *trial_columns(set()), *TRIAL_COLUMNS_TAIL]
 STEP_COLUMNS = [
     "participant_id", "session_id", "study", "condition", "trial_index", "goal", "step_index",
     "actor", "state_before", "action", "state_after", "reward", "t_ms", "decision", "details",
@@ -173,7 +183,8 @@ def export_all(
                 _iso(s.created_at), _iso(s.finished_at), s.config_hash,
             ])
     with open(out / "trials.csv", "w", newline="", encoding="utf-8") as fh:
-        w = _Writer(fh, TRIAL_COLUMNS)
+        task_columns = trial_columns({configs[s.config_hash].task.type for s in sessions.values()})
+        w = _Writer(fh, [*TRIAL_COLUMNS_HEAD, *task_columns, *TRIAL_COLUMNS_TAIL])
         for t in trials:
             s = sessions[t.session_id]
             task = PLUGINS.get(configs[s.config_hash].task.type)
@@ -182,7 +193,7 @@ def export_all(
                 who(s), s.id, s.study_id, t.condition, t.trial_index, int(t.practice), t.goal, t.status,
                 _blank(t.reward), "" if t.task_time_ms is None else t.task_time_ms / 1000.0,
                 _blank(t.path_length), _blank(t.human_moves), _blank(t.robot_moves),
-                *(_blank(own.get(c)) for c in TASK_TRIAL_COLUMNS),
+                *(_blank(own.get(c)) for c in task_columns),
                 _iso(t.started_at), _iso(t.ended_at), s.config_hash, int(s.simulated),
                 int(bool(reasons[s.id])),
             ])

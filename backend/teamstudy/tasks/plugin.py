@@ -102,6 +102,9 @@ class TaskPlugin:
     agent_problems: Callable[[Mapping[str, Any]], list[tuple[Location, str]]] = field(
         default=lambda section: [])
     asks_predictions: bool = False
+    #: Its trials.csv columns appear in every export, even one without its trials (the TASC tasks':
+    #: exports have had them from the first); a new task's appear only beside its own trials.
+    always_exported: bool = False
     snapshot_extras: Callable[[Mapping[str, Any]], dict[str, Any]] = field(default=lambda params: {})
     extra_exports: tuple[ExportFile, ...] = ()
 

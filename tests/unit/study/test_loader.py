@@ -72,7 +72,8 @@ def test_config_hash_is_stable_and_content_based() -> None:
 
 # Issue 8 changed the shipped configurations on purpose (required answers, robot names, devices,
 # the Prolific completion code, preference choices built from the robots' names, the tower's instructions and drag cap): new hashes.
-SHIPPED_HASHES = {"tasc-nav1": "8d9539627440ce6c", "tasc-nav2": "97ada1d873e4d356", "tasc-tower": "3b253dac68ab48a8"}
+SHIPPED_HASHES = {"tasc-nav1": "8d9539627440ce6c", "tasc-nav2": "97ada1d873e4d356", "tasc-tower": "3b253dac68ab48a8",
+                  "chaski-teaming": "b488ae4f375d4d30"}
 
 
 def test_shipped_snapshots_keep_their_hashes() -> None:
@@ -86,7 +87,7 @@ def test_shipped_snapshots_keep_their_hashes() -> None:
     for study in studies.values():
         # A stored snapshot (JSON) validates again to the same configuration (the server does this
         # for every session that started with an earlier configuration).
-        again = StudyConfig.model_validate(json.loads(json.dumps(snapshot_of(study))))
+        again = StudyConfig.from_snapshot(json.loads(json.dumps(snapshot_of(study))))
         assert snapshot_of(again) == snapshot_of(study)
     tower = studies["tasc-tower"].task.params
     assert tower["distances"] == {"storage_prep": 2, "prep_table": 1}  # as written, not as floats

@@ -20,7 +20,7 @@ from teamstudy.tasks.assembly.participant import AssemblyHuman
 from teamstudy.tasks.assembly.plan import compile_plan
 from teamstudy.tasks.assembly.play import AssemblyPlay
 from teamstudy.tasks.assembly.rules import Executed, begin_refusal, may_begin
-from teamstudy.tasks.assembly.situation import RobotChoice, Situation
+from teamstudy.tasks.assembly.teammate import RobotChoice, Situation
 from teamstudy.tasks.assembly.task import AssemblyTask
 from teamstudy.tasks.play import EventConflict, EventInvalid, PlaySetup, TrialPlay
 

@@ -10,6 +10,7 @@ from pydantic import ValidationError
 
 from teamstudy.core.settings import REPO_ROOT
 from teamstudy.study.loader import load_study
+from teamstudy.tasks.assembly.params import AssemblyParams
 from teamstudy.tasks.gridworld.params import ActionName, GridworldParams
 from teamstudy.tasks.gridworld.rules import ACTIONS, GridSpec
 from teamstudy.tasks.gridworld.task import GridworldTask
@@ -40,7 +41,7 @@ def errors(model: type, params: dict) -> list[tuple[tuple, str, str]]:
 
 def test_every_registered_task_has_a_params_model() -> None:
     assert {task_id: params_model(task_id) for task_id in TASKS} == {
-        "gridworld-v1": GridworldParams, "tower-v1": TowerParams}
+        "gridworld-v1": GridworldParams, "tower-v1": TowerParams, "assembly-v1": AssemblyParams}
     with pytest.raises(ValueError, match="unknown task 'maze-v1'"):
         params_model("maze-v1")
 

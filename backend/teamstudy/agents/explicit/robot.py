@@ -5,7 +5,7 @@ commanded by the person."
 
 from __future__ import annotations
 
-from teamstudy.tasks.assembly.situation import RobotChoice, Situation
+from teamstudy.tasks.assembly.teammate import RobotChoice, Situation
 
 __all__ = ["ExplicitRobot"]
 

@@ -105,9 +105,11 @@ class AssemblyHuman:
         return []
 
     def play_step(self, view: dict[str, Any], send: Callable[[dict[str, Any]], dict[str, Any]],
-                  reload: Callable[[], dict[str, Any]], refresh: bool) -> tuple[dict[str, Any], bool]:
-        """Send what is due now, or wait (see the module's docstring); with ``refresh`` it reloads
-        before acting, as a participant who presses F5 would."""
+                  reload: Callable[[], dict[str, Any]], refresh: bool,
+                  wait: Callable[[int], dict[str, Any]] | None = None) -> tuple[dict[str, Any], bool]:
+        """Send what is due now, or let time pass until something is (``wait``, the driver's; without
+        one it reloads and leaves the time in ``wait_ms``); with ``refresh`` it reloads before
+        acting, as a participant who presses F5 would."""
         if refresh:
             return reload(), True
         events = self.choose(view)
@@ -117,6 +119,8 @@ class AssemblyHuman:
             if trial["human"] is not None:
                 waits.append(self._end_at(trial["human"]))
             self.wait_ms = max(1, min(waits) - int(trial["now_ms"])) if waits else 1000
+            if wait is not None:
+                return wait(self.wait_ms), False
             return reload(), False
         self.wait_ms = 0
         for event in events:

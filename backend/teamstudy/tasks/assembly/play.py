@@ -27,7 +27,7 @@ from __future__ import annotations
 import copy
 import zlib
 from collections.abc import Mapping
-from typing import Any, Protocol
+from typing import Any
 
 import numpy as np
 
@@ -38,26 +38,11 @@ from teamstudy.tasks.assembly.rules import (
     Executed, UnknownActivity, bag_place, begin_refusal, current_activity, finished, goal_structures,
     may_begin, structure_state,
 )
-from teamstudy.tasks.assembly.situation import Command, RobotChoice, Situation
+from teamstudy.tasks.assembly.teammate import AssemblyTeammate, Command, Situation
 from teamstudy.tasks.assembly.task import AssemblyTask
 from teamstudy.tasks.play import EventConflict, EventInvalid, PlaySetup, StepRecord, TaskEvent, TrialPlay
 
-__all__ = ["AssemblyPlay", "AssemblyTeammate"]
-
-
-class AssemblyTeammate(Protocol):
-    """What the assembly task asks of its robot.
-
-    ``takes_commands``: the participant may command it ("Robot, bring me the ..."; the page shows
-    the buttons). ``decide`` is called whenever the robot is free and something changed (see
-    situation.py); it answers with the activity the robot begins (or none), when, when to ask
-    again, and an explanation. A choice the rules refuse when it falls due is dropped and the
-    robot asked again.
-    """
-
-    takes_commands: bool
-
-    def decide(self, situation: Situation) -> RobotChoice: ...
+__all__ = ["AssemblyPlay"]
 
 
 def _executed(data: Mapping[str, Any]) -> tuple[Executed, ...]:

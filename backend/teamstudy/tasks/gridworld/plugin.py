@@ -48,6 +48,7 @@ PLUGIN = TaskPlugin(
     participant=GridHuman,
     agents=("tasc",),
     dictionary=Path(__file__).with_name("data_dictionary.md"),
+    always_exported=True,
     trial_columns=("human_counter_moves", "first_correct_prediction", "confidence_changes"),
     trial_values=_trial_values,
     agent_problems=_agent_problems,

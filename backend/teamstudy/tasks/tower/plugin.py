@@ -35,6 +35,7 @@ PLUGIN = TaskPlugin(
     participant=TowerHuman,
     agents=("tasc",),
     dictionary=Path(__file__).with_name("data_dictionary.md"),
+    always_exported=True,
     trial_columns=("exhaustion_pct", "restarts"),
     trial_values=_trial_values,
     agent_problems=_agent_problems,

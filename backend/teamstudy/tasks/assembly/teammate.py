@@ -1,4 +1,6 @@
-"""What the assembly task tells its robot at each update, and what the robot answers.
+"""The assembly task's teammate protocol: what it tells its robot at each update, and what the
+robot answers. A teammate package (agents/) may import this module, and no other of the task's:
+it is what the task publishes for teammates.
 
 The play adapter asks the teammate (tasks/assembly/play.py, ``AssemblyTeammate.decide``) whenever
 the robot is free and something changed: a begin or an end of either agent, a command, a time the
@@ -10,12 +12,12 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Protocol
 
 from teamstudy.tasks.assembly.plan import AssemblyPlan
 from teamstudy.tasks.assembly.rules import Executed, begin_refusal, may_begin
 
-__all__ = ["Command", "RobotChoice", "Situation"]
+__all__ = ["AssemblyTeammate", "Command", "RobotChoice", "Situation"]
 
 
 @dataclass(frozen=True)
@@ -69,3 +71,18 @@ class RobotChoice:
     def to_json(self) -> dict[str, Any]:
         return {"activity": self.activity, "begin_ms": self.begin_ms, "ask_again_ms": self.ask_again_ms,
                 "explanation": dict(self.explanation)}
+
+
+class AssemblyTeammate(Protocol):
+    """What the assembly task asks of its robot.
+
+    ``takes_commands``: the participant may command it ("Robot, bring me the ..."; the page shows
+    the buttons). ``decide`` is called whenever the robot is free and something changed (see
+    Situation); it answers with the activity the robot begins (or none), when, when to ask
+    again, and an explanation. A choice the rules refuse when it falls due is dropped and the
+    robot asked again.
+    """
+
+    takes_commands: bool
+
+    def decide(self, situation: Situation) -> RobotChoice: ...
