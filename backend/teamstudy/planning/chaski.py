@@ -1,0 +1,410 @@
+"""The Chaski executive (Shah et al. 2011, section 3.3): which activity the robot starts, and when.
+
+Compiled form. ``compile_executive(plan)`` compiles the plan once (``compiled_plan``): the hull
+network shared by every assignment and ordering, its minimal network, the per-agent duration
+labels with the impossible ones pruned, the occupancy sets and rules as arrays, and a proof that a
+complete execution exists. The scheduling policy of an assignment and ordering is that network
+with the labels and ordering edges of its choices; the executive materialises only the choices
+already made (the events) and searches the rest at decision time, depth first and cheapest first,
+so that it never enumerates the component STNs (``tsamardinos_dispatch`` does, for comparison).
+
+A decision, at every update and at every time the executive asked to be called back:
+
+1. Rebuild the partial execution from the plan and the events (``execution.rebuild``); nothing
+   else is kept between calls. Relaxations after overruns are reported as ``replanned``.
+2. Candidates for the robot:
+   - robot busy: ``end`` its activity now (if its end's window has opened) and ``wait``;
+   - robot free: ``begin`` each activity it may do whose begin window holds ``now``, and ``wait``.
+   ``wait`` means: the robot begins (or ends) nothing before ``t_wait``, the next time something
+   can change without an update (the earliest end of an activity in progress, the opening of a
+   begin window; ``now + quantum`` if there is none, or if the robot's own end is already due);
+   it is asked to decide again then (``next_decision_at``).
+3. For each candidate, a completion search (``completion_search``): is there a completion that
+   starts with it (deadlock-freedom; a candidate without one is never chosen), and the smallest
+   human idle-time lower bound over those completions (defined in ``completion_search``: the sum
+   over the humans' gaps from now on, between consecutive activities and up to the end of the
+   task, of the smallest value each gap can take in the completion's STN).
+4. Choose the feasible candidate with the smallest bound. Ties go to acting over waiting (a robot
+   that can help without cost helps), then to the begin whose activity enables soonest what comes
+   after it (the earliest begin, in the candidate's best completion, of the activities ordered
+   after it), then to plan order.
+
+Properties. Correct: the robot only begins an activity whose begin window holds ``now`` and ends
+one inside its duration interval in the network of the events, and every chosen step keeps a
+completion that satisfies the plan. Deadlock-free: every step the robot takes has a completion
+(the human may still make completion impossible, e.g. by overrunning a deadline; the executive
+then says so and relaxes what was overrun). Least-commitment: a decision fixes only what happens
+at ``now``; the witness completion is an explanation, not a commitment, and is discarded.
+
+Robot durations: the robot ends an activity as soon as its window allows (``wait`` until its
+earliest end, then ``end``), because a later end can only delay what depends on it.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+from typing import Any, Literal
+
+from teamstudy.planning.compiled_plan import (
+    START,
+    CompiledPlan,
+    begin_point,
+    compile_plan,
+    end_point,
+    rule_counts_after,
+)
+from teamstudy.planning.completion_search import Completion, add_edges, search_completion
+from teamstudy.planning.errors import IllegalUpdate, PlanningError
+from teamstudy.planning.execution import Event, ExecutionState, rebuild
+from teamstudy.planning.plan import EqualPartnersPlan
+from teamstudy.planning.stn import INF, TOLERANCE
+
+__all__ = [
+    "Candidate",
+    "ChaskiExecutive",
+    "CommandCheck",
+    "Decision",
+    "Unschedulable",
+    "compile_executive",
+    "legal_begins",
+]
+
+
+class Unschedulable(PlanningError):
+    """The plan has no complete execution at all."""
+
+
+def _num(x: float | None) -> float | None:
+    return None if x is None or math.isinf(x) else float(x)
+
+
+@dataclass(frozen=True)
+class Candidate:
+    """One option of a decision, with its idle-time lower bound (``inf`` if it has no completion)."""
+
+    action: Literal["begin", "end", "wait"]
+    activity: str | None
+    idle_bound: float
+    feasible: bool
+    exact: bool
+    urgency: float = INF
+    nodes: int = 0
+
+    def to_json(self) -> dict[str, Any]:
+        """The candidate as a JSON-serializable dict."""
+        return {
+            "action": self.action,
+            "activity": self.activity,
+            "idle_bound": _num(self.idle_bound),
+            "feasible": self.feasible,
+            "exact": self.exact,
+        }
+
+
+@dataclass(frozen=True)
+class Decision:
+    """What the robot does at ``t``, why, and when it must decide next.
+
+    Attributes
+    ----------
+    action : {"begin", "end", "wait"}
+    activity : str or None
+    next_decision_at : float or None
+        Call ``decide`` again at this time at the latest (``None``: only a new update can give the
+        robot something to do). After ``begin`` or ``end``, record the event and decide again.
+    candidates : tuple of Candidate
+    choice : int
+        Index of the chosen candidate.
+    replanned : tuple of dict
+        Bounds relaxed because the events overran them.
+    """
+
+    t: float
+    agent: str
+    action: Literal["begin", "end", "wait"]
+    activity: str | None
+    next_decision_at: float | None
+    candidates: tuple[Candidate, ...]
+    choice: int
+    replanned: tuple[dict[str, Any], ...] = ()
+    completable: bool = True
+
+    def event(self) -> Event | None:
+        """The event this decision makes (``None`` for ``wait``)."""
+        if self.action == "wait" or self.activity is None:
+            return None
+        return Event(self.t, self.agent, self.activity, self.action)
+
+    def to_json(self) -> dict[str, Any]:
+        """The decision and its explanation as a JSON-serializable dict."""
+        return {
+            "t": self.t,
+            "agent": self.agent,
+            "action": self.action,
+            "activity": self.activity,
+            "next_decision_at": _num(self.next_decision_at),
+            "candidates": [c.to_json() for c in self.candidates],
+            "choice": self.choice,
+            "replanned": list(self.replanned),
+            "completable": self.completable,
+        }
+
+
+@dataclass(frozen=True)
+class CommandCheck:
+    """Whether a commanded robot activity may begin now, and why not."""
+
+    allowed: bool
+    reason: str
+
+
+def _begin_is_live(state: ExecutionState, agent: int, activity: int) -> bool:
+    lo, hi = state.window(begin_point(activity))
+    return bool(state.compiled.eligible[activity, agent]) and lo <= state.now + TOLERANCE <= hi + 2 * TOLERANCE
+
+
+def legal_begins(state: ExecutionState, agent: str, *, completable: bool = False, budget: int = 2000) -> list[str]:
+    """Activities ``agent`` may begin at ``state.now``.
+
+    Parameters
+    ----------
+    completable : bool
+        Also require that a completion exists afterwards (what a cooperative teammate checks).
+
+    Returns
+    -------
+    list of str
+        In plan order. Empty while the agent is busy.
+    """
+    c = state.compiled
+    g = c.agent_index(agent)
+    if state.in_progress(g) >= 0:
+        return []
+    out = []
+    for a in map(int, state.unbegun):
+        if not _begin_is_live(state, g, a) or not _first_step_ok(state, g, a):
+            continue
+        if completable and not search_completion(state, first=(g, a), minimize=False, budget=budget).feasible:
+            continue
+        out.append(c.activities[a])
+    return out
+
+
+def _first_step_ok(state: ExecutionState, g: int, a: int) -> bool:
+    """The begin alone is consistent with the network, the occupancy sets and the rules."""
+    c = state.compiled
+    if rule_counts_after(c.rules, state.rule_counts, g, a) is None:
+        return False
+    for occ in c.occupancy:
+        if a in occ and any(state.agent_of[o] >= 0 and math.isnan(state.ended_at[o]) for o in occ):
+            return False
+    b, e = begin_point(a), end_point(a)
+    edges = [(START, b, state.now), (b, START, -state.now), (b, e, float(c.hi[a, g])), (e, b, -float(c.lo[a, g]))]
+    return add_edges(state.network, edges) is not None
+
+
+@dataclass(frozen=True)
+class ChaskiExecutive:
+    """The executive over a compiled plan (see the module docstring).
+
+    Parameters
+    ----------
+    compiled : CompiledPlan
+    quantum : float
+        Longest a ``wait`` lasts before the robot decides again (plan time units).
+    budget : int
+        Search nodes per candidate.
+    """
+
+    compiled: CompiledPlan
+    quantum: float = 1.0
+    budget: int = 2000
+    _succ: tuple[tuple[int, ...], ...] = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        c = self.compiled
+        succ: list[list[int]] = [[] for _ in range(c.n_activities)]
+        for o in c.plan.orderings:
+            succ[c.activity_index(o.before)].append(c.activity_index(o.after))
+        object.__setattr__(self, "_succ", tuple(tuple(s) for s in succ))
+
+    def state(self, events: Iterable[Event], now: float) -> ExecutionState:
+        """The partial execution after ``events`` at ``now`` (``execution.rebuild``)."""
+        return rebuild(self.compiled, events, now)
+
+    def _urgency(self, a: int, found: Completion) -> float:
+        if found.network is None or not self._succ[a]:
+            return INF
+        return float(min(-found.network[begin_point(b), START] for b in self._succ[a]))
+
+    def _wake_time(self, state: ExecutionState, r: int) -> float:
+        """The next time something can change without an update, else ``now + quantum``."""
+        now = state.now
+        times = []
+        for g in range(len(self.compiled.agents)):
+            x = state.in_progress(g)
+            if x >= 0:
+                lo = state.window(end_point(x))[0]
+                if lo > now + TOLERANCE:
+                    times.append(lo)
+        for a in state.unbegun:
+            if self.compiled.eligible[a, r]:
+                lo = state.window(begin_point(a))[0]
+                if lo > now + TOLERANCE:
+                    times.append(lo)
+        return min(times) if times else now + self.quantum
+
+    def decide(self, events: Sequence[Event], now: float, robot: str) -> Decision:
+        """Decide what ``robot`` does at ``now`` after ``events``.
+
+        Parameters
+        ----------
+        events : sequence of Event
+            Every update so far, in time order (the robot's own included).
+        now : float
+            Plan time.
+        robot : str
+            The agent this executive controls.
+
+        Returns
+        -------
+        Decision
+            With every candidate's idle-time bound; ``completable`` is ``False`` if no candidate has
+            a completion (then the robot waits).
+
+        Raises
+        ------
+        IllegalUpdate
+            If the events break the plan.
+
+        Notes
+        -----
+        One Floyd-Warshall over the 2A + 2 time points, then one bounded search per candidate.
+        """
+        state = self.state(events, now)
+        c = self.compiled
+        r = c.agent_index(robot)
+        if c.human[r]:
+            raise PlanningError(f"{robot} is human: the executive decides only for a robot")
+        x = state.in_progress(r)
+        cands: list[Candidate] = []
+        wake = self._wake_time(state, r)
+        if x >= 0:
+            e = end_point(x)
+            lo_e, hi_e = state.window(e)
+            name = c.activities[x]
+            if lo_e <= now + TOLERANCE:
+                found = search_completion(state, edges=[(START, e, now), (e, START, -now)], budget=self.budget)
+                cands.append(Candidate("end", name, found.idle_bound, found.feasible, found.exact, nodes=found.nodes))
+                wake = min(now + self.quantum, hi_e) if hi_e > now + TOLERANCE else now + self.quantum
+            else:
+                wake = lo_e
+            found = search_completion(state, edges=[(e, START, -wake)], budget=self.budget)
+            cands.append(Candidate("wait", None, found.idle_bound, found.feasible, found.exact, nodes=found.nodes))
+        else:
+            for a in state.unbegun:
+                if not _begin_is_live(state, r, a):
+                    continue
+                found = search_completion(state, first=(r, int(a)), budget=self.budget)
+                cands.append(
+                    Candidate(
+                        "begin",
+                        c.activities[a],
+                        found.idle_bound,
+                        found.feasible,
+                        found.exact,
+                        self._urgency(int(a), found),
+                        found.nodes,
+                    )
+                )
+            has_work = any(c.eligible[a, r] for a in state.unbegun)
+            found = search_completion(state, not_before={r: wake}, budget=self.budget)
+            cands.append(Candidate("wait", None, found.idle_bound, found.feasible, found.exact, nodes=found.nodes))
+            if not has_work:
+                wake = INF
+        order = {name: i for i, name in enumerate(c.activities)}
+        feasible = [i for i, cand in enumerate(cands) if cand.feasible]
+        completable = bool(feasible)
+        if not feasible:
+            choice = len(cands) - 1
+        else:
+            choice = min(
+                feasible,
+                key=lambda i: (
+                    round(cands[i].idle_bound, 9),
+                    cands[i].action == "wait",
+                    cands[i].urgency,
+                    order.get(cands[i].activity or "", len(order)),
+                ),
+            )
+        chosen = cands[choice]
+        if chosen.action == "begin":
+            a = c.activity_index(chosen.activity or "")
+            next_at: float | None = now + float(c.lo[a, r])
+        elif chosen.action == "end":
+            next_at = now
+        else:
+            next_at = None if math.isinf(wake) else wake
+        return Decision(
+            t=now,
+            agent=robot,
+            action=chosen.action,
+            activity=chosen.activity,
+            next_decision_at=next_at,
+            candidates=tuple(cands),
+            choice=choice,
+            replanned=state.relaxed,
+            completable=completable,
+        )
+
+    def check_command(self, events: Sequence[Event], now: float, robot: str, activity: str) -> CommandCheck:
+        """May ``robot`` begin ``activity`` now, as commanded (the explicit-command baseline)?
+
+        Returns
+        -------
+        CommandCheck
+            ``allowed`` iff the robot is free, may do it, its begin window holds ``now``, the rules
+            allow it, and a completion exists afterwards.
+        """
+        c = self.compiled
+        try:
+            state = self.state(events, now)
+        except IllegalUpdate as exc:
+            return CommandCheck(False, str(exc))
+        r, a = c.agent_index(robot), c.activity_index(activity)
+        if state.in_progress(r) >= 0:
+            return CommandCheck(False, f"{robot} is doing {c.activities[state.in_progress(r)]}")
+        if state.agent_of[a] >= 0:
+            return CommandCheck(False, f"{activity} was already begun")
+        if not c.eligible[a, r]:
+            return CommandCheck(False, f"{robot} may not do {activity}")
+        if not _first_step_ok(state, r, a):
+            return CommandCheck(False, f"{activity} cannot begin now (its window or a rule)")
+        found = search_completion(state, first=(r, a), minimize=False, budget=self.budget)
+        if not found.feasible:
+            return CommandCheck(False, f"no way to finish the plan if {robot} begins {activity} now")
+        return CommandCheck(True, "allowed")
+
+
+def compile_executive(plan: EqualPartnersPlan, *, quantum: float = 1.0, budget: int = 2000) -> ChaskiExecutive:
+    """Compile ``plan`` once for the executive.
+
+    Raises
+    ------
+    InconsistentNetwork
+        If the plan's temporal constraints contradict each other.
+    Unschedulable
+        If no complete execution exists (or none was found within ``budget`` nodes).
+
+    Notes
+    -----
+    ``compile_plan`` plus one feasibility search from the empty execution.
+    """
+    compiled = compile_plan(plan)
+    start = rebuild(compiled, [], 0.0)
+    if not search_completion(start, minimize=False, budget=max(budget, 10_000)).feasible:
+        raise Unschedulable(f"{plan.name}: no complete execution exists")
+    return ChaskiExecutive(compiled, quantum=quantum, budget=budget)
+

@@ -1,0 +1,295 @@
+"""Search for completions of a partial execution, and the human idle-time lower bound.
+
+A *completion order* sigma lists, in the order they will begin, every activity nobody has begun,
+each with an agent that may do it. It adds to the execution's network: the agent's duration
+interval (eq. 2); ``end(previous activity of that agent) <= begin`` (one activity at a time);
+the same for every occupancy set; ``begin(previous in sigma) <= begin`` (the order of begins); and
+it must respect the ``AtMostBetween`` rules. sigma is *feasible* when the resulting STN is
+consistent; then a complete execution that satisfies the plan exists (any solution of that STN),
+and conversely every complete execution has such a sigma (sort its activities by begin time), so
+the search over sigma decides whether the partial execution can be completed.
+
+Idle-time lower bound (the quantity the executive minimizes). The study defines a human's idle
+time as the time they are neither building nor retrieving while the task is unfinished. From
+``now`` on, a human's time splits into their activities and the gaps between them: the gap before
+their next activity (from ``now`` if they are free, from the end of what they are doing
+otherwise), the gaps between consecutive activities, and the tail from their last end to
+``finish`` (the end of the task). In the STN of sigma the smallest possible value of each gap is
+``max(0, -D[next.begin, previous.end])`` (``D`` its minimal network). So
+
+    idle_bound(sigma) = sum over humans, over their gaps from now on, of max(0, -D[to, from])
+
+is a lower bound on the idle time, from now on, of every execution that follows sigma, whatever
+the durations within their bounds; and
+
+    idle_bound = min over feasible sigma of idle_bound(sigma)
+
+is a lower bound on the human idle time from now on of every completion. Idle time before ``now``
+is a fact, the same for every candidate, and is left out. The minimum is found by depth-first
+branch and bound: adding edges only tightens ``D``, so the gaps already placed bound every
+extension from below. Children are tried earliest-start first, so the first leaf is usually a
+good schedule. A node budget caps the search; past it the best bound found is returned with
+``exact=False`` (an upper bound on the true minimum, never below it), and a search that found no
+completion within the budget reports ``feasible=False`` (the executive then treats the candidate
+as unsafe: it never takes a step it could not prove completable).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from teamstudy.planning.compiled_plan import START, CompiledPlan, begin_point, end_point, rule_counts_after
+from teamstudy.planning.execution import ExecutionState
+from teamstudy.planning.stn import INF, TOLERANCE
+
+__all__ = ["Completion", "add_edge", "search_completion"]
+
+Edge = tuple[int, int, float]
+
+
+def add_edge(d: np.ndarray, source: int, target: int, weight: float) -> np.ndarray | None:
+    """``d`` with ``X_target - X_source <= weight`` added, or ``None`` if that is inconsistent.
+
+    Notes
+    -----
+    O(n^2) (see ``stn.tighten``); returns ``d`` itself when the edge is implied.
+    """
+    if d[target, source] + weight < -TOLERANCE:
+        return None
+    if weight >= d[source, target]:
+        return d
+    return np.minimum(d, d[:, source, None] + weight + d[None, target, :])
+
+
+def add_edges(d: np.ndarray | None, edges: Sequence[Edge]) -> np.ndarray | None:
+    """``d`` with every edge added, or ``None``."""
+    for u, v, w in edges:
+        if d is None:
+            return None
+        d = add_edge(d, u, v, w)
+    return d
+
+
+@dataclass(frozen=True)
+class Completion:
+    """What a completion search found.
+
+    Attributes
+    ----------
+    feasible : bool
+        A completion order was found.
+    idle_bound : float
+        The smallest idle-time bound found (``inf`` if none).
+    exact : bool
+        The search finished within its budget (the bound is the minimum).
+    nodes : int
+        Search nodes expanded.
+    order : tuple of (int, int)
+        The witness: ``(agent, activity)`` in begin order.
+    network : ndarray or None
+        The witness's minimal network.
+    """
+
+    feasible: bool
+    idle_bound: float
+    exact: bool
+    nodes: int
+    order: tuple[tuple[int, int], ...]
+    network: np.ndarray | None
+
+
+class _Search:
+    def __init__(
+        self,
+        state: ExecutionState,
+        *,
+        minimize: bool,
+        budget: int,
+        not_before: Mapping[int, float],
+        initial_last: tuple[int, ...],
+    ) -> None:
+        c = state.compiled
+        self.c = c
+        self.minimize = minimize
+        self.budget = budget
+        self.not_before = dict(not_before)
+        self.nodes = 0
+        self.best = INF
+        self.best_order: tuple[tuple[int, int], ...] = ()
+        self.best_net: np.ndarray | None = None
+        self.exhausted = False
+        self.eligible_mask = c.eligible
+        self.occ_of = [tuple(k for k, occ in enumerate(c.occupancy) if a in occ) for a in range(c.n_activities)]
+        self.humans = np.nonzero(c.human)[0]
+        self.initial_last = initial_last
+
+    def bound(self, d: np.ndarray, gaps: list[tuple[int, int, float]]) -> float:
+        if not gaps:
+            return 0.0
+        to, frm, off = zip(*gaps)
+        sep = -d[list(to), list(frm)] - np.asarray(off)
+        return float(np.maximum(sep, 0.0).sum())
+
+    def run(
+        self,
+        d: np.ndarray,
+        unbegun: frozenset[int],
+        last_agent: tuple[int, ...],
+        last_occ: tuple[int, ...],
+        counts: tuple[int, ...],
+        last_begin: int,
+        anchors: Mapping[int, tuple[int, float]],
+        gaps: list[tuple[int, int, float]],
+        order: tuple[tuple[int, int], ...],
+        first: tuple[int, int, float] | None,
+    ) -> None:
+        if self.nodes >= self.budget:
+            self.exhausted = True
+            return
+        self.nodes += 1
+        c = self.c
+        if not unbegun:
+            tails = [(c.finish, *anchors[h]) for h in self.humans]
+            total = self.bound(d, gaps + tails)
+            if total < self.best - TOLERANCE:
+                self.best, self.best_order, self.best_net = total, order, d
+            return
+        unb = np.array(sorted(unbegun))
+        begins = 1 + 2 * unb
+        est_a = -d[begins, START]
+        avail = np.array([-d[end_point(x), START] if x >= 0 else -INF for x in last_agent])
+        est = np.maximum(est_a[:, None], avail[None, :])
+        rows, cols = np.nonzero(self.eligible_mask[unb])
+        keys = est[rows, cols]
+        picked = np.lexsort((unb[rows], cols, keys))
+        for i in picked:
+            g, a = int(cols[i]), int(unb[rows[i]])
+            if first is not None and (g, a) != first[:2]:
+                continue
+            after = rule_counts_after(c.rules, counts, g, a) if c.rules else counts
+            if after is None:
+                continue
+            b, e = begin_point(a), end_point(a)
+            # Everything still unbegun begins after b: cut the branch if one cannot.
+            if (d[b, begins] < -TOLERANCE).any():
+                continue
+            edges: list[Edge] = [(b, e, float(c.hi[a, g])), (e, b, -float(c.lo[a, g]))]
+            if last_agent[g] >= 0:
+                edges.append((b, end_point(last_agent[g]), 0.0))
+            new_occ = list(last_occ)
+            for k in self.occ_of[a]:
+                if last_occ[k] >= 0:
+                    edges.append((b, end_point(last_occ[k]), 0.0))
+                new_occ[k] = a
+            if last_begin != START:
+                edges.append((b, last_begin, 0.0))
+            if first is not None:
+                edges += [(START, b, first[2]), (b, START, -first[2])]
+            if g in self.not_before and last_agent[g] == self.initial_last[g]:
+                edges.append((b, START, -self.not_before[g]))
+            child = add_edges(d, edges)
+            if child is None:
+                continue
+            new_gaps = gaps
+            new_anchors = anchors
+            if c.human[g]:
+                new_gaps = gaps + [(b, *anchors[g])]
+                new_anchors = {**anchors, g: (e, 0.0)}
+            if self.minimize and self.bound(child, new_gaps) >= self.best - TOLERANCE:
+                continue
+            new_last = list(last_agent)
+            new_last[g] = a
+            self.run(
+                child,
+                unbegun - {a},
+                tuple(new_last),
+                tuple(new_occ),
+                after,
+                b,
+                new_anchors,
+                new_gaps,
+                (*order, (g, a)),
+                None,
+            )
+            if self.best_net is not None and (not self.minimize or self.best <= TOLERANCE):
+                return
+            if self.exhausted:
+                return
+
+
+def search_completion(
+    state: ExecutionState,
+    *,
+    edges: Sequence[Edge] = (),
+    first: tuple[int, int] | None = None,
+    not_before: Mapping[int, float] | None = None,
+    minimize: bool = True,
+    budget: int = 2000,
+) -> Completion:
+    """Search the completions of ``state`` (see the module docstring).
+
+    Parameters
+    ----------
+    state : ExecutionState
+    edges : sequence of (int, int, float)
+        Extra distance-graph edges the candidate adds (e.g. "the robot ends now").
+    first : (agent, activity), optional
+        The first activity of every completion, begun at ``state.now`` by that agent.
+    not_before : mapping agent -> time, optional
+        The agent begins nothing before that time (the candidate "wait").
+    minimize : bool
+        Find the smallest idle-time bound (branch and bound); else stop at the first completion.
+    budget : int
+        Most search nodes to expand.
+
+    Returns
+    -------
+    Completion
+
+    Notes
+    -----
+    Each node adds at most ``3 + occupancy sets`` edges at O(n^2) each. The search is exponential in
+    the worst case (deciding completability with occupancy is NP-hard); the budget bounds it.
+    """
+    c = state.compiled
+    last_agent = tuple(seq[-1] if seq else -1 for seq in state.sequences)
+    search = _Search(
+        state, minimize=minimize, budget=budget, not_before=not_before or {}, initial_last=last_agent
+    )
+    d = add_edges(state.network, list(edges))
+    if d is None:
+        return Completion(False, INF, True, 0, (), None)
+    last_occ = []
+    for occ in c.occupancy:
+        begun = [a for a in occ if state.agent_of[a] >= 0]
+        last_occ.append(max(begun, key=lambda a: state.begun_at[a]) if begun else -1)
+    anchors: dict[int, tuple[int, float]] = {}
+    for h in search.humans:
+        x = state.in_progress(h)
+        anchors[int(h)] = (end_point(x), 0.0) if x >= 0 else (START, state.now)
+    first_full = (first[0], first[1], state.now) if first is not None else None
+    search.run(
+        d,
+        frozenset(int(a) for a in state.unbegun),
+        last_agent,
+        tuple(last_occ),
+        state.rule_counts,
+        START,
+        anchors,
+        [],
+        (),
+        first_full,
+    )
+    feasible = search.best_net is not None
+    return Completion(
+        feasible,
+        search.best if feasible else INF,
+        not search.exhausted,
+        search.nodes,
+        search.best_order,
+        search.best_net,
+    )
+

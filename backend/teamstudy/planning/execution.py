@@ -1,0 +1,225 @@
+"""A partial execution of a plan, rebuilt from the list of updates (events) so far.
+
+The server stores only the events (an agent began or finished an activity at time t) and rebuilds
+this state on every request: ``rebuild(compiled, events, now)``. Nothing else is remembered, so a
+decision depends on the plan, the events and the clock only.
+
+The state's network is the hull network plus what the events made fact: the chosen agent's
+duration interval for every begun activity, the times of executed points, and ``>= now`` for every
+point not yet executed. It holds no commitment about the future.
+
+Overruns (the study's humans do take longer than the plan says): an activity still running past
+its upper bound gets its upper bound removed (its end is only known to be ``>= now``); an ended
+activity whose duration fell outside its bounds is taken at its realised duration. If that makes a
+deadline or the horizon impossible, those are dropped. Each relaxation is listed in ``relaxed``
+and the executive reports it as a re-plan.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any, Literal
+
+import numpy as np
+
+from teamstudy.planning.compiled_plan import START, CompiledPlan, begin_point, end_point, rule_counts_after
+from teamstudy.planning.errors import IllegalUpdate, InconsistentNetwork
+from teamstudy.planning.stn import INF, TOLERANCE, all_pairs_shortest_paths
+
+__all__ = ["Event", "ExecutionState", "rebuild"]
+
+
+@dataclass(frozen=True)
+class Event:
+    """An update: ``agent`` began or finished (``end``) ``activity`` at plan time ``t``."""
+
+    t: float
+    agent: str
+    activity: str
+    kind: Literal["begin", "end"]
+
+    def to_json(self) -> dict[str, Any]:
+        """The event as a JSON-serializable dict."""
+        return {"t": self.t, "agent": self.agent, "activity": self.activity, "kind": self.kind}
+
+    @classmethod
+    def from_json(cls, data: Mapping[str, Any]) -> Event:
+        """The event ``to_json`` wrote."""
+        kind = data["kind"]
+        if kind not in ("begin", "end"):
+            raise IllegalUpdate(f"unknown event kind {kind!r}")
+        return cls(float(data["t"]), str(data["agent"]), str(data["activity"]), kind)
+
+
+@dataclass(frozen=True)
+class ExecutionState:
+    """A partial execution (see the module docstring).
+
+    Attributes
+    ----------
+    agent_of : ndarray of int (activities,)
+        Who began each activity, ``-1`` if nobody yet.
+    begun_at, ended_at : ndarray of float (activities,)
+        ``nan`` where not (yet).
+    sequences : tuple of tuple of int
+        Per agent, the activities it began, in order.
+    network : ndarray (n, n)
+        Minimal network of the hull network plus the facts and ``>= now``.
+    relaxed : tuple of dict
+        The bounds relaxed because the events overran them.
+    rule_counts : tuple of int
+        Per ``AtMostBetween`` rule, its counted activities since its agent's last boundary.
+    """
+
+    compiled: CompiledPlan
+    now: float
+    agent_of: np.ndarray
+    begun_at: np.ndarray
+    ended_at: np.ndarray
+    sequences: tuple[tuple[int, ...], ...]
+    network: np.ndarray
+    relaxed: tuple[dict[str, Any], ...]
+    rule_counts: tuple[int, ...]
+
+    def in_progress(self, agent: int) -> int:
+        """The activity ``agent`` is doing now, or ``-1``."""
+        seq = self.sequences[agent]
+        if seq and math.isnan(self.ended_at[seq[-1]]):
+            return seq[-1]
+        return -1
+
+    @property
+    def unbegun(self) -> np.ndarray:
+        """Indices of the activities nobody has begun."""
+        return np.nonzero(self.agent_of < 0)[0]
+
+    @property
+    def finished(self) -> bool:
+        """Every activity has ended."""
+        return bool((~np.isnan(self.ended_at)).all())
+
+    def window(self, point: int) -> tuple[float, float]:
+        """``[earliest, latest]`` plan time of a time point in the state's network."""
+        return float(-self.network[point, START]), float(self.network[START, point])
+
+
+def _check_sequence(compiled: CompiledPlan, events: Sequence[Event], now: float) -> tuple[Any, ...]:
+    n_act, n_ag = compiled.n_activities, len(compiled.agents)
+    agent_of = np.full(n_act, -1)
+    begun = np.full(n_act, np.nan)
+    ended = np.full(n_act, np.nan)
+    seqs: list[list[int]] = [[] for _ in range(n_ag)]
+    counts = (0,) * len(compiled.rules)
+    last_t = -INF
+    for ev in events:
+        if ev.t < last_t - TOLERANCE:
+            raise IllegalUpdate(f"{ev}: events must come in time order")
+        if ev.t > now + TOLERANCE:
+            raise IllegalUpdate(f"{ev}: in the future (now is {now:g})")
+        last_t = ev.t
+        a, g = compiled.activity_index(ev.activity), compiled.agent_index(ev.agent)
+        if ev.kind == "begin":
+            if agent_of[a] >= 0:
+                raise IllegalUpdate(f"{ev}: {ev.activity} was already begun")
+            if not compiled.eligible[a, g]:
+                raise IllegalUpdate(f"{ev}: {ev.agent} may not do {ev.activity}")
+            if seqs[g] and math.isnan(ended[seqs[g][-1]]):
+                raise IllegalUpdate(f"{ev}: {ev.agent} is still doing {compiled.activities[seqs[g][-1]]}")
+            for occ in compiled.occupancy:
+                if a in occ:
+                    busy = [o for o in occ if agent_of[o] >= 0 and math.isnan(ended[o])]
+                    if busy:
+                        raise IllegalUpdate(f"{ev}: overlaps {compiled.activities[busy[0]]}")
+            after = rule_counts_after(compiled.rules, counts, g, a)
+            if after is None:
+                raise IllegalUpdate(f"{ev}: breaks a rule on how many of these {ev.agent} may do in a row")
+            counts = after
+            agent_of[a], begun[a] = g, ev.t
+            seqs[g].append(a)
+        else:
+            if agent_of[a] != g or not math.isnan(ended[a]):
+                raise IllegalUpdate(f"{ev}: {ev.agent} is not doing {ev.activity}")
+            ended[a] = ev.t
+    return agent_of, begun, ended, tuple(tuple(s) for s in seqs), counts
+
+
+def _graph(
+    compiled: CompiledPlan,
+    agent_of: np.ndarray,
+    begun: np.ndarray,
+    ended: np.ndarray,
+    now: float,
+    relaxed: list[dict[str, Any]],
+) -> np.ndarray:
+    w = compiled.hull.copy()
+    for a in np.nonzero(agent_of >= 0)[0]:
+        g = agent_of[a]
+        b, e = begin_point(a), end_point(a)
+        lo, hi = compiled.lo[a, g], compiled.hi[a, g]
+        name = compiled.activities[a]
+        if not math.isnan(ended[a]):
+            took = ended[a] - begun[a]
+            if took > hi + TOLERANCE or took < lo - TOLERANCE:
+                relaxed.append({"activity": name, "bound": "upper" if took > hi else "lower",
+                                "planned": [lo, hi], "realised": took})
+                lo = hi = took
+        elif now > begun[a] + hi + TOLERANCE:
+            relaxed.append({"activity": name, "bound": "upper", "planned": [lo, hi],
+                            "running_for": now - begun[a]})
+            hi = INF
+        w[b, e], w[e, b] = hi, -lo
+        w[START, b] = min(w[START, b], begun[a])
+        w[b, START] = min(w[b, START], -begun[a])
+        if not math.isnan(ended[a]):
+            w[START, e] = min(w[START, e], ended[a])
+            w[e, START] = min(w[e, START], -ended[a])
+        else:
+            w[e, START] = min(w[e, START], -now)
+    for a in np.nonzero(agent_of < 0)[0]:
+        for p in (begin_point(a), end_point(a)):
+            w[p, START] = min(w[p, START], -now)
+    return w
+
+
+def rebuild(compiled: CompiledPlan, events: Iterable[Event], now: float) -> ExecutionState:
+    """The partial execution after ``events``, at plan time ``now``.
+
+    Parameters
+    ----------
+    compiled : CompiledPlan
+    events : iterable of Event
+        In time order, none after ``now``.
+    now : float
+
+    Returns
+    -------
+    ExecutionState
+
+    Raises
+    ------
+    IllegalUpdate
+        If an event breaks the plan's rules (an agent doing two things, an activity begun twice,
+        a rule broken) or contradicts an ordering (the message names the cycle).
+
+    Notes
+    -----
+    O(E + n^3): one Floyd-Warshall over the n time points (a second one after a relaxation).
+    """
+    events = list(events)
+    now = float(now)
+    agent_of, begun, ended, seqs, counts = _check_sequence(compiled, events, now)
+    relaxed: list[dict[str, Any]] = []
+    w = _graph(compiled, agent_of, begun, ended, now, relaxed)
+    try:
+        d = all_pairs_shortest_paths(w, names=compiled.points)
+    except InconsistentNetwork:
+        for cell in compiled.deadline_edges:
+            w[cell] = INF
+        relaxed.append({"deadlines": "dropped", "reason": "the realised times leave no way to meet them"})
+        try:
+            d = all_pairs_shortest_paths(w, names=compiled.points)
+        except InconsistentNetwork as exc:
+            raise IllegalUpdate(f"the updates contradict the plan: {exc}") from exc
+    return ExecutionState(compiled, now, agent_of, begun, ended, seqs, d, tuple(relaxed), counts)

@@ -1,0 +1,379 @@
+"""The baseline: a Tsamardinos-style dispatcher over every component STN (Tsamardinos and Pollack 2001).
+
+A disjunctive plan is the set of its *component STNs*: here one per assignment of every activity to
+an agent that may do it, and per total order of each agent's activities (and of each occupancy
+set) that respects the orderings and the ``AtMostBetween`` rules. Compilation enumerates them,
+adds each one's labels and sequencing edges to the hull network, runs a batched Floyd-Warshall and
+keeps the consistent ones (at most ``max_components``, in enumeration order; ``truncated`` says
+when the cap cut some off).
+
+Online, every update is applied to every component still alive (Tsamardinos' flexible dispatch
+keeps all of them so as to stay maximally flexible): a component dies when the event contradicts
+its assignment or sequences or falls outside its window; the windows of the others are updated
+from the executed point's row and column of their minimal network (exact), and raised to ``now``.
+
+A decision has the executive's interface and candidates. A candidate's idle-time bound is the
+minimum over the live components that allow it of the component's bound: the sum over the human's
+remaining gaps (in the component's sequence) of their smallest value, ``max(0, lb(next.begin) -
+ub(prev.end), -D[next.begin, prev.end])`` with the windows after the candidate. It ranks
+components by assignment and per-agent order only, so it can be lower than Chaski's bound (which
+also fixes the order of begins across agents); both are lower bounds on the idle time.
+
+The object keeps the components' windows between calls (that is the point of the baseline): a
+``decide`` whose events extend the ones it saw applies only the new ones; any other list of events
+restarts from the compiled components.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from collections.abc import Iterator, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from teamstudy.planning.chaski import Candidate, Decision
+from teamstudy.planning.compiled_plan import START, CompiledPlan, begin_point, compile_plan, end_point, rule_counts_after
+from teamstudy.planning.errors import IllegalUpdate, PlanningError
+from teamstudy.planning.execution import Event
+from teamstudy.planning.plan import EqualPartnersPlan
+from teamstudy.planning.stn import INF, TOLERANCE
+
+__all__ = ["ComponentSet", "TsamardinosDispatcher", "enumerate_components"]
+
+
+@dataclass(frozen=True)
+class ComponentSet:
+    """The consistent component STNs of a plan.
+
+    Attributes
+    ----------
+    assignment : ndarray of int (C, activities)
+    position : ndarray of int (C, activities)
+        Rank of each activity in its agent's sequence.
+    human_gaps : ndarray of int (C, G, 2)
+        Per component, the human's consecutive pairs ``(prev.end, next.begin)`` as point indices,
+        ``-1``-padded; the last pair of each human is ``(last.end, finish)``.
+    apsp : ndarray of float32 (C, n, n)
+    enumerated : int
+        How many components were enumerated before the consistency check.
+    truncated : bool
+    """
+
+    compiled: CompiledPlan
+    assignment: np.ndarray
+    position: np.ndarray
+    human_gaps: np.ndarray
+    apsp: np.ndarray
+    enumerated: int
+    truncated: bool
+
+    @property
+    def size(self) -> int:
+        """How many components."""
+        return int(self.assignment.shape[0])
+
+
+def _predecessors(compiled: CompiledPlan) -> list[set[int]]:
+    n = compiled.n_activities
+    pred: list[set[int]] = [set() for _ in range(n)]
+    for o in compiled.plan.orderings:
+        if o.min_gap >= 0:
+            pred[compiled.activity_index(o.after)].add(compiled.activity_index(o.before))
+    changed = True
+    while changed:
+        changed = False
+        for a in range(n):
+            grown = set(pred[a]).union(*(pred[p] for p in pred[a])) if pred[a] else set()
+            if grown != pred[a]:
+                pred[a], changed = grown, True
+    return pred
+
+
+def _linear_extensions(items: frozenset[int], pred: list[set[int]]) -> Iterator[tuple[int, ...]]:
+    if not items:
+        yield ()
+        return
+    for x in sorted(items):
+        if not pred[x] & items:
+            for rest in _linear_extensions(items - {x}, pred):
+                yield (x, *rest)
+
+
+def _rules_ok(compiled: CompiledPlan, g: int, seq: tuple[int, ...]) -> bool:
+    counts: tuple[int, ...] | None = (0,) * len(compiled.rules)
+    for a in seq:
+        counts = rule_counts_after(compiled.rules, counts, g, a)  # type: ignore[arg-type]
+        if counts is None:
+            return False
+    return True
+
+
+def enumerate_components(
+    compiled: CompiledPlan, *, max_components: int = 200_000, chunk: int = 4096
+) -> ComponentSet:
+    """Enumerate, compile and filter the component STNs of a plan.
+
+    Raises
+    ------
+    PlanningError
+        If no component is consistent.
+
+    Notes
+    -----
+    O(C n^3) for C enumerated components (batched Floyd-Warshall, ``chunk`` at a time), and
+    O(C n^2) float32 memory for what is kept.
+    """
+    c = compiled
+    n_act, n_ag = c.n_activities, len(c.agents)
+    pred = _predecessors(c)
+    eligible = [list(map(int, np.nonzero(c.eligible[a])[0])) for a in range(n_act)]
+    humans = [int(h) for h in np.nonzero(c.human)[0]]
+
+    def components() -> Iterator[tuple[tuple[int, ...], tuple[tuple[int, ...], ...], tuple[tuple[int, ...], ...]]]:
+        for assign in itertools.product(*eligible):
+            per_agent = []
+            for g in range(n_ag):
+                mine = frozenset(a for a in range(n_act) if assign[a] == g)
+                seqs = [s for s in _linear_extensions(mine, pred) if _rules_ok(c, g, s)]
+                if not seqs:
+                    break
+                per_agent.append(seqs)
+            else:
+                occ_orders = [list(_linear_extensions(frozenset(map(int, occ)), pred)) for occ in c.occupancy]
+                for seqs in itertools.product(*per_agent):
+                    for occ in itertools.product(*occ_orders):
+                        yield assign, seqs, occ
+
+    kept_assign, kept_pos, kept_gaps, kept_d = [], [], [], []
+    enumerated, truncated = 0, False
+    max_gaps = max(1, n_act + 1)
+    gen = components()
+    while True:
+        batch = list(itertools.islice(gen, chunk))
+        if not batch:
+            break
+        enumerated += len(batch)
+        w = np.repeat(c.hull[None, :, :], len(batch), axis=0)
+        pos = np.zeros((len(batch), n_act), dtype=np.int16)
+        gaps = np.full((len(batch), max_gaps, 2), -1, dtype=np.int16)
+        for k, (assign, seqs, occ) in enumerate(batch):
+            for a, g in enumerate(assign):
+                b, e = begin_point(a), end_point(a)
+                w[k, b, e], w[k, e, b] = c.hi[a, g], -c.lo[a, g]
+            for g, seq in enumerate(seqs):
+                for i, a in enumerate(seq):
+                    pos[k, a] = i
+                for x, y in zip(seq, seq[1:]):
+                    w[k, begin_point(y), end_point(x)] = min(w[k, begin_point(y), end_point(x)], 0.0)
+            for order in occ:
+                for x, y in zip(order, order[1:]):
+                    w[k, begin_point(y), end_point(x)] = min(w[k, begin_point(y), end_point(x)], 0.0)
+            j = 0
+            for h in humans:
+                prev = -1
+                for a in seqs[h]:
+                    gaps[k, j] = (end_point(prev) if prev >= 0 else -2, begin_point(a))
+                    prev, j = a, j + 1
+                gaps[k, j] = (end_point(prev) if prev >= 0 else -2, c.finish)
+                j += 1
+        d = w
+        for p in range(d.shape[1]):
+            np.minimum(d, d[:, :, p, None] + d[:, None, p, :], out=d)
+        ok = (np.diagonal(d, axis1=1, axis2=2) >= -TOLERANCE).all(axis=1)
+        idx = np.nonzero(ok)[0]
+        room = max_components - sum(len(x) for x in kept_assign)
+        if len(idx) > room:
+            idx, truncated = idx[:room], True
+        kept_assign.append(np.array([batch[i][0] for i in idx], dtype=np.int16).reshape(len(idx), n_act))
+        kept_pos.append(pos[idx])
+        kept_gaps.append(gaps[idx])
+        kept_d.append(d[idx].astype(np.float32))
+        if truncated:
+            break
+    if not kept_assign or sum(len(x) for x in kept_assign) == 0:
+        raise PlanningError(f"{c.plan.name}: no consistent component STN")
+    return ComponentSet(
+        c,
+        np.concatenate(kept_assign),
+        np.concatenate(kept_pos),
+        np.concatenate(kept_gaps),
+        np.concatenate(kept_d),
+        enumerated,
+        truncated,
+    )
+
+
+class TsamardinosDispatcher:
+    """Online dispatch over every component STN (see the module docstring).
+
+    Parameters
+    ----------
+    components : ComponentSet
+    quantum : float
+        Longest a ``wait`` lasts (as in the executive).
+    """
+
+    def __init__(self, components: ComponentSet, *, quantum: float = 1.0) -> None:
+        self.components = components
+        self.compiled = components.compiled
+        self.quantum = quantum
+        self._reset()
+
+    @classmethod
+    def compile(cls, plan: EqualPartnersPlan, *, max_components: int = 200_000, quantum: float = 1.0) -> TsamardinosDispatcher:
+        """Compile ``plan`` and enumerate its components."""
+        return cls(enumerate_components(compile_plan(plan), max_components=max_components), quantum=quantum)
+
+    def _reset(self) -> None:
+        cs = self.components
+        n = cs.apsp.shape[1]
+        self.alive = np.ones(cs.size, dtype=bool)
+        self.lb = np.maximum(-cs.apsp[:, :, START].astype(float), 0.0)
+        self.ub = cs.apsp[:, START, :].astype(float)
+        self.executed = np.zeros(n, dtype=bool)
+        self.executed[START] = True
+        self.next_pos = np.zeros((cs.size, len(self.compiled.agents)), dtype=np.int16)
+        self.seen: list[Event] = []
+        self.agent_of = np.full(self.compiled.n_activities, -1)
+        self.ended = np.zeros(self.compiled.n_activities, dtype=bool)
+
+    def _fix(self, mask: np.ndarray, point: int, t: float, lb: np.ndarray, ub: np.ndarray) -> None:
+        d = self.components.apsp
+        rows = np.nonzero(mask)[0]
+        ub[rows] = np.minimum(ub[rows], t + d[rows, point, :])
+        lb[rows] = np.maximum(lb[rows], t - d[rows, :, point])
+
+    def observe(self, event: Event) -> None:
+        """Apply one update to every live component.
+
+        Raises
+        ------
+        IllegalUpdate
+            If no component allows it.
+        """
+        c = self.compiled
+        a, g = c.activity_index(event.activity), c.agent_index(event.agent)
+        p = begin_point(a) if event.kind == "begin" else end_point(a)
+        cs = self.components
+        ok = self.alive.copy()
+        if event.kind == "begin":
+            ok &= cs.assignment[:, a] == g
+            ok &= cs.position[:, a] == self.next_pos[:, g]
+        ok &= (self.lb[:, p] <= event.t + TOLERANCE) & (event.t <= self.ub[:, p] + TOLERANCE)
+        if not ok.any():
+            raise IllegalUpdate(f"{event}: no component STN allows it")
+        self.alive = ok
+        self._fix(ok, p, event.t, self.lb, self.ub)
+        self.executed[p] = True
+        if event.kind == "begin":
+            self.next_pos[:, g] += 1
+            self.agent_of[a] = g
+        else:
+            self.ended[a] = True
+        self.seen.append(event)
+
+    def _advance(self, now: float) -> None:
+        # Unexecuted points are not before now; components where one must have happened die.
+        un = ~self.executed
+        self.lb[:, un] = np.maximum(self.lb[:, un], now)
+        self.alive &= (self.lb[:, un] <= self.ub[:, un] + TOLERANCE).all(axis=1)
+
+    def _bounds(self, mask: np.ndarray, lb: np.ndarray, ub: np.ndarray, now: float) -> float:
+        rows = np.nonzero(mask)[0]
+        if len(rows) == 0:
+            return INF
+        gaps = self.components.human_gaps[rows].astype(int)
+        prev, nxt = gaps[:, :, 0], gaps[:, :, 1]
+        valid = nxt >= 0
+        nxt_c = np.where(valid, nxt, 0)
+        r = rows[:, None]
+        lb_next = lb[r, nxt_c]
+        start_free = prev == -2
+        prev_c = np.where(prev >= 0, prev, 0)
+        ub_prev = np.where(start_free, now, np.maximum(ub[r, prev_c], now))
+        d = self.components.apsp
+        # Once prev has happened, its window already carries -D into lb_next (from now on).
+        past_prev = start_free | self.executed[prev_c]
+        sep_d = np.where(past_prev, -INF, -d[r, nxt_c, prev_c].astype(float))
+        sep = np.maximum(lb_next - ub_prev, sep_d)
+        # Gaps wholly in the past (both ends executed) are facts, not bounds on the future.
+        done = self.executed[nxt_c]
+        sep = np.where(valid & ~done, np.maximum(sep, 0.0), 0.0)
+        return float(sep.sum(axis=1).min())
+
+    def decide(self, events: Sequence[Event], now: float, robot: str) -> Decision:
+        """The executive's decision interface, over every component (see the module docstring)."""
+        events = list(events)
+        if events[: len(self.seen)] != self.seen:
+            self._reset()
+        for ev in events[len(self.seen):]:
+            self.observe(ev)
+        self._advance(now)
+        c = self.compiled
+        r = c.agent_index(robot)
+        cands: list[Candidate] = []
+        doing = [a for a in range(c.n_activities) if self.agent_of[a] == r and not self.ended[a]]
+        wake = now + self.quantum
+        if doing:
+            x = doing[0]
+            e = end_point(x)
+            lo_e = float(self.lb[self.alive, e].min()) if self.alive.any() else INF
+            wake = min(lo_e, now + self.quantum) if lo_e > now + TOLERANCE else now + self.quantum
+            steps = [("wait", wake, INF)]
+            if lo_e <= now + TOLERANCE:
+                steps.insert(0, ("end", now, now))
+            for action, t_lo, t_hi in steps:
+                mask = self.alive & (self.lb[:, e] <= t_hi + TOLERANCE) & (self.ub[:, e] >= t_lo - TOLERANCE)
+                lb, ub = self.lb.copy(), self.ub.copy()
+                if action == "end":
+                    self._fix(mask, e, now, lb, ub)
+                else:
+                    lb[:, e] = np.maximum(lb[:, e], t_lo)
+                bound = self._bounds(mask, lb, ub, now)
+                cands.append(Candidate(action, c.activities[x] if action == "end" else None, bound, not math.isinf(bound), True))
+        else:
+            cs = self.components
+            for a in range(c.n_activities):
+                if self.agent_of[a] >= 0 or not c.eligible[a, r]:
+                    continue
+                b = begin_point(a)
+                mask = self.alive & (cs.assignment[:, a] == r) & (cs.position[:, a] == self.next_pos[:, r])
+                mask &= (self.lb[:, b] <= now + TOLERANCE) & (self.ub[:, b] >= now - TOLERANCE)
+                if not mask.any():
+                    continue
+                lb, ub = self.lb.copy(), self.ub.copy()
+                self._fix(mask, b, now, lb, ub)
+                bound = self._bounds(mask, lb, ub, now)
+                cands.append(Candidate("begin", c.activities[a], bound, not math.isinf(bound), True))
+            lb = self.lb.copy()
+            robot_next = self.alive.copy()
+            has_work = bool(((self.agent_of < 0) & c.eligible[:, r]).any())
+            for a in range(c.n_activities):
+                if self.agent_of[a] >= 0 or not c.eligible[a, r]:
+                    continue
+                mine = (cs.assignment[:, a] == r) & (cs.position[:, a] == self.next_pos[:, r])
+                lb[mine, begin_point(a)] = np.maximum(lb[mine, begin_point(a)], wake)
+                robot_next &= ~mine | (self.ub[:, begin_point(a)] >= wake - TOLERANCE)
+            bound = self._bounds(robot_next, lb, self.ub, now)
+            cands.append(Candidate("wait", None, bound, not math.isinf(bound), True))
+            if not has_work:
+                wake = INF
+        order = {name: i for i, name in enumerate(c.activities)}
+        feasible = [i for i, cand in enumerate(cands) if cand.feasible]
+        choice = (
+            min(feasible, key=lambda i: (round(cands[i].idle_bound, 6), cands[i].action == "wait",
+                                         order.get(cands[i].activity or "", len(order))))
+            if feasible
+            else len(cands) - 1
+        )
+        chosen = cands[choice]
+        if chosen.action == "begin":
+            next_at: float | None = now + float(c.lo[c.activity_index(chosen.activity or ""), r])
+        elif chosen.action == "end":
+            next_at = now
+        else:
+            next_at = None if math.isinf(wake) else wake
+        return Decision(now, robot, chosen.action, chosen.activity, next_at, tuple(cands), choice, (), bool(feasible))
+
