@@ -10,26 +10,31 @@ and conversely every complete execution has such a sigma (sort its activities by
 the search over sigma decides whether the partial execution can be completed.
 
 Idle-time lower bound (the quantity the executive minimizes). The study defines a human's idle
-time as the time they are neither building nor retrieving while the task is unfinished. From
-``now`` on, a human's time splits into their activities and the gaps between them: the gap before
-their next activity (from ``now`` if they are free, from the end of what they are doing
-otherwise), the gaps between consecutive activities, and the tail from their last end to
-``finish`` (the end of the task). In the STN of sigma the smallest possible value of each gap is
-``max(0, -D[next.begin, previous.end])`` (``D`` its minimal network). So
+time as the time they are neither building nor retrieving while the task is unfinished. Take a
+completion order sigma, ``D`` the minimal network of its STN, and a human h whose remaining
+activities in sigma are ``y_1 .. y_m``. Let ``p_0`` be h's *anchor* (the end of what h is doing
+now, or the time ``now`` itself if h is free), ``p_k = end(y_k)``, ``q_k = begin(y_k)`` and
+``q_{m+1} = finish`` (the end of the task). For ``i < j`` the interval ``[p_i, q_j]`` lasts at
+least ``sep(p_i, q_j) = -D[q_j, p_i]`` and h works in it at most ``sum_{i<k<j} hi_h(y_k)``, so h
+idles in it at least
 
-    idle_bound(sigma) = sum over humans, over their gaps from now on, of max(0, -D[to, from])
+    s(i, j) = max(0, sep(p_i, q_j) - sum_{i<k<j} hi_h(y_k)).
 
-is a lower bound on the idle time, from now on, of every execution that follows sigma, whatever
-the durations within their bounds; and
+Intervals ``[p_i, q_j]``, ``[p_i', q_j']`` with ``i' >= j`` do not overlap, so the best sum of
+``s`` over a chain of such intervals (a dynamic programme over ``0..m+1``, O(m^2)) is a lower bound
+on h's idle time from now on in every execution that follows sigma, whatever the durations within
+their bounds. It contains the gap-by-gap bound (``j = i + 1``: the least gap between consecutive
+activities) and the span bound (``i = 0, j = m + 1``: the least time to the end of the task minus
+the most h can be busy). The bound of sigma is the sum over the humans, and
 
     idle_bound = min over feasible sigma of idle_bound(sigma)
 
 is a lower bound on the human idle time from now on of every completion. Idle time before ``now``
 is a fact, the same for every candidate, and is left out. The minimum is found by depth-first
-branch and bound: adding edges only tightens ``D``, so the gaps already placed bound every
-extension from below. Children are tried earliest-start first, so the first leaf is usually a
-good schedule. A node budget caps the search; past it the best bound found is returned with
-``exact=False`` (an upper bound on the true minimum, never below it), and a search that found no
+branch and bound: adding edges only tightens ``D``, so the gap-by-gap bound of the activities
+already placed bounds every extension from below. Children are tried earliest-start first, so the
+first leaf is usually a good schedule. A node budget caps the search; past it the best bound found
+is returned with ``exact=False`` (then it may exceed the true minimum), and a search that found no
 completion within the budget reports ``feasible=False`` (the executive then treats the candidate
 as unsafe: it never takes a step it could not prove completable).
 """
@@ -45,7 +50,7 @@ from teamstudy.planning.compiled_plan import START, CompiledPlan, begin_point, e
 from teamstudy.planning.execution import ExecutionState
 from teamstudy.planning.stn import INF, TOLERANCE
 
-__all__ = ["Completion", "add_edge", "search_completion"]
+__all__ = ["Completion", "add_edge", "add_edges", "human_idle_bound", "search_completion"]
 
 Edge = tuple[int, int, float]
 
@@ -71,6 +76,49 @@ def add_edges(d: np.ndarray | None, edges: Sequence[Edge]) -> np.ndarray | None:
             return None
         d = add_edge(d, u, v, w)
     return d
+
+
+def human_idle_bound(
+    d: np.ndarray, anchor: int, offset: float, items: Sequence[tuple[int, int, float]], finish: int
+) -> float:
+    """One human's idle-time bound in a completion's network (the module docstring's DP).
+
+    Parameters
+    ----------
+    d : ndarray (n, n)
+        The completion's minimal network.
+    anchor, offset : int, float
+        ``p_0``: the time point ``anchor`` plus ``offset`` (``START`` and ``now`` for a free human).
+    items : sequence of (begin point, end point, hi)
+        The human's remaining activities in order, with their upper duration bounds.
+    finish : int
+        The task's end point.
+
+    Returns
+    -------
+    float
+
+    Notes
+    -----
+    O(m^2) for m activities.
+    """
+    m = len(items)
+    p = np.array([anchor] + [e for _, e, _ in items])
+    q = np.array([b for b, _, _ in items] + [finish])
+    his = np.array([0.0] + [h for _, _, h in items])
+    cum = np.cumsum(his)  # cum[k] = sum of hi_1..hi_k
+    sep = -d[np.ix_(q, p)]  # [j - 1, i] = sep(p_i, q_j)
+    sep[:, 0] -= offset
+    best = [0.0] * (m + 2)  # best[j]: most idle in disjoint intervals ending by q_j
+    for j in range(1, m + 2):
+        top = best[j - 1]
+        for i in range(j):
+            work = cum[j - 1] - cum[i] if j - 1 > i else 0.0
+            s = sep[j - 1, i] - work
+            if s > 0 and best[i] + s > top:
+                top = best[i] + s
+        best[j] = top
+    return float(best[m + 1])
 
 
 @dataclass(frozen=True)
@@ -125,6 +173,7 @@ class _Search:
         self.occ_of = [tuple(k for k, occ in enumerate(c.occupancy) if a in occ) for a in range(c.n_activities)]
         self.humans = np.nonzero(c.human)[0]
         self.initial_last = initial_last
+        self.anchor0: dict[int, tuple[int, float]] = {}
 
     def bound(self, d: np.ndarray, gaps: list[tuple[int, int, float]]) -> float:
         if not gaps:
@@ -145,6 +194,7 @@ class _Search:
         gaps: list[tuple[int, int, float]],
         order: tuple[tuple[int, int], ...],
         first: tuple[int, int, float] | None,
+        hseq: Mapping[int, tuple[tuple[int, int, float], ...]],
     ) -> None:
         if self.nodes >= self.budget:
             self.exhausted = True
@@ -152,8 +202,9 @@ class _Search:
         self.nodes += 1
         c = self.c
         if not unbegun:
-            tails = [(c.finish, *anchors[h]) for h in self.humans]
-            total = self.bound(d, gaps + tails)
+            total = sum(
+                human_idle_bound(d, *self.anchor0[h], hseq.get(h, ()), c.finish) for h in self.humans
+            )
             if total < self.best - TOLERANCE:
                 self.best, self.best_order, self.best_net = total, order, d
             return
@@ -193,11 +244,11 @@ class _Search:
             child = add_edges(d, edges)
             if child is None:
                 continue
-            new_gaps = gaps
-            new_anchors = anchors
+            new_gaps, new_anchors, new_hseq = gaps, anchors, hseq
             if c.human[g]:
                 new_gaps = gaps + [(b, *anchors[g])]
                 new_anchors = {**anchors, g: (e, 0.0)}
+                new_hseq = {**hseq, g: (*hseq.get(g, ()), (b, e, float(c.hi[a, g])))}
             if self.minimize and self.bound(child, new_gaps) >= self.best - TOLERANCE:
                 continue
             new_last = list(last_agent)
@@ -213,6 +264,7 @@ class _Search:
                 new_gaps,
                 (*order, (g, a)),
                 None,
+                new_hseq,
             )
             if self.best_net is not None and (not self.minimize or self.best <= TOLERANCE):
                 return
@@ -271,6 +323,7 @@ def search_completion(
         x = state.in_progress(h)
         anchors[int(h)] = (end_point(x), 0.0) if x >= 0 else (START, state.now)
     first_full = (first[0], first[1], state.now) if first is not None else None
+    search.anchor0 = dict(anchors)
     search.run(
         d,
         frozenset(int(a) for a in state.unbegun),
@@ -282,6 +335,7 @@ def search_completion(
         [],
         (),
         first_full,
+        {},
     )
     feasible = search.best_net is not None
     return Completion(
