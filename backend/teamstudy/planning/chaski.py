@@ -91,12 +91,14 @@ class Candidate:
     exact: bool
     urgency: float = INF
     nodes: int = 0
+    until: float | None = None
 
     def to_json(self) -> dict[str, Any]:
-        """The candidate as a JSON-serializable dict."""
+        """The candidate as a JSON-serializable dict (``until``: the end of a ``wait``)."""
         return {
             "action": self.action,
             "activity": self.activity,
+            "until": _num(self.until),
             "idle_bound": _num(self.idle_bound),
             "feasible": self.feasible,
             "exact": self.exact,
@@ -161,8 +163,22 @@ class CommandCheck:
 
 
 def _begin_is_live(state: ExecutionState, agent: int, activity: int) -> bool:
-    lo, hi = state.window(begin_point(activity))
-    return bool(state.compiled.eligible[activity, agent]) and lo <= state.now + TOLERANCE <= hi + 2 * TOLERANCE
+    """``agent`` may begin ``activity`` at ``now``: its window holds ``now`` and it is *enabled*.
+
+    Enabled (as in dispatch): no time point that has not happened is forced at or before the
+    begin (``D[begin, p] <= 0``). Beginning now would otherwise force that point to happen now too,
+    and another agent's end is not the robot's to force.
+    """
+    c = state.compiled
+    if not c.eligible[activity, agent]:
+        return False
+    b = begin_point(activity)
+    lo, hi = state.window(b)
+    if not lo <= state.now + TOLERANCE <= hi + 2 * TOLERANCE:
+        return False
+    pending = state.pending_points
+    pending = pending[(pending != b) & (pending != end_point(activity))]
+    return not bool((state.network[b, pending] <= TOLERANCE).any())
 
 
 def legal_begins(state: ExecutionState, agent: str, *, completable: bool = False, budget: int = 2000) -> list[str]:
@@ -302,7 +318,9 @@ class ChaskiExecutive:
             else:
                 wake = lo_e
             found = search_completion(state, edges=[(e, START, -wake)], budget=self.budget)
-            cands.append(Candidate("wait", None, found.idle_bound, found.feasible, found.exact, nodes=found.nodes))
+            cands.append(
+                Candidate("wait", None, found.idle_bound, found.feasible, found.exact, nodes=found.nodes, until=wake)
+            )
         else:
             for a in state.unbegun:
                 if not _begin_is_live(state, r, a):
@@ -321,7 +339,9 @@ class ChaskiExecutive:
                 )
             has_work = any(c.eligible[a, r] for a in state.unbegun)
             found = search_completion(state, not_before={r: wake}, budget=self.budget)
-            cands.append(Candidate("wait", None, found.idle_bound, found.feasible, found.exact, nodes=found.nodes))
+            cands.append(
+                Candidate("wait", None, found.idle_bound, found.feasible, found.exact, nodes=found.nodes, until=wake)
+            )
             if not has_work:
                 wake = INF
         order = {name: i for i, name in enumerate(c.activities)}
@@ -365,8 +385,8 @@ class ChaskiExecutive:
         Returns
         -------
         CommandCheck
-            ``allowed`` iff the robot is free, may do it, its begin window holds ``now``, the rules
-            allow it, and a completion exists afterwards.
+            ``allowed`` iff the robot is free, may do it, it is enabled and its begin window holds
+            ``now``, the rules allow it, and a completion exists afterwards.
         """
         c = self.compiled
         try:
@@ -380,8 +400,8 @@ class ChaskiExecutive:
             return CommandCheck(False, f"{activity} was already begun")
         if not c.eligible[a, r]:
             return CommandCheck(False, f"{robot} may not do {activity}")
-        if not _first_step_ok(state, r, a):
-            return CommandCheck(False, f"{activity} cannot begin now (its window or a rule)")
+        if not _begin_is_live(state, r, a) or not _first_step_ok(state, r, a):
+            return CommandCheck(False, f"{activity} cannot begin now (its window, an ordering or a rule)")
         found = search_completion(state, first=(r, a), minimize=False, budget=self.budget)
         if not found.feasible:
             return CommandCheck(False, f"no way to finish the plan if {robot} begins {activity} now")

@@ -101,6 +101,8 @@ class CompiledPlan:
     deadline_edges : tuple of (int, int)
         Distance-graph cells set by deadlines and the horizon (relaxed when an overrun makes them
         impossible).
+    predecessors : tuple of tuple of int
+        Per activity, the activities an ordering with ``min_gap >= 0`` puts before it.
     """
 
     plan: EqualPartnersPlan
@@ -117,6 +119,7 @@ class CompiledPlan:
     occupancy: tuple[np.ndarray, ...]
     rules: tuple[Rule, ...]
     deadline_edges: tuple[tuple[int, int], ...]
+    predecessors: tuple[tuple[int, ...], ...]
 
     @property
     def finish(self) -> int:
@@ -234,4 +237,8 @@ def compile_plan(plan: EqualPartnersPlan) -> CompiledPlan:
         occupancy=occupancy,
         rules=rules,
         deadline_edges=tuple(deadline_cells),
+        predecessors=tuple(
+            tuple(sorted({acts.index(o.before) for o in plan.orderings if o.after == name and o.min_gap >= 0}))
+            for name in acts
+        ),
     )

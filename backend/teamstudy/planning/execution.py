@@ -96,6 +96,15 @@ class ExecutionState:
         return np.nonzero(self.agent_of < 0)[0]
 
     @property
+    def pending_points(self) -> np.ndarray:
+        """Time points of activities that have not happened yet (``finish`` excluded)."""
+        c = self.compiled
+        unbegun = self.agent_of < 0
+        running = ~unbegun & np.isnan(self.ended_at)
+        idx = np.arange(c.n_activities)
+        return np.concatenate([1 + 2 * idx[unbegun], 2 + 2 * idx[unbegun | running]])
+
+    @property
     def finished(self) -> bool:
         """Every activity has ended."""
         return bool((~np.isnan(self.ended_at)).all())
@@ -125,6 +134,9 @@ def _check_sequence(compiled: CompiledPlan, events: Sequence[Event], now: float)
                 raise IllegalUpdate(f"{ev}: {ev.activity} was already begun")
             if not compiled.eligible[a, g]:
                 raise IllegalUpdate(f"{ev}: {ev.agent} may not do {ev.activity}")
+            for before in compiled.predecessors[a]:
+                if math.isnan(ended[before]):
+                    raise IllegalUpdate(f"{ev}: {compiled.activities[before]} has not ended")
             if seqs[g] and math.isnan(ended[seqs[g][-1]]):
                 raise IllegalUpdate(f"{ev}: {ev.agent} is still doing {compiled.activities[seqs[g][-1]]}")
             for occ in compiled.occupancy:
@@ -163,11 +175,11 @@ def _graph(
             took = ended[a] - begun[a]
             if took > hi + TOLERANCE or took < lo - TOLERANCE:
                 relaxed.append({"activity": name, "bound": "upper" if took > hi else "lower",
-                                "planned": [lo, hi], "realised": took})
+                                "planned": [float(lo), float(hi)], "realised": float(took)})
                 lo = hi = took
         elif now > begun[a] + hi + TOLERANCE:
-            relaxed.append({"activity": name, "bound": "upper", "planned": [lo, hi],
-                            "running_for": now - begun[a]})
+            relaxed.append({"activity": name, "bound": "upper", "planned": [float(lo), float(hi)],
+                            "running_for": float(now - begun[a])})
             hi = INF
         w[b, e], w[e, b] = hi, -lo
         w[START, b] = min(w[START, b], begun[a])

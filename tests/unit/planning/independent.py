@@ -97,10 +97,12 @@ def violations(plan, events, *, eps=1e-6):
     return bad
 
 
-def completion_exists(plan, events, now, *, horizon=None):
+def completion_exists(plan, events, now, *, horizon=None, not_before=None, end_at_least=None):
     """CP-SAT: can the partial execution ``events`` (integer times) be completed from ``now``?
 
-    Returns True, False, or None if the solver gave no answer.
+    ``not_before``: agent -> time before which it begins nothing more; ``end_at_least``:
+    activity -> time before which it does not end. Returns True, False, or None if the solver
+    gave no answer.
     """
     from ortools.sat.python import cp_model
 
@@ -151,6 +153,12 @@ def completion_exists(plan, events, now, *, horizon=None):
             m.Add(s[n] >= int(now))
     for g, group in per_agent.items():
         m.AddNoOverlap(group)
+    for g, t in (not_before or {}).items():
+        for a in acts:
+            if a["name"] not in iv and (a["name"], g) in pres:
+                m.Add(s[a["name"]] >= int(math.ceil(t))).OnlyEnforceIf(pres[a["name"], g])
+    for n, t in (end_at_least or {}).items():
+        m.Add(e[n] >= int(math.ceil(t)))
     for occ in plan["occupancy"]:
         m.AddNoOverlap([ivs[n] for n in occ])
     for o in plan["orderings"]:
@@ -205,3 +213,168 @@ def completion_exists(plan, events, now, *, horizon=None):
     if status == cp_model.INFEASIBLE:
         return False
     return None
+
+
+# --- The state's network and the idle-time bound, recomputed from their definitions -------------
+
+
+def _np_apsp(w):
+    import numpy as np
+
+    d = np.array(w, dtype=float)
+    for k in range(len(d)):
+        d = np.minimum(d, d[:, k, None] + d[None, k, :])
+    if (np.diag(d) < -1e-9).any():
+        return None
+    return d
+
+
+def _points(plan):
+    names = ["start"]
+    for a in plan["activities"]:
+        names += [a["name"] + ".begin", a["name"] + ".end"]
+    return {n: i for i, n in enumerate(names + ["finish"])}
+
+
+def state_graph(plan, events, now, assigned=None):
+    """Distance graph of the plan with the events' facts and ``>= now`` (no overruns).
+
+    ``assigned`` maps more activities to agents (their durations replace the hull).
+    """
+    pts = _points(plan)
+    n = len(pts)
+    w = [[0.0 if i == j else INF for j in range(n)] for i in range(n)]
+
+    def edge(u, v, x):  # X_v - X_u <= x
+        w[pts[u]][pts[v]] = min(w[pts[u]][pts[v]], x)
+
+    iv = intervals(events)
+    assigned = dict(assigned or {})
+    for a in plan["activities"]:
+        name = a["name"]
+        b, e = name + ".begin", name + ".end"
+        edge(b, "start", 0.0)
+        edge("finish", e, 0.0)
+        who = iv[name][0] if name in iv else assigned.get(name)
+        durs = [d for d in a["durations"] if who is None or d["agent"] == who]
+        edge(b, e, max(_hi(d["hi"]) for d in durs))
+        edge(e, b, -min(d["lo"] for d in durs))
+        if name in iv:
+            _, tb, te = iv[name]
+            edge("start", b, tb)
+            edge(b, "start", -tb)
+            if te is not None:
+                edge("start", e, te)
+                edge(e, "start", -te)
+            else:
+                edge(e, "start", -now)
+        else:
+            edge(b, "start", -now)
+            edge(e, "start", -now)
+    for o in plan["orderings"]:
+        edge(o["after"] + ".begin", o["before"] + ".end", -o["min_gap"])
+        edge(o["before"] + ".end", o["after"] + ".begin", _hi(o["max_gap"]))
+    for dl in plan["deadlines"]:
+        edge("start", dl["activity"] + ".end", _hi(dl["latest_end"]))
+        edge(dl["activity"] + ".begin", "start", -dl["earliest_begin"])
+    if plan["horizon"] is not None:
+        edge("start", "finish", plan["horizon"])
+    return w, pts
+
+
+def human_idle(d, anchor, offset, items, finish):
+    """The DP of the definition: best sum of s(i, j) over disjoint intervals [p_i, q_j]."""
+    m = len(items)
+    p = [anchor] + [e for _, e, _ in items]
+    q = [b for b, _, _ in items] + [finish]
+    his = [h for _, _, h in items]
+    best = [0.0] * (m + 2)
+    for j in range(1, m + 2):
+        best[j] = best[j - 1]
+        for i in range(j):
+            sep = -d[q[j - 1]][p[i]] - (offset if i == 0 else 0.0)
+            s = max(0.0, sep - sum(his[i:j - 1]))
+            best[j] = max(best[j], best[i] + s)
+    return best[m + 1]
+
+
+def brute_force_bound(plan, events, now, *, robot, action, activity=None, wake=None):
+    """min over every completion order sigma of the idle-time bound, by enumeration.
+
+    ``action``: "begin" (robot begins ``activity`` now), "end" (robot ends ``activity`` now),
+    "wait" (the robot begins nothing, or ends nothing, before ``wake``). Returns inf if no sigma.
+    """
+    import itertools
+
+    iv = intervals(events)
+    acts = {a["name"]: a for a in plan["activities"]}
+    unbegun = [n for n in acts if n not in iv]
+    humans = [a["name"] for a in plan["agents"] if a["human"]]
+    seq_so_far = {}
+    for name, (agent, b, _) in sorted(iv.items(), key=lambda kv: kv[1][1]):
+        seq_so_far.setdefault(agent, []).append(name)
+    best = INF
+    for perm in itertools.permutations(unbegun):
+        choices = [[d["agent"] for d in acts[n]["durations"]] for n in perm]
+        for who in itertools.product(*choices):
+            if action == "begin" and (not perm or perm[0] != activity or who[0] != robot):
+                continue
+            seqs = {g: list(s) for g, s in seq_so_far.items()}
+            for n, g in zip(perm, who):
+                seqs.setdefault(g, []).append(n)
+            if not _rules_hold(plan, seqs):
+                continue
+            w, pts = state_graph(plan, events, now, dict(zip(perm, who)))
+
+            def edge(u, v, x):
+                w[pts[u]][pts[v]] = min(w[pts[u]][pts[v]], x)
+
+            for g, seq in seqs.items():
+                for x, y in zip(seq, seq[1:]):
+                    edge(y + ".begin", x + ".end", 0.0)
+            for occ in plan["occupancy"]:
+                order = sorted((n for n in occ if n in iv), key=lambda n: iv[n][1]) + [n for n in perm if n in occ]
+                for x, y in zip(order, order[1:]):
+                    edge(y + ".begin", x + ".end", 0.0)
+            for x, y in zip(perm, perm[1:]):
+                edge(y + ".begin", x + ".begin", 0.0)
+            if action == "begin":
+                edge("start", activity + ".begin", now)
+                edge(activity + ".begin", "start", -now)
+            elif action == "end":
+                edge("start", activity + ".end", now)
+                edge(activity + ".end", "start", -now)
+            elif activity is not None:  # busy robot waits
+                edge(activity + ".end", "start", -wake)
+            else:
+                mine = [n for n, g in zip(perm, who) if g == robot]
+                if mine:
+                    edge(mine[0] + ".begin", "start", -wake)
+            d = _np_apsp(w)
+            if d is None:
+                continue
+            total = 0.0
+            for h in humans:
+                current = [n for n in seqs.get(h, []) if n in iv and iv[n][2] is None]
+                anchor, offset = (pts[current[0] + ".end"], 0.0) if current else (pts["start"], now)
+                items = []
+                for n, g in zip(perm, who):
+                    if g == h:
+                        hi = next(_hi(x["hi"]) for x in acts[n]["durations"] if x["agent"] == h)
+                        items.append((pts[n + ".begin"], pts[n + ".end"], hi))
+                total += human_idle(d, anchor, offset, items, pts["finish"])
+            best = min(best, total)
+    return best
+
+
+def _rules_hold(plan, seqs):
+    for rule in plan["at_most"]:
+        count = 0
+        for n in seqs.get(rule["agent"], []):
+            if n in rule["boundaries"]:
+                count = 0
+            if n in rule["counted"]:
+                count += 1
+                if count > rule["k"]:
+                    return False
+    return True

@@ -1,0 +1,225 @@
+"""The Chaski executive: hand-computed decisions, bounds recomputed by brute force, least commitment."""
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+from teamstudy.planning.chaski import compile_executive
+from teamstudy.planning.errors import IllegalUpdate, PlanningError
+from teamstudy.planning.execution import Event
+from teamstudy.planning.paper_plan import paper_plan
+from teamstudy.planning.plan import Activity, Agent, Deadline, Duration, EqualPartnersPlan, Ordering
+from teamstudy.planning.plan_generator import random_plan
+from teamstudy.planning.team_simulation import simulate_team
+
+from tests.unit.planning.independent import _np_apsp, brute_force_bound, state_graph, violations
+
+H, R = "human", "robot"
+
+
+def hand_plan(**kw) -> EqualPartnersPlan:
+    """A (human, 10 s), then C (human, 3 s) needs bag B (human 2 s or robot 4 s); E (human, 1 s)
+    needs bag D, which only the robot fetches (20 s)."""
+    return EqualPartnersPlan(
+        agents=(Agent(H, True), Agent(R)),
+        activities=(
+            Activity("A", (Duration(H, 10, 10),)),
+            Activity("B", (Duration(H, 2, 2), Duration(R, 4, 4))),
+            Activity("C", (Duration(H, 3, 3),)),
+            Activity("D", (Duration(R, 20, 20),)),
+            Activity("E", (Duration(H, 1, 1),)),
+        ),
+        orderings=(Ordering("B", "C"), Ordering("D", "E")),
+        **kw,
+    )
+
+
+def test_hand_computed_bounds_and_choice() -> None:
+    """The human began A at 0 (ends at 10). By hand, idle from 10 on:
+    robot B now (0-4), then D (4-24): the human does C (10-13) and E must wait for 24: the span
+      10 -> finish 25 minus the human's work 3 + 1 leaves 11;
+    robot D now (0-20): the human fetches B (10-12), builds C (12-15), E after 20: 21 - 10 - 6 = 5;
+    wait until A's end (10): D at 10-30 at best, E ends 31: 21 - 6 = 15."""
+    ex = compile_executive(hand_plan())
+    d = ex.decide([Event(0, H, "A", "begin")], 0.0, R)
+    got = {(c.action, c.activity): c.idle_bound for c in d.candidates}
+    assert got == {("begin", "B"): 11.0, ("begin", "D"): 5.0, ("wait", None): 15.0}
+    assert (d.action, d.activity, d.next_decision_at) == ("begin", "D", 20.0)
+    assert d.candidates[d.choice].activity == "D"
+    assert [c.until for c in d.candidates if c.action == "wait"] == [10.0]
+    text = json.dumps(d.to_json(), allow_nan=False)
+    assert json.loads(text)["candidates"][d.choice]["activity"] == "D"
+
+
+def test_busy_robot_waits_for_its_earliest_end_then_ends() -> None:
+    ex = compile_executive(hand_plan())
+    events = [Event(0, H, "A", "begin"), Event(0, R, "D", "begin")]
+    d = ex.decide(events, 5.0, R)
+    assert (d.action, d.next_decision_at) == ("wait", 20.0)
+    d = ex.decide(events, 20.0, R)
+    assert (d.action, d.activity, d.next_decision_at) == ("end", "D", 20.0)
+
+
+def test_a_deadline_that_only_the_robot_can_meet_forbids_waiting() -> None:
+    # E must end by 21: D must begin at 0, so waiting has no completion, and B is not even
+    # enabled (D's begin is forced at or before any other begin at 0).
+    ex = compile_executive(hand_plan(deadlines=(Deadline("E", 21.0),)))
+    d = ex.decide([Event(0, H, "A", "begin")], 0.0, R)
+    feasible = {(c.action, c.activity): c.feasible for c in d.candidates}
+    assert feasible == {("begin", "D"): True, ("wait", None): False}
+    assert d.activity == "D"
+
+
+def test_decisions_depend_only_on_plan_events_and_clock() -> None:
+    ex = compile_executive(paper_plan())
+    events = [Event(0, H, "s2_base", "begin"), Event(0, R, "bag_pink_squares", "begin")]
+    first = ex.decide(events, 30.0, R).to_json()
+    again = compile_executive(paper_plan()).decide(list(events), 30.0, R).to_json()
+    assert first == again
+
+
+def test_overrun_is_accepted_and_reported() -> None:
+    ex = compile_executive(hand_plan())
+    # A is planned at exactly 10 s; at 20 the human is still building.
+    events = [Event(0, H, "A", "begin"), Event(0, R, "D", "begin")]
+    d = ex.decide(events, 20.0, R)
+    assert d.replanned[0]["activity"] == "A" and d.replanned[0]["bound"] == "upper"
+    assert d.action == "end"
+    events += [Event(20, R, "D", "end"), Event(22, H, "A", "end")]
+    d = ex.decide(events, 22.0, R)
+    assert d.replanned[0] == {"activity": "A", "bound": "upper", "planned": [10.0, 10.0], "realised": 22.0}
+    # Now the human is free and B is left: robot B (22-26) leaves the human idle 23-26 after E;
+    # the human fetching B takes 2 s and idles not at all, so the robot waits.
+    got = {(c.action, c.activity): c.idle_bound for c in d.candidates}
+    assert got == {("begin", "B"): 3.0, ("wait", None): 0.0}
+    assert d.completable and d.action == "wait"
+
+
+def test_overrun_past_a_deadline_drops_the_deadline() -> None:
+    ex = compile_executive(hand_plan(deadlines=(Deadline("E", 40.0),)))
+    events = [Event(0, H, "A", "begin"), Event(0, R, "D", "begin"), Event(20, R, "D", "end")]
+    d = ex.decide(events, 45.0, R)
+    assert any(r.get("deadlines") == "dropped" for r in d.replanned)
+    assert d.completable
+
+
+def test_illegal_updates_are_refused() -> None:
+    ex = compile_executive(hand_plan())
+    with pytest.raises(IllegalUpdate):  # C needs B first
+        ex.decide([Event(0, H, "C", "begin")], 0.0, R)
+    with pytest.raises(IllegalUpdate):  # the human does one thing at a time
+        ex.decide([Event(0, H, "A", "begin"), Event(1, H, "B", "begin")], 1.0, R)
+    with pytest.raises(IllegalUpdate):  # only the robot fetches D
+        ex.decide([Event(0, H, "D", "begin")], 0.0, R)
+    with pytest.raises(IllegalUpdate):  # events in the future
+        ex.decide([Event(5, H, "A", "begin")], 1.0, R)
+    with pytest.raises(PlanningError):
+        ex.decide([], 0.0, H)
+
+
+def test_check_command() -> None:
+    ex = compile_executive(hand_plan(deadlines=(Deadline("E", 21.0),)))
+    events = [Event(0, H, "A", "begin")]
+    assert ex.check_command(events, 0.0, R, "D").allowed
+    no = ex.check_command(events, 0.0, R, "B")
+    assert not no.allowed and "cannot begin now" in no.reason  # D must begin first
+    later = ex.check_command([Event(0, H, "A", "begin")], 0.0, R, "B")
+    assert not later.allowed
+    ok = compile_executive(hand_plan(deadlines=(Deadline("E", 30.0),)))
+    # With E due by 30, the robot may fetch B first (0-4, then D 4-24, E by 25)...
+    assert ok.check_command(events, 0.0, R, "B").allowed
+    # ...but not once D can no longer make it: at 6, D (20 s) then E (1 s) ends at 27 at best
+    # if the robot is free now; fetching B (4 s) first pushes E to 31.
+    assert ok.check_command(events, 6.0, R, "D").allowed
+    no = ok.check_command(events, 6.0, R, "B")
+    assert not no.allowed and "no way to finish" in no.reason
+    busy = events + [Event(0, R, "D", "begin")]
+    assert not ex.check_command(busy, 1.0, R, "B").allowed
+    assert not ex.check_command(events, 0.0, R, "A").allowed  # the robot may not build
+
+
+def recorded_runs(plan, seeds, **kw):
+    ex = compile_executive(plan)
+    for seed in seeds:
+        calls = []
+
+        def decide(events, now, robot):
+            d = ex.decide(events, now, robot)
+            calls.append((list(events), now, robot, d))
+            return d
+
+        run = simulate_team(ex.compiled, decide, seed=seed, **kw)
+        yield ex, run, calls
+
+
+def small_plans():
+    out = []
+    for seed in range(60):
+        plan = random_plan(seed, n_activities=5, n_agents=2, slack=1.0)
+        try:
+            compile_executive(plan)
+        except PlanningError:
+            continue
+        out.append(plan)
+        if len(out) == 8:
+            break
+    return out
+
+
+@pytest.mark.parametrize("plan", small_plans(), ids=lambda p: p.name)
+def test_bounds_match_brute_force_and_the_choice_is_the_smallest(plan: EqualPartnersPlan) -> None:
+    data = plan.to_json()
+    checked = 0
+    for ex, run, calls in recorded_runs(plan, seeds=range(2)):
+        for events, now, robot, d in calls:
+            evs = [e.to_json() for e in events]
+            begun = {e["activity"] for e in evs}
+            if len(plan.activities) - len(begun) > 4 or d.replanned:
+                continue
+            busy = [e["activity"] for e in evs if e["agent"] == robot and e["kind"] == "begin"
+                    and not any(f["activity"] == e["activity"] and f["kind"] == "end" for f in evs)]
+            for c in d.candidates:
+                assert c.exact
+                if c.action == "wait":
+                    ref = brute_force_bound(data, evs, now, robot=robot, action="wait",
+                                            activity=busy[0] if busy else None, wake=c.until)
+                else:
+                    ref = brute_force_bound(data, evs, now, robot=robot, action=c.action, activity=c.activity)
+                assert c.feasible == (ref < math.inf)
+                if c.feasible:
+                    assert c.idle_bound == pytest.approx(ref)
+                checked += 1
+            feasible = [c.idle_bound for c in d.candidates if c.feasible]
+            if feasible:
+                assert d.candidates[d.choice].idle_bound == min(feasible)
+    assert checked > 0
+
+
+@pytest.mark.parametrize("plan", [paper_plan(), *small_plans()[:4]], ids=lambda p: p.name)
+def test_nothing_is_fixed_before_it_is_dispatched(plan: EqualPartnersPlan) -> None:
+    """After every decision the executive's network is exactly the plan plus the events so far
+    (recomputed independently): the decision added no commitment about the future, and the only
+    event it makes is at the current time."""
+    data = plan.to_json()
+    for ex, run, calls in recorded_runs(plan, seeds=[0]):
+        for events, now, robot, d in calls[::3]:
+            if d.replanned:
+                continue
+            w, _ = state_graph(data, [e.to_json() for e in events], now)
+            np.testing.assert_allclose(ex.state(events, now).network, _np_apsp(w))
+            if d.event() is not None:
+                assert d.event().t == now
+
+
+def test_paper_plan_runs_satisfy_the_plan() -> None:
+    data = paper_plan().to_json()
+    for ex, run, calls in recorded_runs(paper_plan(), seeds=range(3)):
+        assert run.finished
+        evs = [e.to_json() for e in run.events]
+        assert violations(data, evs) == []
+        robot_bags = [e for e in evs if e["agent"] == R and e["kind"] == "begin"]
+        assert len(robot_bags) >= 3  # rule 2: the human fetches at most three
+        # The first decision sends the robot for the bag needed soonest after the human's start.
+        assert calls[0][3].action == "begin"
