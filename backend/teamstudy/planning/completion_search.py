@@ -50,7 +50,7 @@ from teamstudy.planning.compiled_plan import START, CompiledPlan, begin_point, e
 from teamstudy.planning.execution import ExecutionState
 from teamstudy.planning.stn import INF, TOLERANCE
 
-__all__ = ["Completion", "add_edge", "add_edges", "human_idle_bound", "search_completion"]
+__all__ = ["Completion", "add_edge", "add_edges", "add_star", "human_idle_bound", "search_completion"]
 
 Edge = tuple[int, int, float]
 
@@ -121,6 +121,32 @@ def human_idle_bound(
     return float(best[m + 1])
 
 
+def add_star(
+    d: np.ndarray, hub: int, outs: Sequence[tuple[int, float]], ins: Sequence[tuple[int, float]]
+) -> np.ndarray | None:
+    """``d`` with edges ``hub -> x`` (``outs``) and ``y -> hub`` (``ins``) added at once, or ``None``.
+
+    Every new shortest path passes through ``hub`` once, so the new network is ``min(d, col + row)``
+    with ``row`` (``col``) the hub's distances to (from) every point after the new edges.
+
+    Notes
+    -----
+    O(k n + n^2) for k edges: one matrix update instead of k.
+    """
+    row = d[hub]
+    for x, w in outs:
+        row = np.minimum(row, w + d[x])
+    col = d[:, hub]
+    for y, w in ins:
+        col = np.minimum(col, d[:, y] + w)
+    if row[hub] < -TOLERANCE or col[hub] < -TOLERANCE:
+        return None
+    for y, w in ins:
+        if row[y] + w < -TOLERANCE:
+            return None
+    return np.minimum(d, col[:, None] + row[None, :])
+
+
 @dataclass(frozen=True)
 class Completion:
     """What a completion search found.
@@ -169,7 +195,7 @@ class _Search:
         self.best_order: tuple[tuple[int, int], ...] = ()
         self.best_net: np.ndarray | None = None
         self.exhausted = False
-        self.eligible_mask = c.eligible
+        self.eligible_of = [np.nonzero(c.eligible[a])[0].tolist() for a in range(c.n_activities)]
         self.occ_of = [tuple(k for k, occ in enumerate(c.occupancy) if a in occ) for a in range(c.n_activities)]
         self.humans = np.nonzero(c.human)[0]
         self.initial_last = initial_last
@@ -208,40 +234,45 @@ class _Search:
             if total < self.best - TOLERANCE:
                 self.best, self.best_order, self.best_net = total, order, d
             return
-        unb = np.array(sorted(unbegun))
-        begins = 1 + 2 * unb
-        est_a = -d[begins, START]
-        avail = np.array([-d[end_point(x), START] if x >= 0 else -INF for x in last_agent])
-        est = np.maximum(est_a[:, None], avail[None, :])
-        rows, cols = np.nonzero(self.eligible_mask[unb])
-        keys = est[rows, cols]
-        picked = np.lexsort((unb[rows], cols, keys))
-        for i in picked:
-            g, a = int(cols[i]), int(unb[rows[i]])
+        unb = sorted(unbegun)
+        begins = np.array([1 + 2 * a for a in unb])
+        # An activity that some other unbegun activity must precede cannot be next.
+        blocked = (d.take(begins, 0).take(begins, 1).min(axis=1) < -TOLERANCE).tolist()
+        lb = (-d[:, START]).tolist()
+        avail = [lb[2 + 2 * x] if x >= 0 else -INF for x in last_agent]
+        # Earliest start of each (agent, activity): the activity's own and the agent's last end.
+        children = sorted(
+            (max(lb[1 + 2 * a], avail[g]), g, a)
+            for a, stuck in zip(unb, blocked)
+            if not stuck
+            for g in self.eligible_of[a]
+        )
+        for _, g, a in children:
             if first is not None and (g, a) != first[:2]:
                 continue
             after = rule_counts_after(c.rules, counts, g, a) if c.rules else counts
             if after is None:
                 continue
             b, e = begin_point(a), end_point(a)
-            # Everything still unbegun begins after b: cut the branch if one cannot.
-            if (d[b, begins] < -TOLERANCE).any():
-                continue
-            edges: list[Edge] = [(b, e, float(c.hi[a, g])), (e, b, -float(c.lo[a, g]))]
+            # Every edge of this step touches b: X_e - X_b in [lo, hi]; b after the agent's last
+            # end, the occupancy sets' last ends and the previous begin; b pinned or delayed.
+            outs: list[tuple[int, float]] = [(e, float(c.hi[a, g]))]
+            ins: list[tuple[int, float]] = [(e, -float(c.lo[a, g]))]
             if last_agent[g] >= 0:
-                edges.append((b, end_point(last_agent[g]), 0.0))
+                outs.append((end_point(last_agent[g]), 0.0))
             new_occ = list(last_occ)
             for k in self.occ_of[a]:
                 if last_occ[k] >= 0:
-                    edges.append((b, end_point(last_occ[k]), 0.0))
+                    outs.append((end_point(last_occ[k]), 0.0))
                 new_occ[k] = a
             if last_begin != START:
-                edges.append((b, last_begin, 0.0))
+                outs.append((last_begin, 0.0))
             if first is not None:
-                edges += [(START, b, first[2]), (b, START, -first[2])]
+                ins.append((START, first[2]))
+                outs.append((START, -first[2]))
             if g in self.not_before and last_agent[g] == self.initial_last[g]:
-                edges.append((b, START, -self.not_before[g]))
-            child = add_edges(d, edges)
+                outs.append((START, -self.not_before[g]))
+            child = add_star(d, b, outs, ins)
             if child is None:
                 continue
             new_gaps, new_anchors, new_hseq = gaps, anchors, hseq
@@ -249,7 +280,7 @@ class _Search:
                 new_gaps = gaps + [(b, *anchors[g])]
                 new_anchors = {**anchors, g: (e, 0.0)}
                 new_hseq = {**hseq, g: (*hseq.get(g, ()), (b, e, float(c.hi[a, g])))}
-            if self.minimize and self.bound(child, new_gaps) >= self.best - TOLERANCE:
+            if self.minimize and self.best < INF and self.bound(child, new_gaps) >= self.best - TOLERANCE:
                 continue
             new_last = list(last_agent)
             new_last[g] = a
