@@ -236,7 +236,7 @@ class ChaskiExecutive:
 
     compiled: CompiledPlan
     quantum: float = 1.0
-    budget: int = 500
+    budget: int = 300
     _succ: tuple[tuple[int, ...], ...] = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
@@ -408,7 +408,7 @@ class ChaskiExecutive:
         return CommandCheck(True, "allowed")
 
 
-def compile_executive(plan: EqualPartnersPlan, *, quantum: float = 1.0, budget: int = 500) -> ChaskiExecutive:
+def compile_executive(plan: EqualPartnersPlan, *, quantum: float = 1.0, budget: int = 300) -> ChaskiExecutive:
     """Compile ``plan`` once for the executive.
 
     Raises

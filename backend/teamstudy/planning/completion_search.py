@@ -79,7 +79,7 @@ def add_edges(d: np.ndarray | None, edges: Sequence[Edge]) -> np.ndarray | None:
 
 
 def human_idle_bound(
-    d: np.ndarray, anchor: int, offset: float, items: Sequence[tuple[int, int, float]], finish: int
+    d: np.ndarray, anchor: int, offset: float, items: Sequence[tuple[int, int, float]], finish: int | None
 ) -> float:
     """One human's idle-time bound in a completion's network (the module docstring's DP).
 
@@ -91,8 +91,9 @@ def human_idle_bound(
         ``p_0``: the time point ``anchor`` plus ``offset`` (``START`` and ``now`` for a free human).
     items : sequence of (begin point, end point, hi)
         The human's remaining activities in order, with their upper duration bounds.
-    finish : int
-        The task's end point.
+    finish : int or None
+        The task's end point; ``None`` for a partial sequence (then the bound covers only the
+        intervals up to the last begin: a lower bound on every extension's bound).
 
     Returns
     -------
@@ -103,6 +104,11 @@ def human_idle_bound(
     O(m^2) for m activities.
     """
     m = len(items)
+    if finish is None:
+        if m == 0:
+            return 0.0
+        items, finish = items[:-1], items[-1][0]  # the last begin closes the last interval
+        m -= 1
     p = np.array([anchor] + [e for _, e, _ in items])
     q = np.array([b for b, _, _ in items] + [finish])
     his = np.array([0.0] + [h for _, _, h in items])

@@ -61,6 +61,7 @@ def simulate_team(
     integer: bool = True,
     overrun: float = 0.0,
     max_steps: int = 10_000,
+    max_decisions: int | None = None,
     on_step: Callable[[Sequence[Event], float, str], None] | None = None,
 ) -> SimulatedRun:
     """Run the plan once.
@@ -75,6 +76,8 @@ def simulate_team(
         Draw whole-second human durations (keeps every time an integer for CP-SAT checks).
     overrun : float
         Probability that a human activity takes 1.5 times its upper bound (a bound violation).
+    max_decisions : int, optional
+        Stop after this many robot decisions (the run is then unfinished, ``stuck_at`` None).
     on_step : callable, optional
         Called with ``(events, now, who)`` after every event (``who``: "human" or "robot").
 
@@ -110,6 +113,8 @@ def simulate_team(
         while changed and steps < max_steps:
             changed = False
             steps += 1
+            if max_decisions is not None and len(decisions) >= max_decisions:
+                return SimulatedRun(tuple(events), tuple(decisions), tuple(latencies), False, None, tuple(choices))
             for r in robots:
                 for _ in range(4):
                     t0 = time.perf_counter()

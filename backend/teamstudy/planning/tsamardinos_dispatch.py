@@ -91,23 +91,27 @@ def _predecessors(compiled: CompiledPlan) -> list[set[int]]:
     return pred
 
 
-def _linear_extensions(items: frozenset[int], pred: list[set[int]]) -> Iterator[tuple[int, ...]]:
+def _linear_extensions(
+    items: frozenset[int],
+    pred: list[set[int]],
+    compiled: CompiledPlan | None = None,
+    agent: int = -1,
+    counts: tuple[int, ...] = (),
+) -> Iterator[tuple[int, ...]]:
+    """Orders of ``items`` that respect ``pred`` and (given ``compiled``) the agent's rules."""
     if not items:
         yield ()
         return
     for x in sorted(items):
-        if not pred[x] & items:
-            for rest in _linear_extensions(items - {x}, pred):
-                yield (x, *rest)
-
-
-def _rules_ok(compiled: CompiledPlan, g: int, seq: tuple[int, ...]) -> bool:
-    counts: tuple[int, ...] | None = (0,) * len(compiled.rules)
-    for a in seq:
-        counts = rule_counts_after(compiled.rules, counts, g, a)  # type: ignore[arg-type]
-        if counts is None:
-            return False
-    return True
+        if pred[x] & items:
+            continue
+        after = counts
+        if compiled is not None and compiled.rules:
+            after = rule_counts_after(compiled.rules, counts, agent, x)  # type: ignore[assignment]
+            if after is None:
+                continue
+        for rest in _linear_extensions(items - {x}, pred, compiled, agent, after):
+            yield (x, *rest)
 
 
 def enumerate_components(
@@ -136,12 +140,15 @@ def enumerate_components(
             per_agent = []
             for g in range(n_ag):
                 mine = frozenset(a for a in range(n_act) if assign[a] == g)
-                seqs = [s for s in _linear_extensions(mine, pred) if _rules_ok(c, g, s)]
+                seqs = list(itertools.islice(_linear_extensions(mine, pred, c, g, (0,) * len(c.rules)), max_components))
                 if not seqs:
                     break
                 per_agent.append(seqs)
             else:
-                occ_orders = [list(_linear_extensions(frozenset(map(int, occ)), pred)) for occ in c.occupancy]
+                occ_orders = [
+                    list(itertools.islice(_linear_extensions(frozenset(map(int, occ)), pred), max_components))
+                    for occ in c.occupancy
+                ]
                 for seqs in itertools.product(*per_agent):
                     for occ in itertools.product(*occ_orders):
                         yield assign, seqs, occ
@@ -158,18 +165,24 @@ def enumerate_components(
         w = np.repeat(c.hull[None, :, :], len(batch), axis=0)
         pos = np.zeros((len(batch), n_act), dtype=np.int16)
         gaps = np.full((len(batch), max_gaps, 2), -1, dtype=np.int16)
+        assign_arr = np.array([x[0] for x in batch], dtype=np.intp)
+        acts = np.arange(n_act)
+        ks = np.repeat(np.arange(len(batch)), n_act)
+        bs, es = np.tile(1 + 2 * acts, len(batch)), np.tile(2 + 2 * acts, len(batch))
+        who = assign_arr.ravel()
+        w[ks, bs, es] = c.hi[np.tile(acts, len(batch)), who]
+        w[ks, es, bs] = -c.lo[np.tile(acts, len(batch)), who]
+        seq_k: list[int] = []
+        seq_u: list[int] = []
+        seq_v: list[int] = []
         for k, (assign, seqs, occ) in enumerate(batch):
-            for a, g in enumerate(assign):
-                b, e = begin_point(a), end_point(a)
-                w[k, b, e], w[k, e, b] = c.hi[a, g], -c.lo[a, g]
             for g, seq in enumerate(seqs):
-                for i, a in enumerate(seq):
-                    pos[k, a] = i
-                for x, y in zip(seq, seq[1:]):
-                    w[k, begin_point(y), end_point(x)] = min(w[k, begin_point(y), end_point(x)], 0.0)
-            for order in occ:
+                pos[k, list(seq)] = np.arange(len(seq))
+            for order in (*seqs, *occ):
                 for x, y in zip(order, order[1:]):
-                    w[k, begin_point(y), end_point(x)] = min(w[k, begin_point(y), end_point(x)], 0.0)
+                    seq_k.append(k)
+                    seq_u.append(2 * y + 1)
+                    seq_v.append(2 * x + 2)
             j = 0
             for h in humans:
                 prev = -1
@@ -178,6 +191,8 @@ def enumerate_components(
                     prev, j = a, j + 1
                 gaps[k, j] = (end_point(prev) if prev >= 0 else -2, c.finish)
                 j += 1
+        if seq_k:
+            w[seq_k, seq_u, seq_v] = np.minimum(w[seq_k, seq_u, seq_v], 0.0)
         d = w
         for p in range(d.shape[1]):
             np.minimum(d, d[:, :, p, None] + d[:, None, p, :], out=d)
@@ -274,10 +289,18 @@ class TsamardinosDispatcher:
             self.ended[a] = True
         self.seen.append(event)
 
-    def _advance(self, now: float) -> None:
-        # Unexecuted points are not before now; components where one must have happened die.
-        un = ~self.executed
-        self.lb[:, un] = np.maximum(self.lb[:, un], now)
+    def _advance(self, now: float, *, chunk: int = 8192) -> None:
+        """Every unexecuted point is not before ``now``: ``lb_q >= now - min_p D[q, p]`` over the
+        unexecuted p (the path q -> p -> start), exactly; components left with an empty window die.
+        """
+        un = np.nonzero(~self.executed)[0]
+        alive = np.nonzero(self.alive)[0]
+        d = self.components.apsp
+        for start in range(0, len(alive), chunk):
+            rows = alive[start:start + chunk]
+            sub = d[rows][:, un][:, :, un]
+            lb = np.maximum(self.lb[np.ix_(rows, un)], now - sub.min(axis=2))
+            self.lb[np.ix_(rows, un)] = lb
         self.alive &= (self.lb[:, un] <= self.ub[:, un] + TOLERANCE).all(axis=1)
 
     def _bounds(self, mask: np.ndarray, lb: np.ndarray, ub: np.ndarray, now: float) -> float:

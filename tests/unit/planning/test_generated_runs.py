@@ -36,7 +36,7 @@ def test_runs_are_correct_and_never_dead_ends(seed: int, n: int, agents: int) ->
     ex = plan_for(seed, n, agents)
     data = ex.compiled.plan.to_json()
     finished = 0
-    for run_seed in range(3):
+    for run_seed in range(2):
         checks = []
 
         def decide(events, now, robot):

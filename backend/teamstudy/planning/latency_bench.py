@@ -1,0 +1,159 @@
+"""Dispatch latency of the Chaski executive beside the component-STN baseline (the paper's table).
+
+For the paper's plan and for generated plans of growing size, simulated humans and the robots
+run the plan (``team_simulation``); every robot decision is timed. Per plan and dispatcher: the
+compile time, the number of decisions, the median and 99th percentile latency, and the share of
+decisions within 250 ms (human reaction time; the paper reports 89% for Chaski and 24% for the
+Tsamardinos dispatcher on its benchmark plans). The baseline enumerates every component STN
+(``tsamardinos_dispatch``); past ``max_components`` it keeps the first ones only, which
+under-states its cost, and the row says so. This module returns rows and lines; it asserts
+nothing (timings are never tested).
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from teamstudy.planning.chaski import compile_executive
+from teamstudy.planning.compiled_plan import compile_plan
+from teamstudy.planning.errors import PlanningError
+from teamstudy.planning.paper_plan import paper_plan
+from teamstudy.planning.plan import EqualPartnersPlan
+from teamstudy.planning.plan_generator import random_plan
+from teamstudy.planning.team_simulation import simulate_team
+from teamstudy.planning.tsamardinos_dispatch import TsamardinosDispatcher, enumerate_components
+
+__all__ = ["LatencyRow", "latency_lines", "latency_rows"]
+
+REACTION_S = 0.250
+
+
+@dataclass(frozen=True)
+class LatencyRow:
+    """One plan and one dispatcher."""
+
+    plan: str
+    activities: int
+    agents: int
+    dispatcher: str
+    compile_s: float
+    decisions: int
+    median_ms: float
+    p99_ms: float
+    within_250ms: float
+    note: str = ""
+
+
+def _row(plan: EqualPartnersPlan, name: str, compile_s: float, latencies: list[float], note: str) -> LatencyRow:
+    lat = np.asarray(latencies) if latencies else np.array([np.nan])
+    return LatencyRow(
+        plan.name,
+        len(plan.activities),
+        len(plan.agents),
+        name,
+        compile_s,
+        len(latencies),
+        float(np.median(lat) * 1e3),
+        float(np.percentile(lat, 99) * 1e3),
+        float((lat <= REACTION_S).mean()) if latencies else float("nan"),
+        note,
+    )
+
+
+def _runs(compiled, decide: Callable, runs: int, max_decisions: int | None) -> tuple[list[float], str]:
+    """Latencies of every decision over ``runs`` runs; a run the dispatcher cannot follow stops."""
+    out: list[float] = []
+
+    def timed(events, now, robot):  # type: ignore[no-untyped-def]
+        t0 = time.perf_counter()
+        d = decide(events, now, robot)
+        out.append(time.perf_counter() - t0)
+        return d
+
+    for seed in range(runs):
+        try:
+            simulate_team(compiled, timed, seed=seed, max_decisions=max_decisions)
+        except PlanningError as exc:
+            return out, f"run {seed} stopped: {type(exc).__name__}"
+    return out, ""
+
+
+def _plans(quick: bool) -> list[EqualPartnersPlan]:
+    plans = [paper_plan()]
+    sizes = [(10, 2), (20, 3)] if quick else [(10, 2), (25, 3), (50, 4), (100, 2), (200, 3)]
+    for n, agents in sizes:
+        for seed in range(20):
+            plan = random_plan(seed, n_activities=n, n_agents=agents, density=min(0.25, 3.0 / n), slack=1.0)
+            try:
+                compile_plan(plan)
+            except PlanningError:
+                continue
+            plans.append(plan)
+            break
+    return plans
+
+
+def latency_rows(*, quick: bool = False, baseline: bool = True) -> list[LatencyRow]:
+    """Time both dispatchers on the paper's plan and on generated plans.
+
+    Parameters
+    ----------
+    quick : bool
+        One run per plan, plans of 10 and 20 activities, the baseline capped at 5,000 components
+        and 25 decisions per large plan (seconds instead of minutes).
+    baseline : bool
+        Also time the component-STN baseline.
+
+    Returns
+    -------
+    list of LatencyRow
+    """
+    rows: list[LatencyRow] = []
+    runs = 1 if quick else 3
+    cap = 5_000 if quick else 200_000
+    for plan in _plans(quick):
+        big = len(plan.activities) > 20
+        max_decisions = (25 if quick else 60) if big else None
+        t0 = time.perf_counter()
+        try:
+            ex = compile_executive(plan)
+        except PlanningError as exc:
+            rows.append(_row(plan, "chaski", time.perf_counter() - t0, [], f"not compiled: {exc}"))
+            continue
+        compile_s = time.perf_counter() - t0
+        lat, stopped = _runs(ex.compiled, ex.decide, 1 if big else runs, max_decisions)
+        note = f"first {max_decisions} decisions" if big else ""
+        rows.append(_row(plan, "chaski", compile_s, lat, "; ".join(x for x in (note, stopped) if x)))
+        if not baseline:
+            continue
+        t0 = time.perf_counter()
+        try:
+            components = enumerate_components(ex.compiled, max_components=cap)
+        except PlanningError as exc:
+            rows.append(_row(plan, "tsamardinos", time.perf_counter() - t0, [], str(exc)))
+            continue
+        compile_s = time.perf_counter() - t0
+        dispatcher = TsamardinosDispatcher(components)
+        note = f"{components.size} components" + (f" (the first; more than {cap})" if components.truncated else "")
+        lat, stopped = _runs(ex.compiled, dispatcher.decide, 1 if big else runs, max_decisions)
+        if stopped:
+            note += f"; {stopped} (a human choice outside the kept components)"
+        rows.append(_row(plan, "tsamardinos", compile_s, lat, note))
+    return rows
+
+
+def latency_lines(rows: list[LatencyRow]) -> list[str]:
+    """The rows as an aligned text table."""
+    head = f"{'plan':<22} {'acts':>4} {'agents':>6} {'dispatcher':<12} {'compile s':>9} {'n':>5} " \
+           f"{'median ms':>9} {'p99 ms':>8} {'<=250ms':>7}  note"
+    lines = [head, "-" * len(head)]
+    for r in rows:
+        lines.append(
+            f"{r.plan:<22} {r.activities:>4} {r.agents:>6} {r.dispatcher:<12} {r.compile_s:>9.2f} {r.decisions:>5} "
+            f"{r.median_ms:>9.1f} {r.p99_ms:>8.1f} {r.within_250ms:>7.0%}  {r.note}"
+        )
+    return lines
