@@ -364,6 +364,11 @@ class TsamardinosDispatcher:
                 b = begin_point(a)
                 mask = self.alive & (cs.assignment[:, a] == r) & (cs.position[:, a] == self.next_pos[:, r])
                 mask &= (self.lb[:, b] <= now + TOLERANCE) & (self.ub[:, b] >= now - TOLERANCE)
+                # Enabled in the component: no unexecuted point is forced at or before b.
+                others = np.nonzero(~self.executed)[0]
+                others = others[(others != b) & (others != end_point(a)) & (others != c.finish)]
+                rows = np.nonzero(mask)[0]
+                mask[rows] &= ~(cs.apsp[rows][:, b, others] <= TOLERANCE).any(axis=1)
                 if not mask.any():
                     continue
                 lb, ub = self.lb.copy(), self.ub.copy()
