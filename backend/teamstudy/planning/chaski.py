@@ -181,7 +181,9 @@ def _begin_is_live(state: ExecutionState, agent: int, activity: int) -> bool:
     return not bool((state.network[b, pending] <= TOLERANCE).any())
 
 
-def legal_begins(state: ExecutionState, agent: str, *, completable: bool = False, budget: int = 2000) -> list[str]:
+def legal_begins(
+    state: ExecutionState, agent: str, *, completable: bool = False, budget: int = 2000
+) -> list[str]:
     """Activities ``agent`` may begin at ``state.now``.
 
     Parameters
@@ -202,7 +204,10 @@ def legal_begins(state: ExecutionState, agent: str, *, completable: bool = False
     for a in map(int, state.unbegun):
         if not _begin_is_live(state, g, a) or not _first_step_ok(state, g, a):
             continue
-        if completable and not search_completion(state, first=(g, a), minimize=False, budget=budget).feasible:
+        if (
+            completable
+            and not search_completion(state, first=(g, a), minimize=False, budget=budget).feasible
+        ):
             continue
         out.append(c.activities[a])
     return out
@@ -217,7 +222,12 @@ def _first_step_ok(state: ExecutionState, g: int, a: int) -> bool:
         if a in occ and any(state.agent_of[o] >= 0 and math.isnan(state.ended_at[o]) for o in occ):
             return False
     b, e = begin_point(a), end_point(a)
-    edges = [(START, b, state.now), (b, START, -state.now), (b, e, float(c.hi[a, g])), (e, b, -float(c.lo[a, g]))]
+    edges = [
+        (START, b, state.now),
+        (b, START, -state.now),
+        (b, e, float(c.hi[a, g])),
+        (e, b, -float(c.lo[a, g])),
+    ]
     return add_edges(state.network, edges) is not None
 
 
@@ -312,14 +322,35 @@ class ChaskiExecutive:
             lo_e, hi_e = state.window(e)
             name = c.activities[x]
             if lo_e <= now + TOLERANCE:
-                found = search_completion(state, edges=[(START, e, now), (e, START, -now)], budget=self.budget)
-                cands.append(Candidate("end", name, found.idle_bound, found.feasible, found.exact, nodes=found.nodes))
-                wake = min(now + self.quantum, hi_e) if hi_e > now + TOLERANCE else now + self.quantum
+                found = search_completion(
+                    state, edges=[(START, e, now), (e, START, -now)], budget=self.budget
+                )
+                cands.append(
+                    Candidate(
+                        "end",
+                        name,
+                        found.idle_bound,
+                        found.feasible,
+                        found.exact,
+                        nodes=found.nodes,
+                    )
+                )
+                wake = (
+                    min(now + self.quantum, hi_e) if hi_e > now + TOLERANCE else now + self.quantum
+                )
             else:
                 wake = lo_e
             found = search_completion(state, edges=[(e, START, -wake)], budget=self.budget)
             cands.append(
-                Candidate("wait", None, found.idle_bound, found.feasible, found.exact, nodes=found.nodes, until=wake)
+                Candidate(
+                    "wait",
+                    None,
+                    found.idle_bound,
+                    found.feasible,
+                    found.exact,
+                    nodes=found.nodes,
+                    until=wake,
+                )
             )
         else:
             for a in state.unbegun:
@@ -340,7 +371,15 @@ class ChaskiExecutive:
             has_work = any(c.eligible[a, r] for a in state.unbegun)
             found = search_completion(state, not_before={r: wake}, budget=self.budget)
             cands.append(
-                Candidate("wait", None, found.idle_bound, found.feasible, found.exact, nodes=found.nodes, until=wake)
+                Candidate(
+                    "wait",
+                    None,
+                    found.idle_bound,
+                    found.feasible,
+                    found.exact,
+                    nodes=found.nodes,
+                    until=wake,
+                )
             )
             if not has_work:
                 wake = INF
@@ -379,7 +418,9 @@ class ChaskiExecutive:
             completable=completable,
         )
 
-    def check_command(self, events: Sequence[Event], now: float, robot: str, activity: str) -> CommandCheck:
+    def check_command(
+        self, events: Sequence[Event], now: float, robot: str, activity: str
+    ) -> CommandCheck:
         """May ``robot`` begin ``activity`` now, as commanded (the explicit-command baseline)?
 
         Returns
@@ -401,14 +442,20 @@ class ChaskiExecutive:
         if not c.eligible[a, r]:
             return CommandCheck(False, f"{robot} may not do {activity}")
         if not _begin_is_live(state, r, a) or not _first_step_ok(state, r, a):
-            return CommandCheck(False, f"{activity} cannot begin now (its window, an ordering or a rule)")
+            return CommandCheck(
+                False, f"{activity} cannot begin now (its window, an ordering or a rule)"
+            )
         found = search_completion(state, first=(r, a), minimize=False, budget=self.budget)
         if not found.feasible:
-            return CommandCheck(False, f"no way to finish the plan if {robot} begins {activity} now")
+            return CommandCheck(
+                False, f"no way to finish the plan if {robot} begins {activity} now"
+            )
         return CommandCheck(True, "allowed")
 
 
-def compile_executive(plan: EqualPartnersPlan, *, quantum: float = 1.0, budget: int = 300) -> ChaskiExecutive:
+def compile_executive(
+    plan: EqualPartnersPlan, *, quantum: float = 1.0, budget: int = 300
+) -> ChaskiExecutive:
     """Compile ``plan`` once for the executive.
 
     Raises
@@ -427,4 +474,3 @@ def compile_executive(plan: EqualPartnersPlan, *, quantum: float = 1.0, budget: 
     if not search_completion(start, minimize=False, budget=max(budget, 10_000)).feasible:
         raise Unschedulable(f"{plan.name}: no complete execution exists")
     return ChaskiExecutive(compiled, quantum=quantum, budget=budget)
-

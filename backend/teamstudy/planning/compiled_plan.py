@@ -173,9 +173,9 @@ def compile_plan(plan: EqualPartnersPlan) -> CompiledPlan:
     lo = np.full((n_act, n_ag), np.nan)
     hi = np.full((n_act, n_ag), np.nan)
     for i, act in enumerate(plan.activities):
-        for d in act.durations:
-            j = agents.index(d.agent)
-            lo[i, j], hi[i, j] = d.lo, d.hi
+        for dur in act.durations:
+            j = agents.index(dur.agent)
+            lo[i, j], hi[i, j] = dur.lo, dur.hi
     w = np.full((n, n), INF)
     np.fill_diagonal(w, 0.0)
 
@@ -206,7 +206,7 @@ def compile_plan(plan: EqualPartnersPlan) -> CompiledPlan:
     eligible = ~np.isnan(lo)
     for i in range(n_act):
         b, e = begin_point(i), end_point(i)
-        for j in np.nonzero(eligible[i])[0]:
+        for j in np.nonzero(eligible[i])[0].tolist():
             # The label tightens begin->end to hi and end->begin to -lo; consistent iff no cycle.
             if d[e, b] + hi[i, j] < -TOLERANCE or d[b, e] - lo[i, j] < -TOLERANCE:
                 eligible[i, j] = False
@@ -221,7 +221,9 @@ def compile_plan(plan: EqualPartnersPlan) -> CompiledPlan:
         )
         for r in plan.at_most
     )
-    occupancy = tuple(np.array([acts.index(a) for a in o.activities], dtype=int) for o in plan.occupancy)
+    occupancy = tuple(
+        np.array([acts.index(a) for a in o.activities], dtype=int) for o in plan.occupancy
+    )
     return CompiledPlan(
         plan=plan,
         points=points,
@@ -238,7 +240,15 @@ def compile_plan(plan: EqualPartnersPlan) -> CompiledPlan:
         rules=rules,
         deadline_edges=tuple(deadline_cells),
         predecessors=tuple(
-            tuple(sorted({acts.index(o.before) for o in plan.orderings if o.after == name and o.min_gap >= 0}))
+            tuple(
+                sorted(
+                    {
+                        acts.index(o.before)
+                        for o in plan.orderings
+                        if o.after == name and o.min_gap >= 0
+                    }
+                )
+            )
             for name in acts
         ),
     )

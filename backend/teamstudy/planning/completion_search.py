@@ -46,11 +46,23 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from teamstudy.planning.compiled_plan import START, CompiledPlan, begin_point, end_point, rule_counts_after
+from teamstudy.planning.compiled_plan import (
+    START,
+    begin_point,
+    end_point,
+    rule_counts_after,
+)
 from teamstudy.planning.execution import ExecutionState
 from teamstudy.planning.stn import INF, TOLERANCE
 
-__all__ = ["Completion", "add_edge", "add_edges", "add_star", "human_idle_bound", "search_completion"]
+__all__ = [
+    "Completion",
+    "add_edge",
+    "add_edges",
+    "add_star",
+    "human_idle_bound",
+    "search_completion",
+]
 
 Edge = tuple[int, int, float]
 
@@ -79,7 +91,11 @@ def add_edges(d: np.ndarray | None, edges: Sequence[Edge]) -> np.ndarray | None:
 
 
 def human_idle_bound(
-    d: np.ndarray, anchor: int, offset: float, items: Sequence[tuple[int, int, float]], finish: int | None
+    d: np.ndarray,
+    anchor: int,
+    offset: float,
+    items: Sequence[tuple[int, int, float]],
+    finish: int | None,
 ) -> float:
     """One human's idle-time bound in a completion's network (the module docstring's DP).
 
@@ -202,8 +218,10 @@ class _Search:
         self.best_net: np.ndarray | None = None
         self.exhausted = False
         self.eligible_of = [np.nonzero(c.eligible[a])[0].tolist() for a in range(c.n_activities)]
-        self.occ_of = [tuple(k for k, occ in enumerate(c.occupancy) if a in occ) for a in range(c.n_activities)]
-        self.humans = np.nonzero(c.human)[0]
+        self.occ_of = [
+            tuple(k for k, occ in enumerate(c.occupancy) if a in occ) for a in range(c.n_activities)
+        ]
+        self.humans: list[int] = np.nonzero(c.human)[0].tolist()
         self.initial_last = initial_last
         self.anchor0: dict[int, tuple[int, float]] = {}
 
@@ -234,9 +252,9 @@ class _Search:
         self.nodes += 1
         c = self.c
         if not unbegun:
-            total = sum(
-                human_idle_bound(d, *self.anchor0[h], hseq.get(h, ()), c.finish) for h in self.humans
-            )
+            total = 0.0
+            for h in self.humans:
+                total += human_idle_bound(d, *self.anchor0[h], hseq.get(h, ()), c.finish)
             if total < self.best - TOLERANCE:
                 self.best, self.best_order, self.best_net = total, order, d
             return
@@ -286,7 +304,11 @@ class _Search:
                 new_gaps = gaps + [(b, *anchors[g])]
                 new_anchors = {**anchors, g: (e, 0.0)}
                 new_hseq = {**hseq, g: (*hseq.get(g, ()), (b, e, float(c.hi[a, g])))}
-            if self.minimize and self.best < INF and self.bound(child, new_gaps) >= self.best - TOLERANCE:
+            if (
+                self.minimize
+                and self.best < INF
+                and self.bound(child, new_gaps) >= self.best - TOLERANCE
+            ):
                 continue
             new_last = list(last_agent)
             new_last[g] = a
@@ -346,7 +368,11 @@ def search_completion(
     c = state.compiled
     last_agent = tuple(seq[-1] if seq else -1 for seq in state.sequences)
     search = _Search(
-        state, minimize=minimize, budget=budget, not_before=not_before or {}, initial_last=last_agent
+        state,
+        minimize=minimize,
+        budget=budget,
+        not_before=not_before or {},
+        initial_last=last_agent,
     )
     d = add_edges(state.network, list(edges))
     if d is None:
@@ -358,7 +384,7 @@ def search_completion(
     anchors: dict[int, tuple[int, float]] = {}
     for h in search.humans:
         x = state.in_progress(h)
-        anchors[int(h)] = (end_point(x), 0.0) if x >= 0 else (START, state.now)
+        anchors[h] = (end_point(x), 0.0) if x >= 0 else (START, state.now)
     first_full = (first[0], first[1], state.now) if first is not None else None
     search.anchor0 = dict(anchors)
     search.run(
@@ -383,4 +409,3 @@ def search_completion(
         search.best_order,
         search.best_net,
     )
-

@@ -58,7 +58,9 @@ class DispatchableNetwork:
     def edge_list(self) -> list[tuple[str, str, float]]:
         """The kept edges as ``(source, target, weight)``, sorted."""
         src, dst = np.nonzero(np.isfinite(self.edges))
-        return sorted((self.points[i], self.points[j], float(self.edges[i, j])) for i, j in zip(src, dst))
+        return sorted(
+            (self.points[i], self.points[j], float(self.edges[i, j])) for i, j in zip(src, dst)
+        )
 
 
 def _rigid_leaders(d: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -120,7 +122,9 @@ def dominated_edges(a: np.ndarray, *, chunk: int = 64) -> np.ndarray:
     return out
 
 
-def minimal_dispatchable_network(stn: STN | np.ndarray, *, names: tuple[str, ...] | None = None) -> DispatchableNetwork:
+def minimal_dispatchable_network(
+    stn: STN | np.ndarray, *, names: tuple[str, ...] | None = None
+) -> DispatchableNetwork:
     """The minimal dispatchable network of an STN (or of a distance graph).
 
     Parameters

@@ -81,7 +81,9 @@ def live(net: DispatchableNetwork, state: DispatchState, now: float) -> np.ndarr
     return enabled(net, state) & ok
 
 
-def execute(net: DispatchableNetwork, state: DispatchState, point: int | str, t: float) -> DispatchState:
+def execute(
+    net: DispatchableNetwork, state: DispatchState, point: int | str, t: float
+) -> DispatchState:
     """Execute a leader at time ``t`` and propagate to its neighbours.
 
     Parameters
@@ -107,7 +109,9 @@ def execute(net: DispatchableNetwork, state: DispatchState, point: int | str, t:
     """
     x = net.points.index(point) if isinstance(point, str) else int(point)
     if net.leader[x] != x:
-        raise NotDispatchable(f"{net.points[x]} executes with its leader {net.points[net.leader[x]]}")
+        raise NotDispatchable(
+            f"{net.points[x]} executes with its leader {net.points[net.leader[x]]}"
+        )
     if not enabled(net, state)[x]:
         raise NotDispatchable(f"{net.points[x]} is not enabled")
     if t < state.now - TOLERANCE or not (state.lb[x] - TOLERANCE <= t <= state.ub[x] + TOLERANCE):

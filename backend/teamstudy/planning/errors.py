@@ -2,7 +2,13 @@
 
 from __future__ import annotations
 
-__all__ = ["IllegalUpdate", "InconsistentNetwork", "InvalidPlan", "NotDispatchable", "PlanningError"]
+__all__ = [
+    "IllegalUpdate",
+    "InconsistentNetwork",
+    "InvalidPlan",
+    "NotDispatchable",
+    "PlanningError",
+]
 
 
 class PlanningError(ValueError):

@@ -24,7 +24,13 @@ from typing import Any, Literal
 
 import numpy as np
 
-from teamstudy.planning.compiled_plan import START, CompiledPlan, begin_point, end_point, rule_counts_after
+from teamstudy.planning.compiled_plan import (
+    START,
+    CompiledPlan,
+    begin_point,
+    end_point,
+    rule_counts_after,
+)
 from teamstudy.planning.errors import IllegalUpdate, InconsistentNetwork
 from teamstudy.planning.stn import INF, TOLERANCE, all_pairs_shortest_paths
 
@@ -138,7 +144,9 @@ def _check_sequence(compiled: CompiledPlan, events: Sequence[Event], now: float)
                 if math.isnan(ended[before]):
                     raise IllegalUpdate(f"{ev}: {compiled.activities[before]} has not ended")
             if seqs[g] and math.isnan(ended[seqs[g][-1]]):
-                raise IllegalUpdate(f"{ev}: {ev.agent} is still doing {compiled.activities[seqs[g][-1]]}")
+                raise IllegalUpdate(
+                    f"{ev}: {ev.agent} is still doing {compiled.activities[seqs[g][-1]]}"
+                )
             for occ in compiled.occupancy:
                 if a in occ:
                     busy = [o for o in occ if agent_of[o] >= 0 and math.isnan(ended[o])]
@@ -146,7 +154,9 @@ def _check_sequence(compiled: CompiledPlan, events: Sequence[Event], now: float)
                         raise IllegalUpdate(f"{ev}: overlaps {compiled.activities[busy[0]]}")
             after = rule_counts_after(compiled.rules, counts, g, a)
             if after is None:
-                raise IllegalUpdate(f"{ev}: breaks a rule on how many of these {ev.agent} may do in a row")
+                raise IllegalUpdate(
+                    f"{ev}: breaks a rule on how many of these {ev.agent} may do in a row"
+                )
             counts = after
             agent_of[a], begun[a] = g, ev.t
             seqs[g].append(a)
@@ -166,7 +176,7 @@ def _graph(
     relaxed: list[dict[str, Any]],
 ) -> np.ndarray:
     w = compiled.hull.copy()
-    for a in np.nonzero(agent_of >= 0)[0]:
+    for a in np.nonzero(agent_of >= 0)[0].tolist():
         g = agent_of[a]
         b, e = begin_point(a), end_point(a)
         lo, hi = compiled.lo[a, g], compiled.hi[a, g]
@@ -174,12 +184,24 @@ def _graph(
         if not math.isnan(ended[a]):
             took = ended[a] - begun[a]
             if took > hi + TOLERANCE or took < lo - TOLERANCE:
-                relaxed.append({"activity": name, "bound": "upper" if took > hi else "lower",
-                                "planned": [float(lo), float(hi)], "realised": float(took)})
+                relaxed.append(
+                    {
+                        "activity": name,
+                        "bound": "upper" if took > hi else "lower",
+                        "planned": [float(lo), float(hi)],
+                        "realised": float(took),
+                    }
+                )
                 lo = hi = took
         elif now > begun[a] + hi + TOLERANCE:
-            relaxed.append({"activity": name, "bound": "upper", "planned": [float(lo), float(hi)],
-                            "running_for": float(now - begun[a])})
+            relaxed.append(
+                {
+                    "activity": name,
+                    "bound": "upper",
+                    "planned": [float(lo), float(hi)],
+                    "running_for": float(now - begun[a]),
+                }
+            )
             hi = INF
         w[b, e], w[e, b] = hi, -lo
         w[START, b] = min(w[START, b], begun[a])
@@ -189,7 +211,7 @@ def _graph(
             w[e, START] = min(w[e, START], -ended[a])
         else:
             w[e, START] = min(w[e, START], -now)
-    for a in np.nonzero(agent_of < 0)[0]:
+    for a in np.nonzero(agent_of < 0)[0].tolist():
         for p in (begin_point(a), end_point(a)):
             w[p, START] = min(w[p, START], -now)
     return w
@@ -229,7 +251,9 @@ def rebuild(compiled: CompiledPlan, events: Iterable[Event], now: float) -> Exec
     except InconsistentNetwork:
         for cell in compiled.deadline_edges:
             w[cell] = INF
-        relaxed.append({"deadlines": "dropped", "reason": "the realised times leave no way to meet them"})
+        relaxed.append(
+            {"deadlines": "dropped", "reason": "the realised times leave no way to meet them"}
+        )
         try:
             d = all_pairs_shortest_paths(w, names=compiled.points)
         except InconsistentNetwork as exc:

@@ -13,14 +13,15 @@ nothing (timings are never tested).
 from __future__ import annotations
 
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
-from teamstudy.planning.chaski import compile_executive
-from teamstudy.planning.compiled_plan import compile_plan
+from teamstudy.planning.chaski import Decision, compile_executive
+from teamstudy.planning.compiled_plan import CompiledPlan, compile_plan
 from teamstudy.planning.errors import PlanningError
+from teamstudy.planning.execution import Event
 from teamstudy.planning.paper_plan import paper_plan
 from teamstudy.planning.plan import EqualPartnersPlan
 from teamstudy.planning.plan_generator import random_plan
@@ -48,7 +49,9 @@ class LatencyRow:
     note: str = ""
 
 
-def _row(plan: EqualPartnersPlan, name: str, compile_s: float, latencies: list[float], note: str) -> LatencyRow:
+def _row(
+    plan: EqualPartnersPlan, name: str, compile_s: float, latencies: list[float], note: str
+) -> LatencyRow:
     lat = np.asarray(latencies) if latencies else np.array([np.nan])
     return LatencyRow(
         plan.name,
@@ -64,11 +67,16 @@ def _row(plan: EqualPartnersPlan, name: str, compile_s: float, latencies: list[f
     )
 
 
-def _runs(compiled, decide: Callable, runs: int, max_decisions: int | None) -> tuple[list[float], str]:
+def _runs(
+    compiled: CompiledPlan,
+    decide: Callable[[Sequence[Event], float, str], Decision],
+    runs: int,
+    max_decisions: int | None,
+) -> tuple[list[float], str]:
     """Latencies of every decision over ``runs`` runs; a run the dispatcher cannot follow stops."""
     out: list[float] = []
 
-    def timed(events, now, robot):  # type: ignore[no-untyped-def]
+    def timed(events: Sequence[Event], now: float, robot: str) -> Decision:
         t0 = time.perf_counter()
         d = decide(events, now, robot)
         out.append(time.perf_counter() - t0)
@@ -87,7 +95,9 @@ def _plans(quick: bool) -> list[EqualPartnersPlan]:
     sizes = [(10, 2), (20, 3)] if quick else [(10, 2), (25, 3), (50, 4), (100, 2), (200, 3)]
     for n, agents in sizes:
         for seed in range(20):
-            plan = random_plan(seed, n_activities=n, n_agents=agents, density=min(0.25, 3.0 / n), slack=1.0)
+            plan = random_plan(
+                seed, n_activities=n, n_agents=agents, density=min(0.25, 3.0 / n), slack=1.0
+            )
             try:
                 compile_plan(plan)
             except PlanningError:
@@ -127,7 +137,9 @@ def latency_rows(*, quick: bool = False, baseline: bool = True) -> list[LatencyR
         compile_s = time.perf_counter() - t0
         lat, stopped = _runs(ex.compiled, ex.decide, 1 if big else runs, max_decisions)
         note = f"first {max_decisions} decisions" if big else ""
-        rows.append(_row(plan, "chaski", compile_s, lat, "; ".join(x for x in (note, stopped) if x)))
+        rows.append(
+            _row(plan, "chaski", compile_s, lat, "; ".join(x for x in (note, stopped) if x))
+        )
         if not baseline:
             continue
         t0 = time.perf_counter()
@@ -138,7 +150,9 @@ def latency_rows(*, quick: bool = False, baseline: bool = True) -> list[LatencyR
             continue
         compile_s = time.perf_counter() - t0
         dispatcher = TsamardinosDispatcher(components)
-        note = f"{components.size} components" + (f" (the first; more than {cap})" if components.truncated else "")
+        note = f"{components.size} components" + (
+            f" (the first; more than {cap})" if components.truncated else ""
+        )
         lat, stopped = _runs(ex.compiled, dispatcher.decide, 1 if big else runs, max_decisions)
         if stopped:
             note += f"; {stopped} (a human choice outside the kept components)"
@@ -148,8 +162,10 @@ def latency_rows(*, quick: bool = False, baseline: bool = True) -> list[LatencyR
 
 def latency_lines(rows: list[LatencyRow]) -> list[str]:
     """The rows as an aligned text table."""
-    head = f"{'plan':<22} {'acts':>4} {'agents':>6} {'dispatcher':<12} {'compile s':>9} {'n':>5} " \
-           f"{'median ms':>9} {'p99 ms':>8} {'<=250ms':>7}  note"
+    head = (
+        f"{'plan':<22} {'acts':>4} {'agents':>6} {'dispatcher':<12} {'compile s':>9} {'n':>5} "
+        f"{'median ms':>9} {'p99 ms':>8} {'<=250ms':>7}  note"
+    )
     lines = [head, "-" * len(head)]
     for r in rows:
         lines.append(

@@ -21,7 +21,14 @@ the tests; the study's task builds its own plan from its YAML.
 
 from __future__ import annotations
 
-from teamstudy.planning.plan import Activity, Agent, AtMostBetween, Duration, EqualPartnersPlan, Ordering
+from teamstudy.planning.plan import (
+    Activity,
+    Agent,
+    AtMostBetween,
+    Duration,
+    EqualPartnersPlan,
+    Ordering,
+)
 
 __all__ = ["BAG_FOR", "BUILDS", "paper_plan"]
 
@@ -47,12 +54,20 @@ BAG_FOR: dict[str, str] = {
 }
 HUMAN_RETRIEVAL = (15.0, 30.0)
 ROBOT_RETRIEVAL = (65.0, 120.0)
-STRUCTURE_ORDER = (("s1_base", "s1_middle"), ("s1_middle", "s1_top"), ("s2_base", "s2_top"),
-                   ("s3_base", "s3_middle"), ("s3_middle", "s3_top"), ("s1_top", "s3_base"),
-                   ("s2_top", "s3_base"))
+STRUCTURE_ORDER = (
+    ("s1_base", "s1_middle"),
+    ("s1_middle", "s1_top"),
+    ("s2_base", "s2_top"),
+    ("s3_base", "s3_middle"),
+    ("s3_middle", "s3_top"),
+    ("s1_top", "s3_base"),
+    ("s2_top", "s3_base"),
+)
 
 
-def paper_plan(*, time_scale: float = 1.0, human: str = "human", robot: str = "robot") -> EqualPartnersPlan:
+def paper_plan(
+    *, time_scale: float = 1.0, human: str = "human", robot: str = "robot"
+) -> EqualPartnersPlan:
     """The paper's plan, every duration multiplied by ``time_scale``.
 
     Returns
@@ -61,7 +76,9 @@ def paper_plan(*, time_scale: float = 1.0, human: str = "human", robot: str = "r
         14 activities (8 builds, 6 retrievals), 2 agents.
     """
     s = float(time_scale)
-    builds = tuple(Activity(n, (Duration(human, lo * s, hi * s),)) for n, (lo, hi) in BUILDS.items())
+    builds = tuple(
+        Activity(n, (Duration(human, lo * s, hi * s),)) for n, (lo, hi) in BUILDS.items()
+    )
     bags = tuple(
         Activity(
             n,

@@ -180,7 +180,10 @@ class EqualPartnersPlan:
             if not set(occ.activities) <= known:
                 raise InvalidPlan(f"occupancy {occ} names an unknown activity")
         for rule in self.at_most:
-            if rule.agent not in known_agents or not set(rule.counted) | set(rule.boundaries) <= known:
+            if (
+                rule.agent not in known_agents
+                or not set(rule.counted) | set(rule.boundaries) <= known
+            ):
                 raise InvalidPlan(f"rule {rule} names an unknown agent or activity")
             if rule.k < 0:
                 raise InvalidPlan(f"rule {rule}: k must be >= 0")
@@ -207,21 +210,37 @@ class EqualPartnersPlan:
             "activities": [
                 {
                     "name": a.name,
-                    "durations": [{"agent": d.agent, "lo": d.lo, "hi": _num(d.hi)} for d in a.durations],
+                    "durations": [
+                        {"agent": d.agent, "lo": d.lo, "hi": _num(d.hi)} for d in a.durations
+                    ],
                 }
                 for a in self.activities
             ],
             "orderings": [
-                {"before": o.before, "after": o.after, "min_gap": o.min_gap, "max_gap": _num(o.max_gap)}
+                {
+                    "before": o.before,
+                    "after": o.after,
+                    "min_gap": o.min_gap,
+                    "max_gap": _num(o.max_gap),
+                }
                 for o in self.orderings
             ],
             "deadlines": [
-                {"activity": d.activity, "latest_end": _num(d.latest_end), "earliest_begin": d.earliest_begin}
+                {
+                    "activity": d.activity,
+                    "latest_end": _num(d.latest_end),
+                    "earliest_begin": d.earliest_begin,
+                }
                 for d in self.deadlines
             ],
             "occupancy": [list(o.activities) for o in self.occupancy],
             "at_most": [
-                {"agent": r.agent, "counted": list(r.counted), "boundaries": list(r.boundaries), "k": r.k}
+                {
+                    "agent": r.agent,
+                    "counted": list(r.counted),
+                    "boundaries": list(r.boundaries),
+                    "k": r.k,
+                }
                 for r in self.at_most
             ],
         }
@@ -243,21 +262,35 @@ class EqualPartnersPlan:
                 activities=tuple(
                     Activity(
                         a["name"],
-                        tuple(Duration(d["agent"], float(d["lo"]), _val(d["hi"], INF)) for d in a["durations"]),
+                        tuple(
+                            Duration(d["agent"], float(d["lo"]), _val(d["hi"], INF))
+                            for d in a["durations"]
+                        ),
                     )
                     for a in data["activities"]
                 ),
                 orderings=tuple(
-                    Ordering(o["before"], o["after"], float(o.get("min_gap", 0.0)), _val(o.get("max_gap"), INF))
+                    Ordering(
+                        o["before"],
+                        o["after"],
+                        float(o.get("min_gap", 0.0)),
+                        _val(o.get("max_gap"), INF),
+                    )
                     for o in data.get("orderings", ())
                 ),
                 deadlines=tuple(
-                    Deadline(d["activity"], _val(d.get("latest_end"), INF), float(d.get("earliest_begin", 0.0)))
+                    Deadline(
+                        d["activity"],
+                        _val(d.get("latest_end"), INF),
+                        float(d.get("earliest_begin", 0.0)),
+                    )
                     for d in data.get("deadlines", ())
                 ),
                 occupancy=tuple(Occupancy(tuple(o)) for o in data.get("occupancy", ())),
                 at_most=tuple(
-                    AtMostBetween(r["agent"], tuple(r["counted"]), tuple(r["boundaries"]), int(r["k"]))
+                    AtMostBetween(
+                        r["agent"], tuple(r["counted"]), tuple(r["boundaries"]), int(r["k"])
+                    )
                     for r in data.get("at_most", ())
                 ),
             )

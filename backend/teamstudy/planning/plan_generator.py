@@ -14,7 +14,15 @@ from __future__ import annotations
 
 import numpy as np
 
-from teamstudy.planning.plan import Activity, Agent, AtMostBetween, Deadline, Duration, EqualPartnersPlan, Ordering
+from teamstudy.planning.plan import (
+    Activity,
+    Agent,
+    AtMostBetween,
+    Deadline,
+    Duration,
+    EqualPartnersPlan,
+    Ordering,
+)
 
 __all__ = ["random_plan"]
 
@@ -83,10 +91,10 @@ def random_plan(
         for i in earlier[:max_predecessors]:
             gap = float(rng.integers(0, 3)) if rng.random() < 0.3 else 0.0
             orderings.append(Ordering(f"a{i}", f"a{j}", gap))
-    rules = ()
+    rules: tuple[AtMostBetween, ...] = ()
     if with_rule and both and human_only:
         rules = (AtMostBetween("human", tuple(both), tuple(human_only), 1),)
-    deadlines = ()
+    deadlines: tuple[Deadline, ...] = ()
     if slack is not None:
         deadlines = (Deadline(f"a{n_activities - 1}", latest_end=float(np.ceil(slack * serial))),)
     return EqualPartnersPlan(

@@ -114,7 +114,9 @@ def simulate_team(
             changed = False
             steps += 1
             if max_decisions is not None and len(decisions) >= max_decisions:
-                return SimulatedRun(tuple(events), tuple(decisions), tuple(latencies), False, None, tuple(choices))
+                return SimulatedRun(
+                    tuple(events), tuple(decisions), tuple(latencies), False, None, tuple(choices)
+                )
             for r in robots:
                 for _ in range(4):
                     t0 = time.perf_counter()
@@ -138,8 +140,10 @@ def simulate_team(
                 a = compiled.activity_index(act)
                 g = compiled.agent_index(h)
                 lo, hi = float(compiled.lo[a, g]), float(compiled.hi[a, g])
-                took = float(rng.integers(int(math.ceil(lo)), int(math.floor(hi)) + 1)) if integer else float(
-                    rng.uniform(lo, hi)
+                took = (
+                    float(rng.integers(math.ceil(lo), math.floor(hi) + 1))
+                    if integer
+                    else float(rng.uniform(lo, hi))
                 )
                 if overrun > 0 and rng.random() < overrun:
                     took = math.ceil(1.5 * hi) if integer else 1.5 * hi
@@ -149,9 +153,17 @@ def simulate_team(
                 changed = True
                 state = rebuild(compiled, events, now)
         if rebuild(compiled, events, now).finished:
-            return SimulatedRun(tuple(events), tuple(decisions), tuple(latencies), True, None, tuple(choices))
-        upcoming = [t for _, t in human_end.values()] + [t for t in robot_wake.values() if t is not None and t > now]
+            return SimulatedRun(
+                tuple(events), tuple(decisions), tuple(latencies), True, None, tuple(choices)
+            )
+        upcoming = [t for _, t in human_end.values()] + [
+            t for t in robot_wake.values() if t is not None and t > now
+        ]
         if not upcoming:
-            return SimulatedRun(tuple(events), tuple(decisions), tuple(latencies), False, now, tuple(choices))
+            return SimulatedRun(
+                tuple(events), tuple(decisions), tuple(latencies), False, now, tuple(choices)
+            )
         now = max(now, min(upcoming))
-    return SimulatedRun(tuple(events), tuple(decisions), tuple(latencies), False, now, tuple(choices))
+    return SimulatedRun(
+        tuple(events), tuple(decisions), tuple(latencies), False, now, tuple(choices)
+    )

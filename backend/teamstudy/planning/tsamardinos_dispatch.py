@@ -30,11 +30,19 @@ import itertools
 import math
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
 
 from teamstudy.planning.chaski import Candidate, Decision
-from teamstudy.planning.compiled_plan import START, CompiledPlan, begin_point, compile_plan, end_point, rule_counts_after
+from teamstudy.planning.compiled_plan import (
+    START,
+    CompiledPlan,
+    begin_point,
+    compile_plan,
+    end_point,
+    rule_counts_after,
+)
 from teamstudy.planning.errors import IllegalUpdate, PlanningError
 from teamstudy.planning.execution import Event
 from teamstudy.planning.plan import EqualPartnersPlan
@@ -135,25 +143,38 @@ def enumerate_components(
     eligible = [list(map(int, np.nonzero(c.eligible[a])[0])) for a in range(n_act)]
     humans = [int(h) for h in np.nonzero(c.human)[0]]
 
-    def components() -> Iterator[tuple[tuple[int, ...], tuple[tuple[int, ...], ...], tuple[tuple[int, ...], ...]]]:
+    def components() -> Iterator[
+        tuple[tuple[int, ...], tuple[tuple[int, ...], ...], tuple[tuple[int, ...], ...]]
+    ]:
         for assign in itertools.product(*eligible):
-            per_agent = []
+            per_agent: list[list[tuple[int, ...]]] = []
             for g in range(n_ag):
                 mine = frozenset(a for a in range(n_act) if assign[a] == g)
-                seqs = list(itertools.islice(_linear_extensions(mine, pred, c, g, (0,) * len(c.rules)), max_components))
+                seqs = list(
+                    itertools.islice(
+                        _linear_extensions(mine, pred, c, g, (0,) * len(c.rules)), max_components
+                    )
+                )
                 if not seqs:
                     break
                 per_agent.append(seqs)
             else:
                 occ_orders = [
-                    list(itertools.islice(_linear_extensions(frozenset(map(int, occ)), pred), max_components))
+                    list(
+                        itertools.islice(
+                            _linear_extensions(frozenset(map(int, occ)), pred), max_components
+                        )
+                    )
                     for occ in c.occupancy
                 ]
-                for seqs in itertools.product(*per_agent):
-                    for occ in itertools.product(*occ_orders):
-                        yield assign, seqs, occ
+                for agent_orders in itertools.product(*per_agent):
+                    for occ_order in itertools.product(*occ_orders):
+                        yield assign, agent_orders, occ_order
 
-    kept_assign, kept_pos, kept_gaps, kept_d = [], [], [], []
+    kept_assign: list[np.ndarray] = []
+    kept_pos: list[np.ndarray] = []
+    kept_gaps: list[np.ndarray] = []
+    kept_d: list[np.ndarray] = []
     enumerated, truncated = 0, False
     max_gaps = max(1, n_act + 1)
     gen = components()
@@ -179,7 +200,7 @@ def enumerate_components(
             for g, seq in enumerate(seqs):
                 pos[k, list(seq)] = np.arange(len(seq))
             for order in (*seqs, *occ):
-                for x, y in zip(order, order[1:]):
+                for x, y in itertools.pairwise(order):
                     seq_k.append(k)
                     seq_u.append(2 * y + 1)
                     seq_v.append(2 * x + 2)
@@ -198,10 +219,12 @@ def enumerate_components(
             np.minimum(d, d[:, :, p, None] + d[:, None, p, :], out=d)
         ok = (np.diagonal(d, axis1=1, axis2=2) >= -TOLERANCE).all(axis=1)
         idx = np.nonzero(ok)[0]
-        room = max_components - sum(len(x) for x in kept_assign)
+        room = max_components - sum(int(x.shape[0]) for x in kept_assign)
         if len(idx) > room:
             idx, truncated = idx[:room], True
-        kept_assign.append(np.array([batch[i][0] for i in idx], dtype=np.int16).reshape(len(idx), n_act))
+        kept_assign.append(
+            np.array([batch[i][0] for i in idx], dtype=np.int16).reshape(len(idx), n_act)
+        )
         kept_pos.append(pos[idx])
         kept_gaps.append(gaps[idx])
         kept_d.append(d[idx].astype(np.float32))
@@ -237,9 +260,13 @@ class TsamardinosDispatcher:
         self._reset()
 
     @classmethod
-    def compile(cls, plan: EqualPartnersPlan, *, max_components: int = 200_000, quantum: float = 1.0) -> TsamardinosDispatcher:
+    def compile(
+        cls, plan: EqualPartnersPlan, *, max_components: int = 200_000, quantum: float = 1.0
+    ) -> TsamardinosDispatcher:
         """Compile ``plan`` and enumerate its components."""
-        return cls(enumerate_components(compile_plan(plan), max_components=max_components), quantum=quantum)
+        return cls(
+            enumerate_components(compile_plan(plan), max_components=max_components), quantum=quantum
+        )
 
     def _reset(self) -> None:
         cs = self.components
@@ -297,7 +324,7 @@ class TsamardinosDispatcher:
         alive = np.nonzero(self.alive)[0]
         d = self.components.apsp
         for start in range(0, len(alive), chunk):
-            rows = alive[start:start + chunk]
+            rows = alive[start : start + chunk]
             sub = d[rows][:, un][:, :, un]
             lb = np.maximum(self.lb[np.ix_(rows, un)], now - sub.min(axis=2))
             self.lb[np.ix_(rows, un)] = lb
@@ -331,7 +358,7 @@ class TsamardinosDispatcher:
         events = list(events)
         if events[: len(self.seen)] != self.seen:
             self._reset()
-        for ev in events[len(self.seen):]:
+        for ev in events[len(self.seen) :]:
             self.observe(ev)
         self._advance(now)
         c = self.compiled
@@ -344,25 +371,41 @@ class TsamardinosDispatcher:
             e = end_point(x)
             lo_e = float(self.lb[self.alive, e].min()) if self.alive.any() else INF
             wake = min(lo_e, now + self.quantum) if lo_e > now + TOLERANCE else now + self.quantum
-            steps = [("wait", wake, INF)]
+            steps: list[tuple[Literal["end", "wait"], float, float]] = [("wait", wake, INF)]
             if lo_e <= now + TOLERANCE:
                 steps.insert(0, ("end", now, now))
             for action, t_lo, t_hi in steps:
-                mask = self.alive & (self.lb[:, e] <= t_hi + TOLERANCE) & (self.ub[:, e] >= t_lo - TOLERANCE)
+                mask = (
+                    self.alive
+                    & (self.lb[:, e] <= t_hi + TOLERANCE)
+                    & (self.ub[:, e] >= t_lo - TOLERANCE)
+                )
                 lb, ub = self.lb.copy(), self.ub.copy()
                 if action == "end":
                     self._fix(mask, e, now, lb, ub)
                 else:
                     lb[:, e] = np.maximum(lb[:, e], t_lo)
                 bound = self._bounds(mask, lb, ub, now)
-                cands.append(Candidate(action, c.activities[x] if action == "end" else None, bound, not math.isinf(bound), True))
+                cands.append(
+                    Candidate(
+                        action,
+                        c.activities[x] if action == "end" else None,
+                        bound,
+                        not math.isinf(bound),
+                        True,
+                    )
+                )
         else:
             cs = self.components
             for a in range(c.n_activities):
                 if self.agent_of[a] >= 0 or not c.eligible[a, r]:
                     continue
                 b = begin_point(a)
-                mask = self.alive & (cs.assignment[:, a] == r) & (cs.position[:, a] == self.next_pos[:, r])
+                mask = (
+                    self.alive
+                    & (cs.assignment[:, a] == r)
+                    & (cs.position[:, a] == self.next_pos[:, r])
+                )
                 mask &= (self.lb[:, b] <= now + TOLERANCE) & (self.ub[:, b] >= now - TOLERANCE)
                 # Enabled in the component: no unexecuted point is forced at or before b.
                 others = np.nonzero(~self.executed)[0]
@@ -374,7 +417,9 @@ class TsamardinosDispatcher:
                 lb, ub = self.lb.copy(), self.ub.copy()
                 self._fix(mask, b, now, lb, ub)
                 bound = self._bounds(mask, lb, ub, now)
-                cands.append(Candidate("begin", c.activities[a], bound, not math.isinf(bound), True))
+                cands.append(
+                    Candidate("begin", c.activities[a], bound, not math.isinf(bound), True)
+                )
             lb = self.lb.copy()
             robot_next = self.alive.copy()
             has_work = bool(((self.agent_of < 0) & c.eligible[:, r]).any())
@@ -391,8 +436,14 @@ class TsamardinosDispatcher:
         order = {name: i for i, name in enumerate(c.activities)}
         feasible = [i for i, cand in enumerate(cands) if cand.feasible]
         choice = (
-            min(feasible, key=lambda i: (round(cands[i].idle_bound, 6), cands[i].action == "wait",
-                                         order.get(cands[i].activity or "", len(order))))
+            min(
+                feasible,
+                key=lambda i: (
+                    round(cands[i].idle_bound, 6),
+                    cands[i].action == "wait",
+                    order.get(cands[i].activity or "", len(order)),
+                ),
+            )
             if feasible
             else len(cands) - 1
         )
@@ -403,5 +454,14 @@ class TsamardinosDispatcher:
             next_at = now
         else:
             next_at = None if math.isinf(wake) else wake
-        return Decision(now, robot, chosen.action, chosen.activity, next_at, tuple(cands), choice, (), bool(feasible))
-
+        return Decision(
+            now,
+            robot,
+            chosen.action,
+            chosen.activity,
+            next_at,
+            tuple(cands),
+            choice,
+            (),
+            bool(feasible),
+        )

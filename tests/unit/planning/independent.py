@@ -7,6 +7,7 @@ a plain triple-loop Floyd-Warshall.
 
 from __future__ import annotations
 
+import itertools
 import math
 
 INF = math.inf
@@ -26,8 +27,7 @@ def apsp(w):
             if dik == INF:
                 continue
             for j in range(n):
-                if dik + d[k][j] < d[i][j]:
-                    d[i][j] = dik + d[k][j]
+                d[i][j] = min(d[i][j], dik + d[k][j])
     if any(d[i][i] < -1e-9 for i in range(n)):
         return None
     return d
@@ -78,10 +78,12 @@ def violations(plan, events, *, eps=1e-6):
     by_agent = {}
     for name, (agent, b, e) in iv.items():
         by_agent.setdefault(agent, []).append((b, e, name))
-    groups = list(by_agent.values()) + [[(iv[n][1], iv[n][2], n) for n in occ] for occ in plan["occupancy"]]
+    groups = list(by_agent.values()) + [
+        [(iv[n][1], iv[n][2], n) for n in occ] for occ in plan["occupancy"]
+    ]
     for group in groups:
         group = sorted(group)
-        for (b1, e1, n1), (b2, e2, n2) in zip(group, group[1:]):
+        for (b1, e1, n1), (b2, e2, n2) in itertools.pairwise(group):
             if b2 < e1 - eps:
                 bad.append(f"{n1} and {n2} overlap")
     for rule in plan["at_most"]:
@@ -109,7 +111,9 @@ def completion_exists(plan, events, now, *, horizon=None, not_before=None, end_a
     iv = intervals(events)
     acts = plan["activities"]
     agents = [a["name"] for a in plan["agents"]]
-    big = int(sum(max(_hi(d["hi"]) if d["hi"] is not None else 0 for d in a["durations"]) for a in acts))
+    big = int(
+        sum(max(_hi(d["hi"]) if d["hi"] is not None else 0 for d in a["durations"]) for a in acts)
+    )
     big += int(now) + 1 + int(sum(o["min_gap"] for o in plan["orderings"]))
     for a in acts:
         for d in a["durations"]:
@@ -156,9 +160,9 @@ def completion_exists(plan, events, now, *, horizon=None, not_before=None, end_a
     for g, t in (not_before or {}).items():
         for a in acts:
             if a["name"] not in iv and (a["name"], g) in pres:
-                m.Add(s[a["name"]] >= int(math.ceil(t))).OnlyEnforceIf(pres[a["name"], g])
+                m.Add(s[a["name"]] >= math.ceil(t)).OnlyEnforceIf(pres[a["name"], g])
     for n, t in (end_at_least or {}).items():
-        m.Add(e[n] >= int(math.ceil(t)))
+        m.Add(e[n] >= math.ceil(t))
     for occ in plan["occupancy"]:
         m.AddNoOverlap([ivs[n] for n in occ])
     for o in plan["orderings"]:
@@ -170,8 +174,8 @@ def completion_exists(plan, events, now, *, horizon=None, not_before=None, end_a
             m.Add(e[dl["activity"]] <= int(dl["latest_end"]))
         m.Add(s[dl["activity"]] >= int(dl["earliest_begin"]))
     if plan["horizon"] is not None:
-        for n in e:
-            m.Add(e[n] <= int(plan["horizon"]))
+        for end in e.values():
+            m.Add(end <= int(plan["horizon"]))
     for r, rule in enumerate(plan["at_most"]):
         h = rule["agent"]
         zs_of = {}
@@ -293,7 +297,7 @@ def human_idle(d, anchor, offset, items, finish):
         best[j] = best[j - 1]
         for i in range(j):
             sep = -d[q[j - 1]][p[i]] - (offset if i == 0 else 0.0)
-            s = max(0.0, sep - sum(his[i:j - 1]))
+            s = max(0.0, sep - sum(his[i : j - 1]))
             best[j] = max(best[j], best[i] + s)
     return best[m + 1]
 
@@ -326,17 +330,19 @@ def brute_force_bound(plan, events, now, *, robot, action, activity=None, wake=N
                 continue
             w, pts = state_graph(plan, events, now, dict(zip(perm, who)))
 
-            def edge(u, v, x):
+            def edge(u, v, x, w=w, pts=pts):
                 w[pts[u]][pts[v]] = min(w[pts[u]][pts[v]], x)
 
             for g, seq in seqs.items():
-                for x, y in zip(seq, seq[1:]):
+                for x, y in itertools.pairwise(seq):
                     edge(y + ".begin", x + ".end", 0.0)
             for occ in plan["occupancy"]:
-                order = sorted((n for n in occ if n in iv), key=lambda n: iv[n][1]) + [n for n in perm if n in occ]
-                for x, y in zip(order, order[1:]):
+                order = sorted((n for n in occ if n in iv), key=lambda n: iv[n][1]) + [
+                    n for n in perm if n in occ
+                ]
+                for x, y in itertools.pairwise(order):
                     edge(y + ".begin", x + ".end", 0.0)
-            for x, y in zip(perm, perm[1:]):
+            for x, y in itertools.pairwise(perm):
                 edge(y + ".begin", x + ".begin", 0.0)
             if action == "begin":
                 edge("start", activity + ".begin", now)

@@ -3,11 +3,12 @@
 from __future__ import annotations
 
 import numpy as np
-
 from teamstudy.planning.stn import STN, Constraint
 
 
-def random_stn(seed: int, n: int = 5, *, p_edge: float = 0.5, rigid: float = 0.1) -> tuple[STN, np.ndarray]:
+def random_stn(
+    seed: int, n: int = 5, *, p_edge: float = 0.5, rigid: float = 0.1
+) -> tuple[STN, np.ndarray]:
     """An STN over ``Z, P1..Pn`` that the hidden integer schedule (returned) satisfies."""
     rng = np.random.default_rng(seed)
     names = ("Z", *(f"P{i}" for i in range(1, n + 1)))
@@ -20,5 +21,9 @@ def random_stn(seed: int, n: int = 5, *, p_edge: float = 0.5, rigid: float = 0.1
                 if rng.random() < rigid:
                     cons.append(Constraint(names[i], names[j], gap, gap))
                 else:
-                    cons.append(Constraint(names[i], names[j], gap - rng.integers(0, 8), gap + rng.integers(0, 8)))
+                    cons.append(
+                        Constraint(
+                            names[i], names[j], gap - rng.integers(0, 8), gap + rng.integers(0, 8)
+                        )
+                    )
     return STN(names, tuple(cons)), t

@@ -37,13 +37,24 @@ BUILD_ORDER = [
 
 def paper_plan_json() -> dict:
     """The plan in the JSON form of ``EqualPartnersPlan.to_json``."""
-    activities = [{"name": n, "durations": [{"agent": "human", "lo": lo, "hi": hi}]} for n, (lo, hi) in HUMAN_BUILDS.items()]
+    activities = [
+        {"name": n, "durations": [{"agent": "human", "lo": lo, "hi": hi}]}
+        for n, (lo, hi) in HUMAN_BUILDS.items()
+    ]
     activities += [
-        {"name": n, "durations": [{"agent": "human", "lo": 15, "hi": 30}, {"agent": "robot", "lo": 65, "hi": 120}]}
+        {
+            "name": n,
+            "durations": [
+                {"agent": "human", "lo": 15, "hi": 30},
+                {"agent": "robot", "lo": 65, "hi": 120},
+            ],
+        }
         for n in BAGS
     ]
     orderings = [{"before": a, "after": b, "min_gap": 0, "max_gap": None} for a, b in BUILD_ORDER]
-    orderings += [{"before": bag, "after": part, "min_gap": 0, "max_gap": None} for bag, part in BAGS.items()]
+    orderings += [
+        {"before": bag, "after": part, "min_gap": 0, "max_gap": None} for bag, part in BAGS.items()
+    ]
     return {
         "name": "chaski-paper",
         "horizon": None,
@@ -53,5 +64,12 @@ def paper_plan_json() -> dict:
         "deadlines": [],
         "occupancy": [],
         # Rule 2: at most one bag between the completions of structures (so the robot fetches >= 3).
-        "at_most": [{"agent": "human", "counted": list(BAGS), "boundaries": ["s1_top", "s2_top", "s3_top"], "k": 1}],
+        "at_most": [
+            {
+                "agent": "human",
+                "counted": list(BAGS),
+                "boundaries": ["s1_top", "s2_top", "s3_top"],
+                "k": 1,
+            }
+        ],
     }

@@ -5,7 +5,6 @@ import math
 
 import numpy as np
 import pytest
-
 from teamstudy.planning.chaski import compile_executive
 from teamstudy.planning.errors import IllegalUpdate, PlanningError
 from teamstudy.planning.execution import Event
@@ -89,7 +88,12 @@ def test_overrun_is_accepted_and_reported() -> None:
     assert d.action == "end"
     events += [Event(20, R, "D", "end"), Event(22, H, "A", "end")]
     d = ex.decide(events, 22.0, R)
-    assert d.replanned[0] == {"activity": "A", "bound": "upper", "planned": [10.0, 10.0], "realised": 22.0}
+    assert d.replanned[0] == {
+        "activity": "A",
+        "bound": "upper",
+        "planned": [10.0, 10.0],
+        "realised": 22.0,
+    }
     # Now the human is free and B is left: robot B (22-26) leaves the human idle 23-26 after E;
     # the human fetching B takes 2 s and idles not at all, so the robot waits.
     got = {(c.action, c.activity): c.idle_bound for c in d.candidates}
@@ -145,7 +149,7 @@ def recorded_runs(plan, seeds, **kw):
     for seed in seeds:
         calls = []
 
-        def decide(events, now, robot):
+        def decide(events, now, robot, calls=calls):
             d = ex.decide(events, now, robot)
             calls.append((list(events), now, robot, d))
             return d
@@ -178,15 +182,29 @@ def test_bounds_match_brute_force_and_the_choice_is_the_smallest(plan: EqualPart
             begun = {e["activity"] for e in evs}
             if len(plan.activities) - len(begun) > 4 or d.replanned:
                 continue
-            busy = [e["activity"] for e in evs if e["agent"] == robot and e["kind"] == "begin"
-                    and not any(f["activity"] == e["activity"] and f["kind"] == "end" for f in evs)]
+            busy = [
+                e["activity"]
+                for e in evs
+                if e["agent"] == robot
+                and e["kind"] == "begin"
+                and not any(f["activity"] == e["activity"] and f["kind"] == "end" for f in evs)
+            ]
             for c in d.candidates:
                 assert c.exact
                 if c.action == "wait":
-                    ref = brute_force_bound(data, evs, now, robot=robot, action="wait",
-                                            activity=busy[0] if busy else None, wake=c.until)
+                    ref = brute_force_bound(
+                        data,
+                        evs,
+                        now,
+                        robot=robot,
+                        action="wait",
+                        activity=busy[0] if busy else None,
+                        wake=c.until,
+                    )
                 else:
-                    ref = brute_force_bound(data, evs, now, robot=robot, action=c.action, activity=c.activity)
+                    ref = brute_force_bound(
+                        data, evs, now, robot=robot, action=c.action, activity=c.activity
+                    )
                 assert c.feasible == (ref < math.inf)
                 if c.feasible:
                     assert c.idle_bound == pytest.approx(ref)

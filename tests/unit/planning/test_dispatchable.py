@@ -4,7 +4,6 @@ import math
 
 import numpy as np
 import pytest
-
 from teamstudy.planning.dispatchable import minimal_dispatchable_network
 from teamstudy.planning.stn import STN, Constraint, distance_graph
 
@@ -17,9 +16,18 @@ INF = math.inf
 def test_triangle_with_a_dominated_lower_edge() -> None:
     # A->B [1,5], B->C [2,4], A->C [0,8]. APSP: AC 8, CA -3, AB 5, BA -1, BC 4, CB -2.
     # CA (-3) = CB (-2) + BA (-1) and CB is negative: lower-dominated. AC 8 != AB + BC = 9: kept.
-    stn = STN(("A", "B", "C"), (Constraint("A", "B", 1, 5), Constraint("B", "C", 2, 4), Constraint("A", "C", 0, 8)))
+    stn = STN(
+        ("A", "B", "C"),
+        (Constraint("A", "B", 1, 5), Constraint("B", "C", 2, 4), Constraint("A", "C", 0, 8)),
+    )
     net = minimal_dispatchable_network(stn)
-    assert net.edge_list() == [("A", "B", 5.0), ("A", "C", 8.0), ("B", "A", -1.0), ("B", "C", 4.0), ("C", "B", -2.0)]
+    assert net.edge_list() == [
+        ("A", "B", 5.0),
+        ("A", "C", 8.0),
+        ("B", "A", -1.0),
+        ("B", "C", 4.0),
+        ("C", "B", -2.0),
+    ]
 
 
 def test_chain_drops_the_implied_upper_and_zero_edges() -> None:

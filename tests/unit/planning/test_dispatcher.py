@@ -4,7 +4,6 @@ import math
 
 import numpy as np
 import pytest
-
 from teamstudy.planning.dispatchable import DispatchableNetwork, minimal_dispatchable_network
 from teamstudy.planning.dispatcher import enabled, execute, live, start_dispatch
 from teamstudy.planning.errors import NotDispatchable
@@ -52,7 +51,11 @@ def greedy_runs(net: DispatchableNetwork, seed: int, runs: int = 30):
             p = int(rng.choice(ok))
             lo = max(state.lb[p], state.now)
             hi = min(state.ub[p], deadline)
-            t = float(rng.integers(int(math.ceil(lo)), int(math.floor(hi)) + 1)) if hi >= math.ceil(lo) else lo
+            t = (
+                float(rng.integers(math.ceil(lo), math.floor(hi) + 1))
+                if hi >= math.ceil(lo)
+                else lo
+            )
             assert live(net, state, t)[p]
             state = execute(net, state, p, t)
             trace.append((p, t, state))
@@ -76,7 +79,10 @@ def test_upper_bound_through_an_unexecuted_dominating_point_is_sound_not_exact()
     # A->B [0,5], C-B in [-3,5], A->C [0,10]: A->C (10 = 5 + 5) is dominated by B->C, and B need
     # not precede C. After A at 0 the exact window of C is [0, 10]; locally only [0, inf] is known
     # until B executes (it is due by 5); then the bound is exact.
-    stn = STN(("A", "B", "C"), (Constraint("A", "B", 0, 5), Constraint("B", "C", -3, 5), Constraint("A", "C", 0, 10)))
+    stn = STN(
+        ("A", "B", "C"),
+        (Constraint("A", "B", 0, 5), Constraint("B", "C", -3, 5), Constraint("A", "C", 0, 10)),
+    )
     net = minimal_dispatchable_network(stn)
     state = execute(net, start_dispatch(net), "A", 0.0)
     assert enabled(net, state)[2] and state.lb[2] == 0.0 and state.ub[2] == INF
@@ -110,7 +116,9 @@ def test_minimal_network_dispatch_is_correct_and_windows_sound(seed: int) -> Non
             lb, ub = exact_windows(stn, times)
             en = enabled(net, state)
             # Lower bounds of enabled points, raised to now, are exact; upper bounds never cut.
-            np.testing.assert_allclose(np.maximum(state.lb[en], state.now), np.maximum(lb[en], state.now))
+            np.testing.assert_allclose(
+                np.maximum(state.lb[en], state.now), np.maximum(lb[en], state.now)
+            )
             assert (state.ub >= ub - 1e-9).all()
             assert (state.lb <= lb + 1e-9).all()
         final = trace[-1][2].times

@@ -3,7 +3,6 @@
 import json
 
 import pytest
-
 from teamstudy.planning.compiled_plan import compile_plan
 from teamstudy.planning.errors import IllegalUpdate
 from teamstudy.planning.execution import Event, rebuild
@@ -22,7 +21,11 @@ def test_event_json_round_trip() -> None:
 
 def test_rebuild_by_hand() -> None:
     c = compile_plan(paper_plan())
-    events = [Event(0, H, "s1_base", "begin"), Event(0, R, "bag_blue_squares", "begin"), Event(50, H, "s1_base", "end")]
+    events = [
+        Event(0, H, "s1_base", "begin"),
+        Event(0, R, "bag_blue_squares", "begin"),
+        Event(50, H, "s1_base", "end"),
+    ]
     state = rebuild(c, events, 60.0)
     assert state.in_progress(c.agent_index(R)) == c.activity_index("bag_blue_squares")
     assert state.in_progress(c.agent_index(H)) == -1
@@ -35,8 +38,11 @@ def test_rebuild_by_hand() -> None:
 
 def test_rule_2_is_enforced_on_updates() -> None:
     c = compile_plan(paper_plan())
-    events = [Event(0, H, "bag_blue_squares", "begin"), Event(15, H, "bag_blue_squares", "end"),
-              Event(15, H, "bag_green_rectangles", "begin")]
+    events = [
+        Event(0, H, "bag_blue_squares", "begin"),
+        Event(15, H, "bag_blue_squares", "end"),
+        Event(15, H, "bag_green_rectangles", "begin"),
+    ]
     with pytest.raises(IllegalUpdate, match="rule"):
         rebuild(c, events, 15.0)
 
@@ -50,7 +56,9 @@ def test_occupancy_sets_are_enforced_on_updates() -> None:
     c = compile_plan(plan)
     with pytest.raises(IllegalUpdate, match="overlaps"):
         rebuild(c, [Event(0, H, "A", "begin"), Event(1, R, "B", "begin")], 1.0)
-    state = rebuild(c, [Event(0, H, "A", "begin"), Event(2, H, "A", "end"), Event(2, R, "B", "begin")], 2.0)
+    state = rebuild(
+        c, [Event(0, H, "A", "begin"), Event(2, H, "A", "end"), Event(2, R, "B", "begin")], 2.0
+    )
     assert state.window(c.points.index("B.end")) == (3.0, 7.0)
 
 
@@ -60,7 +68,9 @@ def test_overruns_are_relaxed_and_listed() -> None:
         rebuild(c, [Event(0, H, "s3_base", "begin")], 10.0)
     assert rebuild(c, [Event(0, H, "s1_base", "begin")], 70.0).relaxed == ()  # within 45..80
     state = rebuild(c, [Event(0, H, "s1_base", "begin")], 100.0)  # planned 45..80
-    assert state.relaxed == ({"activity": "s1_base", "bound": "upper", "planned": [45.0, 80.0], "running_for": 100.0},)
+    assert state.relaxed == (
+        {"activity": "s1_base", "bound": "upper", "planned": [45.0, 80.0], "running_for": 100.0},
+    )
     assert state.window(c.points.index("s1_base.end"))[0] == 100.0
     state = rebuild(c, [Event(0, H, "s1_base", "begin"), Event(30, H, "s1_base", "end")], 30.0)
     assert state.relaxed[0]["bound"] == "lower" and state.relaxed[0]["realised"] == 30.0

@@ -9,7 +9,6 @@ stops short stops where CP-SAT finds no completion, i.e. a human's move closed e
 """
 
 import pytest
-
 from teamstudy.planning.chaski import compile_executive
 from teamstudy.planning.errors import PlanningError
 from teamstudy.planning.plan_generator import random_plan
@@ -17,8 +16,12 @@ from teamstudy.planning.team_simulation import simulate_team
 
 from tests.unit.planning.independent import completion_exists, violations
 
-CASES = [(seed, n, agents) for seed, (n, agents) in enumerate([(5, 2), (6, 3), (7, 2), (8, 3), (9, 2), (10, 3),
-                                                                 (12, 2), (6, 2), (8, 2), (11, 3)])]
+CASES = [
+    (seed, n, agents)
+    for seed, (n, agents) in enumerate(
+        [(5, 2), (6, 3), (7, 2), (8, 3), (9, 2), (10, 3), (12, 2), (6, 2), (8, 2), (11, 3)]
+    )
+]
 
 
 def plan_for(seed: int, n: int, agents: int):
@@ -39,14 +42,23 @@ def test_runs_are_correct_and_never_dead_ends(seed: int, n: int, agents: int) ->
     for run_seed in range(2):
         checks = []
 
-        def decide(events, now, robot):
+        def decide(events, now, robot, checks=checks):
             d = ex.decide(events, now, robot)
             before = [e.to_json() for e in events]
             after = before + ([d.event().to_json()] if d.event() else [])
-            busy = [e["activity"] for e in before if e["agent"] == robot and e["kind"] == "begin"
-                    and not any(f["activity"] == e["activity"] and f["kind"] == "end" for f in before)]
+            busy = [
+                e["activity"]
+                for e in before
+                if e["agent"] == robot
+                and e["kind"] == "begin"
+                and not any(f["activity"] == e["activity"] and f["kind"] == "end" for f in before)
+            ]
             if d.action == "wait" and d.next_decision_at is not None:
-                kw = {"end_at_least": {busy[0]: d.next_decision_at}} if busy else {"not_before": {robot: d.next_decision_at}}
+                kw = (
+                    {"end_at_least": {busy[0]: d.next_decision_at}}
+                    if busy
+                    else {"not_before": {robot: d.next_decision_at}}
+                )
             else:
                 kw = {}
             checks.append((before, after, now, kw, d))
@@ -56,7 +68,9 @@ def test_runs_are_correct_and_never_dead_ends(seed: int, n: int, agents: int) ->
         for before, after, now, kw, d in checks:
             if completion_exists(data, before, now):
                 assert d.completable
-                assert completion_exists(data, after, now, **kw), f"decision {d.to_json()} closed every way out"
+                assert completion_exists(data, after, now, **kw), (
+                    f"decision {d.to_json()} closed every way out"
+                )
         evs = [e.to_json() for e in run.events]
         if run.finished:
             finished += 1
@@ -77,7 +91,9 @@ def test_runs_with_overruns_replan_and_still_finish(seed: int) -> None:
     assert run.finished
     evs = [e.to_json() for e in run.events]
     humans = {a["name"] for a in data["agents"] if a["human"]}
-    robot_only = [v for v in violations(data_no_deadlines, evs) if not any(f"by {h}" in v for h in humans)]
+    robot_only = [
+        v for v in violations(data_no_deadlines, evs) if not any(f"by {h}" in v for h in humans)
+    ]
     # Only the humans' own overruns break bounds.
     assert all("took" in v for v in robot_only)
     late = {e["activity"] for e in evs if e["agent"] in humans}

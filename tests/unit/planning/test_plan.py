@@ -4,11 +4,19 @@ import json
 import math
 
 import pytest
-
 from teamstudy.planning.compiled_plan import compile_plan
 from teamstudy.planning.errors import InconsistentNetwork, InvalidPlan
 from teamstudy.planning.paper_plan import paper_plan
-from teamstudy.planning.plan import Activity, Agent, AtMostBetween, Deadline, Duration, EqualPartnersPlan, Ordering, Occupancy
+from teamstudy.planning.plan import (
+    Activity,
+    Agent,
+    AtMostBetween,
+    Deadline,
+    Duration,
+    EqualPartnersPlan,
+    Occupancy,
+    Ordering,
+)
 from teamstudy.planning.plan_generator import random_plan
 
 from tests.unit.planning.paper_plan import paper_plan_json
@@ -17,7 +25,10 @@ H, R = Agent("human", True), Agent("robot")
 
 
 def small(**kw) -> EqualPartnersPlan:
-    acts = (Activity("A", (Duration("human", 1, 2),)), Activity("B", (Duration("human", 1, 2), Duration("robot", 3, 4))))
+    acts = (
+        Activity("A", (Duration("human", 1, 2),)),
+        Activity("B", (Duration("human", 1, 2), Duration("robot", 3, 4))),
+    )
     return EqualPartnersPlan(agents=(H, R), activities=acts, **kw)
 
 
@@ -31,10 +42,20 @@ def test_paper_plan_is_table_1() -> None:
     assert paper_plan(time_scale=0.5).activity("s3_top").bounds("human") == (12.5, 35)
 
 
-@pytest.mark.parametrize("plan", [paper_plan(), *(random_plan(s, n_activities=9, n_agents=3) for s in range(5)),
-                                  small(deadlines=(Deadline("A", 5.0, 1.0),), occupancy=(Occupancy(("A", "B")),),
-                                        at_most=(AtMostBetween("human", ("B",), ("A",), 1),), horizon=9.0,
-                                        orderings=(Ordering("A", "B", 1.0, 4.0),))])
+@pytest.mark.parametrize(
+    "plan",
+    [
+        paper_plan(),
+        *(random_plan(s, n_activities=9, n_agents=3) for s in range(5)),
+        small(
+            deadlines=(Deadline("A", 5.0, 1.0),),
+            occupancy=(Occupancy(("A", "B")),),
+            at_most=(AtMostBetween("human", ("B",), ("A",), 1),),
+            horizon=9.0,
+            orderings=(Ordering("A", "B", 1.0, 4.0),),
+        ),
+    ],
+)
 def test_json_round_trip(plan: EqualPartnersPlan) -> None:
     text = json.dumps(plan.to_json(), allow_nan=False)
     assert EqualPartnersPlan.from_json(json.loads(text)) == plan

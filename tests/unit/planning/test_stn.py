@@ -5,9 +5,14 @@ import math
 import numpy as np
 import pytest
 from scipy.sparse.csgraph import csgraph_from_dense, floyd_warshall
-
 from teamstudy.planning.errors import InconsistentNetwork, PlanningError
-from teamstudy.planning.stn import STN, Constraint, all_pairs_shortest_paths, distance_graph, tighten
+from teamstudy.planning.stn import (
+    STN,
+    Constraint,
+    all_pairs_shortest_paths,
+    distance_graph,
+    tighten,
+)
 
 from tests.unit.planning.independent import apsp
 
@@ -16,7 +21,10 @@ INF = math.inf
 
 def chain() -> STN:
     # A -> B in [1, 5], B -> C in [2, 4], A -> C in [0, 8]
-    return STN(("A", "B", "C"), (Constraint("A", "B", 1, 5), Constraint("B", "C", 2, 4), Constraint("A", "C", 0, 8)))
+    return STN(
+        ("A", "B", "C"),
+        (Constraint("A", "B", 1, 5), Constraint("B", "C", 2, 4), Constraint("A", "C", 0, 8)),
+    )
 
 
 def test_distance_graph_by_hand() -> None:
@@ -42,7 +50,9 @@ def test_infinite_bounds_stay_infinite() -> None:
 
 def test_zero_weight_edge_survives_csgraph() -> None:
     # X_B - X_A in [0, 0]: both edges weigh 0. Plain dense input to csgraph would drop them.
-    w = distance_graph(STN(("A", "B", "C"), (Constraint("A", "B", 0, 0), Constraint("B", "C", 1, 2))))
+    w = distance_graph(
+        STN(("A", "B", "C"), (Constraint("A", "B", 0, 0), Constraint("B", "C", 1, 2)))
+    )
     coo = csgraph_from_dense(w, null_value=np.inf).tocoo()
     assert {(0, 1), (1, 0)} <= set(zip(coo.row.tolist(), coo.col.tolist()))
     # Plain dense input (0 = no edge) loses A -> B, so C looks unreachable from A.
@@ -59,14 +69,23 @@ def test_apsp_matches_triple_loop(seed: int) -> None:
     np.fill_diagonal(w, 0)
     reference = apsp(w.tolist())
     for method in ("numpy", "csgraph"):
-        np.testing.assert_array_equal(all_pairs_shortest_paths(w, method=method), np.array(reference))
+        np.testing.assert_array_equal(
+            all_pairs_shortest_paths(w, method=method), np.array(reference)
+        )
 
 
 @pytest.mark.parametrize("method", ["numpy", "csgraph"])
 def test_negative_cycle_is_named(method: str) -> None:
     # B at least 5 after A, C at most 2 after A, C at least 4 after B: A->B->C->A weighs -7.
-    stn = STN(("A", "B", "C", "D"), (Constraint("A", "B", 5, 10), Constraint("A", "C", 0, 2),
-                                     Constraint("B", "C", 4, 6), Constraint("C", "D", 0, 1)))
+    stn = STN(
+        ("A", "B", "C", "D"),
+        (
+            Constraint("A", "B", 5, 10),
+            Constraint("A", "C", 0, 2),
+            Constraint("B", "C", 4, 6),
+            Constraint("C", "D", 0, 1),
+        ),
+    )
     with pytest.raises(InconsistentNetwork) as info:
         all_pairs_shortest_paths(distance_graph(stn), names=stn.points, method=method)
     err = info.value

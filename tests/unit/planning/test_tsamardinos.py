@@ -3,9 +3,7 @@ idle bounds never above Chaski's (Chaski minimizes over a refinement of the same
 
 import itertools
 
-import numpy as np
 import pytest
-
 from teamstudy.planning.chaski import compile_executive
 from teamstudy.planning.errors import PlanningError
 from teamstudy.planning.paper_plan import paper_plan
@@ -50,13 +48,19 @@ def brute_force_components(data) -> int:
             ok = True
             for o in data["orderings"]:  # orders must respect precedence (as the baseline's do)
                 for seq in seqs.values():
-                    if o["before"] in seq and o["after"] in seq and seq.index(o["after"]) < seq.index(o["before"]):
+                    if (
+                        o["before"] in seq
+                        and o["after"] in seq
+                        and seq.index(o["after"]) < seq.index(o["before"])
+                    ):
                         ok = False
             if not ok:
                 continue
             for seq in seqs.values():
-                for x, y in zip(seq, seq[1:]):
-                    w[pts[y + ".begin"]][pts[x + ".end"]] = min(w[pts[y + ".begin"]][pts[x + ".end"]], 0.0)
+                for x, y in itertools.pairwise(seq):
+                    w[pts[y + ".begin"]][pts[x + ".end"]] = min(
+                        w[pts[y + ".begin"]][pts[x + ".end"]], 0.0
+                    )
             count += _np_apsp(w) is not None
     return count
 
