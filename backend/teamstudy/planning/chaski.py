@@ -67,6 +67,7 @@ __all__ = [
     "CommandCheck",
     "Decision",
     "Unschedulable",
+    "choose",
     "compile_executive",
     "legal_begins",
 ]
@@ -92,6 +93,28 @@ class Candidate:
     urgency: float = INF
     nodes: int = 0
     until: float | None = None
+
+    @classmethod
+    def from_search(
+        cls,
+        action: Literal["begin", "end", "wait"],
+        activity: str | None,
+        found: Completion,
+        *,
+        urgency: float = INF,
+        until: float | None = None,
+    ) -> Candidate:
+        """The candidate with what its completion search found."""
+        return cls(
+            action,
+            activity,
+            found.idle_bound,
+            found.feasible,
+            found.exact,
+            urgency,
+            found.nodes,
+            until,
+        )
 
     def to_json(self) -> dict[str, Any]:
         """The candidate as a JSON-serializable dict (``until``: the end of a ``wait``)."""
@@ -152,6 +175,55 @@ class Decision:
             "replanned": list(self.replanned),
             "completable": self.completable,
         }
+
+
+def choose(
+    compiled: CompiledPlan,
+    robot: str,
+    now: float,
+    cands: list[Candidate],
+    wake: float,
+    replanned: tuple[dict[str, Any], ...] = (),
+) -> Decision:
+    """The decision among ``cands`` (the last is ``wait``), by the module docstring's rule.
+
+    The feasible candidate with the smallest bound; ties to acting over waiting, then to the
+    smallest urgency, then to plan order. With no feasible candidate the robot waits and the
+    decision says the execution is not ``completable``.
+    """
+    order = {name: i for i, name in enumerate(compiled.activities)}
+    feasible = [i for i, cand in enumerate(cands) if cand.feasible]
+    choice = len(cands) - 1
+    if feasible:
+        choice = min(
+            feasible,
+            key=lambda i: (
+                round(cands[i].idle_bound, 9),
+                cands[i].action == "wait",
+                cands[i].urgency,
+                order.get(cands[i].activity or "", len(order)),
+            ),
+        )
+    chosen = cands[choice]
+    next_at: float | None
+    if chosen.action == "begin":
+        a = compiled.activity_index(chosen.activity or "")
+        next_at = now + float(compiled.lo[a, compiled.agent_index(robot)])
+    elif chosen.action == "end":
+        next_at = now
+    else:
+        next_at = None if math.isinf(wake) else wake
+    return Decision(
+        t=now,
+        agent=robot,
+        action=chosen.action,
+        activity=chosen.activity,
+        next_decision_at=next_at,
+        candidates=tuple(cands),
+        choice=choice,
+        replanned=replanned,
+        completable=bool(feasible),
+    )
 
 
 @dataclass(frozen=True)
@@ -320,103 +392,31 @@ class ChaskiExecutive:
         if x >= 0:
             e = end_point(x)
             lo_e, hi_e = state.window(e)
-            name = c.activities[x]
             if lo_e <= now + TOLERANCE:
-                found = search_completion(
-                    state, edges=[(START, e, now), (e, START, -now)], budget=self.budget
-                )
-                cands.append(
-                    Candidate(
-                        "end",
-                        name,
-                        found.idle_bound,
-                        found.feasible,
-                        found.exact,
-                        nodes=found.nodes,
-                    )
-                )
-                wake = (
-                    min(now + self.quantum, hi_e) if hi_e > now + TOLERANCE else now + self.quantum
-                )
+                pin = [(START, e, now), (e, START, -now)]
+                found = search_completion(state, edges=pin, budget=self.budget)
+                cands.append(Candidate.from_search("end", c.activities[x], found))
+                wake = now + self.quantum
+                if hi_e > now + TOLERANCE:
+                    wake = min(wake, hi_e)
             else:
                 wake = lo_e
             found = search_completion(state, edges=[(e, START, -wake)], budget=self.budget)
-            cands.append(
-                Candidate(
-                    "wait",
-                    None,
-                    found.idle_bound,
-                    found.feasible,
-                    found.exact,
-                    nodes=found.nodes,
-                    until=wake,
-                )
-            )
+            cands.append(Candidate.from_search("wait", None, found, until=wake))
         else:
-            for a in state.unbegun:
+            for a in map(int, state.unbegun):
                 if not _begin_is_live(state, r, a):
                     continue
-                found = search_completion(state, first=(r, int(a)), budget=self.budget)
+                found = search_completion(state, first=(r, a), budget=self.budget)
+                urgency = self._urgency(a, found)
                 cands.append(
-                    Candidate(
-                        "begin",
-                        c.activities[a],
-                        found.idle_bound,
-                        found.feasible,
-                        found.exact,
-                        self._urgency(int(a), found),
-                        found.nodes,
-                    )
+                    Candidate.from_search("begin", c.activities[a], found, urgency=urgency)
                 )
-            has_work = any(c.eligible[a, r] for a in state.unbegun)
             found = search_completion(state, not_before={r: wake}, budget=self.budget)
-            cands.append(
-                Candidate(
-                    "wait",
-                    None,
-                    found.idle_bound,
-                    found.feasible,
-                    found.exact,
-                    nodes=found.nodes,
-                    until=wake,
-                )
-            )
-            if not has_work:
+            cands.append(Candidate.from_search("wait", None, found, until=wake))
+            if not any(c.eligible[a, r] for a in state.unbegun):
                 wake = INF
-        order = {name: i for i, name in enumerate(c.activities)}
-        feasible = [i for i, cand in enumerate(cands) if cand.feasible]
-        completable = bool(feasible)
-        if not feasible:
-            choice = len(cands) - 1
-        else:
-            choice = min(
-                feasible,
-                key=lambda i: (
-                    round(cands[i].idle_bound, 9),
-                    cands[i].action == "wait",
-                    cands[i].urgency,
-                    order.get(cands[i].activity or "", len(order)),
-                ),
-            )
-        chosen = cands[choice]
-        if chosen.action == "begin":
-            a = c.activity_index(chosen.activity or "")
-            next_at: float | None = now + float(c.lo[a, r])
-        elif chosen.action == "end":
-            next_at = now
-        else:
-            next_at = None if math.isinf(wake) else wake
-        return Decision(
-            t=now,
-            agent=robot,
-            action=chosen.action,
-            activity=chosen.activity,
-            next_decision_at=next_at,
-            candidates=tuple(cands),
-            choice=choice,
-            replanned=state.relaxed,
-            completable=completable,
-        )
+        return choose(c, robot, now, cands, wake, state.relaxed)
 
     def check_command(
         self, events: Sequence[Event], now: float, robot: str, activity: str

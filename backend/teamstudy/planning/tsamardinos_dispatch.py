@@ -34,7 +34,7 @@ from typing import Literal
 
 import numpy as np
 
-from teamstudy.planning.chaski import Candidate, Decision
+from teamstudy.planning.chaski import Candidate, Decision, choose
 from teamstudy.planning.compiled_plan import (
     START,
     CompiledPlan,
@@ -433,35 +433,4 @@ class TsamardinosDispatcher:
             cands.append(Candidate("wait", None, bound, not math.isinf(bound), True))
             if not has_work:
                 wake = INF
-        order = {name: i for i, name in enumerate(c.activities)}
-        feasible = [i for i, cand in enumerate(cands) if cand.feasible]
-        choice = (
-            min(
-                feasible,
-                key=lambda i: (
-                    round(cands[i].idle_bound, 6),
-                    cands[i].action == "wait",
-                    order.get(cands[i].activity or "", len(order)),
-                ),
-            )
-            if feasible
-            else len(cands) - 1
-        )
-        chosen = cands[choice]
-        if chosen.action == "begin":
-            next_at: float | None = now + float(c.lo[c.activity_index(chosen.activity or ""), r])
-        elif chosen.action == "end":
-            next_at = now
-        else:
-            next_at = None if math.isinf(wake) else wake
-        return Decision(
-            now,
-            robot,
-            chosen.action,
-            chosen.activity,
-            next_at,
-            tuple(cands),
-            choice,
-            (),
-            bool(feasible),
-        )
+        return choose(c, robot, now, cands, wake)

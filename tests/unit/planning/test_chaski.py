@@ -10,10 +10,10 @@ from teamstudy.planning.errors import IllegalUpdate, PlanningError
 from teamstudy.planning.execution import Event
 from teamstudy.planning.paper_plan import paper_plan
 from teamstudy.planning.plan import Activity, Agent, Deadline, Duration, EqualPartnersPlan, Ordering
-from teamstudy.planning.plan_generator import random_plan
 from teamstudy.planning.team_simulation import simulate_team
 
 from tests.unit.planning.independent import _np_apsp, brute_force_bound, state_graph, violations
+from tests.unit.planning.schedulable import schedulable_plans
 
 H, R = "human", "robot"
 
@@ -159,17 +159,7 @@ def recorded_runs(plan, seeds, **kw):
 
 
 def small_plans():
-    out = []
-    for seed in range(60):
-        plan = random_plan(seed, n_activities=5, n_agents=2, slack=1.0)
-        try:
-            compile_executive(plan)
-        except PlanningError:
-            continue
-        out.append(plan)
-        if len(out) == 8:
-            break
-    return out
+    return schedulable_plans(8, n_activities=5, n_agents=2, slack=1.0)
 
 
 @pytest.mark.parametrize("plan", small_plans(), ids=lambda p: p.name)

@@ -10,11 +10,10 @@ stops short stops where CP-SAT finds no completion, i.e. a human's move closed e
 
 import pytest
 from teamstudy.planning.chaski import compile_executive
-from teamstudy.planning.errors import PlanningError
-from teamstudy.planning.plan_generator import random_plan
 from teamstudy.planning.team_simulation import simulate_team
 
 from tests.unit.planning.independent import completion_exists, violations
+from tests.unit.planning.schedulable import schedulable_plans
 
 CASES = [
     (seed, n, agents)
@@ -25,13 +24,11 @@ CASES = [
 
 
 def plan_for(seed: int, n: int, agents: int):
-    for k in range(50):
-        plan = random_plan(1000 * seed + k, n_activities=n, n_agents=agents, slack=0.8)
-        try:
-            return compile_executive(plan)
-        except PlanningError:
-            continue
-    pytest.fail("no schedulable plan drawn")
+    found = schedulable_plans(
+        1, first_seed=1000 * seed, tries=50, n_activities=n, n_agents=agents, slack=0.8
+    )
+    assert found, "no schedulable plan drawn"
+    return compile_executive(found[0])
 
 
 @pytest.mark.parametrize(("seed", "n", "agents"), CASES)

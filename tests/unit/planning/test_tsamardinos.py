@@ -5,27 +5,16 @@ import itertools
 
 import pytest
 from teamstudy.planning.chaski import compile_executive
-from teamstudy.planning.errors import PlanningError
 from teamstudy.planning.paper_plan import paper_plan
-from teamstudy.planning.plan_generator import random_plan
 from teamstudy.planning.team_simulation import simulate_team
 from teamstudy.planning.tsamardinos_dispatch import TsamardinosDispatcher, enumerate_components
 
 from tests.unit.planning.independent import _np_apsp, _rules_hold, state_graph, violations
+from tests.unit.planning.schedulable import schedulable_plans
 
 
 def plans():
-    out = []
-    for seed in range(40):
-        plan = random_plan(seed, n_activities=6, n_agents=2, slack=1.0)
-        try:
-            compile_executive(plan)
-        except PlanningError:
-            continue
-        out.append(plan)
-        if len(out) == 5:
-            break
-    return out
+    return schedulable_plans(5, n_activities=6, n_agents=2, slack=1.0)
 
 
 def brute_force_components(data) -> int:
