@@ -14,16 +14,21 @@ A decision, at every update and at every time the executive asked to be called b
    else is kept between calls. Relaxations after overruns are reported as ``replanned``.
 2. Candidates for the robot:
    - robot busy: ``end`` its activity now (if its end's window has opened) and ``wait``;
-   - robot free: ``begin`` each activity it may do whose begin window holds ``now``, and ``wait``.
+   - robot free: ``begin`` each activity it may do whose begin window holds ``now`` and that is
+     *enabled* (no time point that has not happened is forced at or before its begin: the robot
+     never begins a part whose bag is still travelling, even with a zero gap), and ``wait``.
    ``wait`` means: the robot begins (or ends) nothing before ``t_wait``, the next time something
    can change without an update (the earliest end of an activity in progress, the opening of a
    begin window; ``now + quantum`` if there is none, or if the robot's own end is already due);
    it is asked to decide again then (``next_decision_at``).
 3. For each candidate, a completion search (``completion_search``): is there a completion that
    starts with it (deadlock-freedom; a candidate without one is never chosen), and the smallest
-   human idle-time lower bound over those completions (defined in ``completion_search``: the sum
-   over the humans' gaps from now on, between consecutive activities and up to the end of the
-   task, of the smallest value each gap can take in the completion's STN).
+   human idle-time lower bound over those completions. The bound (defined exactly in
+   ``completion_search``): in the STN of a completion, for a human and any stretch from the end
+   of one of their activities (or from now) to the begin of a later one (or to the end of the
+   task), the least length of the stretch minus the most the human can work inside it; the best
+   sum over non-overlapping stretches, over the humans. It never exceeds the human's idle time
+   (not building, not retrieving, task unfinished) from now on, whatever the durations.
 4. Choose the feasible candidate with the smallest bound. Ties go to acting over waiting (a robot
    that can help without cost helps), then to the begin whose activity enables soonest what comes
    after it (the earliest begin, in the candidate's best completion, of the activities ordered
@@ -35,6 +40,14 @@ completion that satisfies the plan. Deadlock-free: every step the robot takes ha
 (the human may still make completion impossible, e.g. by overrunning a deadline; the executive
 then says so and relaxes what was overrun). Least-commitment: a decision fixes only what happens
 at ``now``; the witness completion is an explanation, not a commitment, and is discarded.
+
+Equal Partners assumption (section 3): each teammate acts so that the plan can still be completed.
+The executive guarantees it for the robot's steps; a human step that closes every way out is the
+human's, and later decisions say ``completable: false``.
+
+Latency: one Floyd-Warshall to rebuild, then one search per candidate of at most ``budget`` nodes
+(300 by default; a search cut short reports ``exact: false``). On the paper's plan the first leaf
+of each search already has the smallest bound in practice, so a decision costs a few milliseconds.
 
 Robot durations: the robot ends an activity as soon as its window allows (``wait`` until its
 earliest end, then ``end``), because a later end can only delay what depends on it.
