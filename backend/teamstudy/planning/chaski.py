@@ -30,9 +30,10 @@ A decision, at every update and at every time the executive asked to be called b
    sum over non-overlapping stretches, over the humans. It never exceeds the human's idle time
    (not building, not retrieving, task unfinished) from now on, whatever the durations.
 4. Choose the feasible candidate with the smallest bound. Ties go to acting over waiting (a robot
-   that can help without cost helps), then to the begin whose activity enables soonest what comes
-   after it (the earliest begin, in the candidate's best completion, of the activities ordered
-   after it), then to plan order.
+   that can help without cost helps), then to the begin whose activity serves the activity ordered
+   after it whose other prerequisites are furthest along (fewest of them not begun: the bag for
+   the structure the human is building before the bag for one not begun), then to the one whose
+   successor begins earliest in the candidate's best completion, then to plan order.
 
 Properties. Correct: the robot only begins an activity whose begin window holds ``now`` and ends
 one inside its duration interval in the network of the events, and every chosen step keeps a
@@ -103,7 +104,7 @@ class Candidate:
     idle_bound: float
     feasible: bool
     exact: bool
-    urgency: float = INF
+    urgency: tuple[float, float] = (INF, INF)
     nodes: int = 0
     until: float | None = None
 
@@ -114,7 +115,7 @@ class Candidate:
         activity: str | None,
         found: Completion,
         *,
-        urgency: float = INF,
+        urgency: tuple[float, float] = (INF, INF),
         until: float | None = None,
     ) -> Candidate:
         """The candidate with what its completion search found."""
@@ -345,10 +346,20 @@ class ChaskiExecutive:
         """The partial execution after ``events`` at ``now`` (``execution.rebuild``)."""
         return rebuild(self.compiled, events, now)
 
-    def _urgency(self, a: int, found: Completion) -> float:
+    def _urgency(self, state: ExecutionState, a: int, found: Completion) -> tuple[float, float]:
+        """How soon what ``a`` enables is wanted: over the activities ordered after ``a``, the
+        fewest of their other predecessors nobody has begun (the part whose other prerequisites
+        are furthest along comes first), then the earliest begin in the candidate's witness."""
         if found.network is None or not self._succ[a]:
-            return INF
-        return float(min(-found.network[begin_point(b), START] for b in self._succ[a]))
+            return (INF, INF)
+        preds = self.compiled.predecessors
+        return min(
+            (
+                float(sum(1 for p in preds[b] if p != a and state.agent_of[p] < 0)),
+                float(-found.network[begin_point(b), START]),
+            )
+            for b in self._succ[a]
+        )
 
     def _wake_time(self, state: ExecutionState, r: int) -> float:
         """The next time something can change without an update, else ``now + quantum``."""
@@ -421,7 +432,7 @@ class ChaskiExecutive:
                 if not _begin_is_live(state, r, a):
                     continue
                 found = search_completion(state, first=(r, a), budget=self.budget)
-                urgency = self._urgency(a, found)
+                urgency = self._urgency(state, a, found)
                 cands.append(
                     Candidate.from_search("begin", c.activities[a], found, urgency=urgency)
                 )

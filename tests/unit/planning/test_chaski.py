@@ -231,3 +231,14 @@ def test_paper_plan_runs_satisfy_the_plan() -> None:
         assert len(robot_bags) >= 3  # rule 2: the human fetches at most three
         # The first decision sends the robot for the bag needed soonest after the human's start.
         assert calls[0][3].action == "begin"
+
+
+@pytest.mark.parametrize(
+    ("first", "bag"), [("s1_base", "bag_blue_squares"), ("s2_base", "bag_pink_squares")]
+)
+def test_paper_plan_ties_go_to_the_structure_being_built(first: str, bag: str) -> None:
+    """Every bag has bound 0 at the start (the human's builds are long); the tie goes to the bag
+    whose part's other prerequisites are furthest along: the next part of the structure begun."""
+    d = compile_executive(paper_plan()).decide([Event(0, H, first, "begin")], 0.0, R)
+    assert all(c.idle_bound == 0.0 for c in d.candidates)
+    assert (d.action, d.activity) == ("begin", bag)
