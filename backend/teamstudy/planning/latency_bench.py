@@ -5,8 +5,8 @@ run the plan (``team_simulation``); every robot decision is timed. Per plan and 
 compile time, the number of decisions, the median and 99th percentile latency, and the share of
 decisions within 250 ms (human reaction time; the paper reports 89% for Chaski and 24% for the
 Tsamardinos dispatcher on its benchmark plans). The baseline enumerates every component STN
-(``tsamardinos_dispatch``); past ``max_components`` it keeps the first ones only, which
-under-states its cost, and the row says so. This module returns rows and lines; it asserts
+(``tsamardinos_dispatch``); past ``max_components`` (or 1 GiB of minimal networks) it keeps the
+first ones only, which under-states its cost, and the row says so. This module returns rows and lines; it asserts
 nothing (timings are never tested).
 """
 
@@ -107,27 +107,37 @@ def _plans(quick: bool) -> list[EqualPartnersPlan]:
     return plans
 
 
-def latency_rows(*, quick: bool = False, baseline: bool = True) -> list[LatencyRow]:
+def latency_rows(
+    *,
+    quick: bool = False,
+    baseline: bool = True,
+    progress: Callable[[LatencyRow], None] | None = None,
+) -> list[LatencyRow]:
     """Time both dispatchers on the paper's plan and on generated plans.
 
     Parameters
     ----------
     quick : bool
         One run per plan, plans of 10 and 20 activities, the baseline capped at 5,000 components
-        and 25 decisions per large plan (seconds instead of minutes).
+        (seconds instead of minutes). Plans over 20 activities time their first 20 decisions (10
+        when quick), in one run.
     baseline : bool
         Also time the component-STN baseline.
+    progress : callable, optional
+        Called with each row as soon as it is measured.
 
     Returns
     -------
     list of LatencyRow
     """
     rows: list[LatencyRow] = []
+    if progress is not None:
+        rows = _Reporting(progress)
     runs = 1 if quick else 3
     cap = 5_000 if quick else 200_000
     for plan in _plans(quick):
         big = len(plan.activities) > 20
-        max_decisions = (25 if quick else 60) if big else None
+        max_decisions = (10 if quick else 20) if big else None
         t0 = time.perf_counter()
         try:
             ex = compile_executive(plan)
@@ -151,13 +161,25 @@ def latency_rows(*, quick: bool = False, baseline: bool = True) -> list[LatencyR
         compile_s = time.perf_counter() - t0
         dispatcher = TsamardinosDispatcher(components)
         note = f"{components.size} components" + (
-            f" (the first; more than {cap})" if components.truncated else ""
+            " (the first ones only)" if components.truncated else ""
         )
         lat, stopped = _runs(ex.compiled, dispatcher.decide, 1 if big else runs, max_decisions)
         if stopped:
             note += f"; {stopped} (a human choice outside the kept components)"
         rows.append(_row(plan, "tsamardinos", compile_s, lat, note))
     return rows
+
+
+class _Reporting(list):  # type: ignore[type-arg]
+    """A list of rows that reports each one as it is appended."""
+
+    def __init__(self, report: Callable[[LatencyRow], None]) -> None:
+        super().__init__()
+        self.report = report
+
+    def append(self, row: LatencyRow) -> None:  # type: ignore[override]
+        super().append(row)
+        self.report(row)
 
 
 def latency_lines(rows: list[LatencyRow]) -> list[str]:

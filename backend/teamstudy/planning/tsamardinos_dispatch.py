@@ -123,9 +123,22 @@ def _linear_extensions(
 
 
 def enumerate_components(
-    compiled: CompiledPlan, *, max_components: int = 200_000, chunk: int = 4096
+    compiled: CompiledPlan,
+    *,
+    max_components: int = 200_000,
+    max_bytes: int = 1 << 30,
+    chunk_bytes: int = 1 << 28,
 ) -> ComponentSet:
     """Enumerate, compile and filter the component STNs of a plan.
+
+    Parameters
+    ----------
+    max_components : int
+        Most components kept.
+    max_bytes : int
+        Memory for the kept minimal networks (float32): lowers ``max_components`` on large plans.
+    chunk_bytes : int
+        Memory for one batch of the Floyd-Warshall (float64).
 
     Raises
     ------
@@ -134,10 +147,13 @@ def enumerate_components(
 
     Notes
     -----
-    O(C n^3) for C enumerated components (batched Floyd-Warshall, ``chunk`` at a time), and
-    O(C n^2) float32 memory for what is kept.
+    O(C n^3) for C enumerated components (batched Floyd-Warshall), and O(C n^2) float32 memory
+    for what is kept.
     """
     c = compiled
+    n_pts = len(c.points)
+    max_components = max(1, min(max_components, max_bytes // (4 * n_pts * n_pts)))
+    chunk = max(1, min(4096, chunk_bytes // (8 * n_pts * n_pts)))
     n_act, n_ag = c.n_activities, len(c.agents)
     pred = _predecessors(c)
     eligible = [list(map(int, np.nonzero(c.eligible[a])[0])) for a in range(n_act)]
