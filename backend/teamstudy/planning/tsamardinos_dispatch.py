@@ -346,6 +346,25 @@ class TsamardinosDispatcher:
             self.lb[np.ix_(rows, un)] = lb
         self.alive &= (self.lb[:, un] <= self.ub[:, un] + TOLERANCE).all(axis=1)
 
+    def _wake_time(self, now: float, r: int) -> float:
+        """As the executive's: the next time a window opens without an update, else now + quantum."""
+        c = self.compiled
+        points = [
+            end_point(a)
+            for a in range(c.n_activities)
+            if self.agent_of[a] >= 0 and not self.ended[a]
+        ]
+        points += [
+            begin_point(a)
+            for a in range(c.n_activities)
+            if self.agent_of[a] < 0 and c.eligible[a, r]
+        ]
+        if not points or not self.alive.any():
+            return now + self.quantum
+        lb = self.lb[self.alive][:, points].min(axis=0)
+        later = lb[lb > now + TOLERANCE]
+        return float(later.min()) if len(later) else now + self.quantum
+
     def _bounds(self, mask: np.ndarray, lb: np.ndarray, ub: np.ndarray, now: float) -> float:
         rows = np.nonzero(mask)[0]
         if len(rows) == 0:
@@ -381,12 +400,12 @@ class TsamardinosDispatcher:
         r = c.agent_index(robot)
         cands: list[Candidate] = []
         doing = [a for a in range(c.n_activities) if self.agent_of[a] == r and not self.ended[a]]
-        wake = now + self.quantum
+        wake = self._wake_time(now, r)
         if doing:
             x = doing[0]
             e = end_point(x)
             lo_e = float(self.lb[self.alive, e].min()) if self.alive.any() else INF
-            wake = min(lo_e, now + self.quantum) if lo_e > now + TOLERANCE else now + self.quantum
+            wake = lo_e if lo_e > now + TOLERANCE else now + self.quantum
             steps: list[tuple[Literal["end", "wait"], float, float]] = [("wait", wake, INF)]
             if lo_e <= now + TOLERANCE:
                 steps.insert(0, ("end", now, now))

@@ -12,7 +12,9 @@ def test_quick_bench_rows(monkeypatch) -> None:
         "_plans",
         lambda quick: [latency_bench.paper_plan(), random_plan(0, n_activities=8)],
     )
-    rows = latency_rows(quick=True, baseline=False)
+    seen = []
+    rows = latency_rows(quick=True, baseline=False, progress=seen.append)
+    assert seen == rows
     assert [(r.plan, r.dispatcher) for r in rows] == [
         ("chaski-paper", "chaski"),
         ("random-0-8x2", "chaski"),
