@@ -119,8 +119,8 @@ def latency_rows(
     ----------
     quick : bool
         One run per plan, plans of 10 and 20 activities, the baseline capped at 5,000 components
-        (seconds instead of minutes). Plans over 20 activities time their first 20 decisions (10
-        when quick), in one run.
+        (seconds instead of minutes). Plans over 20 activities time their first 10 decisions (5
+        when quick), in one run, and give the baseline at most 128 MiB of component networks.
     baseline : bool
         Also time the component-STN baseline.
     progress : callable, optional
@@ -137,7 +137,7 @@ def latency_rows(
     cap = 5_000 if quick else 200_000
     for plan in _plans(quick):
         big = len(plan.activities) > 20
-        max_decisions = (10 if quick else 20) if big else None
+        max_decisions = (5 if quick else 10) if big else None
         t0 = time.perf_counter()
         try:
             ex = compile_executive(plan)
@@ -154,7 +154,9 @@ def latency_rows(
             continue
         t0 = time.perf_counter()
         try:
-            components = enumerate_components(ex.compiled, max_components=cap)
+            components = enumerate_components(
+                ex.compiled, max_components=cap, max_bytes=(1 << 27) if big else (1 << 30)
+            )
         except PlanningError as exc:
             rows.append(_row(plan, "tsamardinos", time.perf_counter() - t0, [], str(exc)))
             continue
