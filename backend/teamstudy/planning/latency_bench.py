@@ -146,7 +146,7 @@ def latency_rows(
             continue
         compile_s = time.perf_counter() - t0
         lat, stopped = _runs(ex.compiled, ex.decide, 1 if big else runs, max_decisions)
-        note = f"first {max_decisions} decisions" if big else ""
+        note = f"run cut after {max_decisions} decisions" if big else ""
         rows.append(
             _row(plan, "chaski", compile_s, lat, "; ".join(x for x in (note, stopped) if x))
         )

@@ -128,6 +128,7 @@ def enumerate_components(
     max_components: int = 200_000,
     max_bytes: int = 1 << 30,
     chunk_bytes: int = 1 << 28,
+    max_enumerated: int | None = None,
 ) -> ComponentSet:
     """Enumerate, compile and filter the component STNs of a plan.
 
@@ -139,6 +140,8 @@ def enumerate_components(
         Memory for the kept minimal networks (float32): lowers ``max_components`` on large plans.
     chunk_bytes : int
         Memory for one batch of the Floyd-Warshall (float64).
+    max_enumerated : int, optional
+        Most components enumerated (consistent or not); default 20 times ``max_components``.
 
     Raises
     ------
@@ -154,6 +157,8 @@ def enumerate_components(
     n_pts = len(c.points)
     max_components = max(1, min(max_components, max_bytes // (4 * n_pts * n_pts)))
     chunk = max(1, min(4096, chunk_bytes // (8 * n_pts * n_pts)))
+    if max_enumerated is None:
+        max_enumerated = 20 * max_components
     n_act, n_ag = c.n_activities, len(c.agents)
     pred = _predecessors(c)
     eligible = [list(map(int, np.nonzero(c.eligible[a])[0])) for a in range(n_act)]
@@ -195,6 +200,9 @@ def enumerate_components(
     max_gaps = max(1, n_act + 1)
     gen = components()
     while True:
+        if enumerated >= max_enumerated:
+            truncated = True
+            break
         batch = list(itertools.islice(gen, chunk))
         if not batch:
             break
