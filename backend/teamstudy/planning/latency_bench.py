@@ -120,7 +120,8 @@ def latency_rows(
     quick : bool
         One run per plan, plans of 10 and 20 activities, the baseline capped at 5,000 components
         (seconds instead of minutes). Plans over 20 activities time their first 10 decisions (5
-        when quick), in one run, and give the baseline at most 128 MiB of component networks.
+        when quick), in one run, and give the baseline at most 128 MiB of component networks and
+        2,000 enumerated components (its batched Floyd-Warshall is O(C n^3)).
     baseline : bool
         Also time the component-STN baseline.
     progress : callable, optional
@@ -155,7 +156,10 @@ def latency_rows(
         t0 = time.perf_counter()
         try:
             components = enumerate_components(
-                ex.compiled, max_components=cap, max_bytes=(1 << 27) if big else (1 << 30)
+                ex.compiled,
+                max_components=cap,
+                max_bytes=(1 << 27) if big else (1 << 30),
+                max_enumerated=2_000 if big else None,
             )
         except PlanningError as exc:
             rows.append(_row(plan, "tsamardinos", time.perf_counter() - t0, [], str(exc)))
