@@ -167,7 +167,8 @@ def enumerate_components(
     def components() -> Iterator[
         tuple[tuple[int, ...], tuple[tuple[int, ...], ...], tuple[tuple[int, ...], ...]]
     ]:
-        for assign in itertools.product(*eligible):
+        # Assignments tried count against the cap too: with rules, many have no valid order.
+        for assign in itertools.islice(itertools.product(*eligible), max_enumerated):
             per_agent: list[list[tuple[int, ...]]] = []
             for g in range(n_ag):
                 mine = frozenset(a for a in range(n_act) if assign[a] == g)
