@@ -31,6 +31,9 @@ from teamstudy.planning.tsamardinos_dispatch import TsamardinosDispatcher, enume
 __all__ = ["LatencyRow", "latency_lines", "latency_rows"]
 
 REACTION_S = 0.250
+# Past this the baseline's enumeration (assignments x per-agent orders, each with an O(n^3)
+# Floyd-Warshall) does not finish in a bench run; its row says so.
+BASELINE_MAX_ACTIVITIES = 25
 
 
 @dataclass(frozen=True)
@@ -152,6 +155,10 @@ def latency_rows(
             _row(plan, "chaski", compile_s, lat, "; ".join(x for x in (note, stopped) if x))
         )
         if not baseline:
+            continue
+        if len(plan.activities) > BASELINE_MAX_ACTIVITIES:
+            note = "not run: enumerating the component STNs of a plan this size takes hours here"
+            rows.append(_row(plan, "tsamardinos", 0.0, [], note))
             continue
         t0 = time.perf_counter()
         try:
