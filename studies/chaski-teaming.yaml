@@ -62,16 +62,16 @@ task:
           - {name: base, human: {lo: 5, hi: 70}}
           - {name: middle, human: {lo: 35, hi: 95}, bags: [yellow_triangles]}
           - {name: top, human: {lo: 25, hi: 70}, bags: [blue_open_squares, red_squares]}
-# Until agents/chaski is registered, both conditions play with the explicit robot so that the file
-# loads; the implicit condition then names Chaski.
+# Each condition names its teammate: Chaski chooses and schedules the robot's retrievals
+# (implicit); the explicit robot fetches what it is told, at once, and nothing else.
 agent:
-  type: explicit
+  type: chaski
 # No conditions[].robot: the schema refuses one name for two conditions, and a between-subjects
 # participant meets one robot, named by position (the same name in both groups, as Nexi was).
 conditions:
   - name: implicit
     label: Implicit teaming (Chaski)
-    agent: {type: explicit}        # TODO(main): agent: {type: chaski}
+    agent: {type: chaski}
   - name: explicit
     label: Explicit teaming (commands)
     agent: {type: explicit}
@@ -108,9 +108,11 @@ questionnaire:
     - {id: q15, subscale: credit, text: "The robot should get credit for most of what we accomplished on this task."}
     - {id: q16, subscale: blame, text: "I hold the robot responsible for any errors that we made on this task."}
     - {id: q17, subscale: blame, text: "The robot is to blame for most of the problems we encountered in accomplishing this task."}
-  # TODO(main): the three open questions of section 4.2 go here once the questionnaire schema has
-  # them (another helper is adding it): the robot's performance, the robot's contribution to the
-  # team effort, and the fluency of the teamwork.
+  # Section 4.2's three open questions (optional, as the paper does not say they were required).
+  open_questions:
+    - {id: open_performance, text: "What do you think of the robot's performance?"}
+    - {id: open_contribution, text: "How did the robot contribute to the team's effort?"}
+    - {id: open_fluency, text: "How fluent was the teamwork between you and the robot?"}
 demographics:
   ask_age: true
 debrief: Thank you for taking part! Some participants' robots chose their own retrievals, others' fetched only what they were told; this helps us learn which kind of robot teammate works best with people.

@@ -331,6 +331,17 @@ def _latency(times_us: list[float], target: str) -> str:
             f"   (target: p99 under {target})")
 
 
+def bench_chaski(*, quick: bool) -> list[str]:
+    """Chaski's dispatch latency beside the component-STN baseline (planning/latency_bench.py):
+    the paper's plan and generated plans of growing size (target: p99 under 10 ms on the paper's
+    plan; the paper reports 89% of decisions within 250 ms for Chaski, 24% for the baseline)."""
+    from teamstudy.planning.latency_bench import latency_lines, latency_rows
+
+    head = ("Chaski: robot decisions while simulated teams run each plan (compile once, then every "
+            "decision timed); baseline: the Tsamardinos dispatcher over every component STN")
+    return [head, *latency_lines(latency_rows(quick=quick))]
+
+
 def run_bench(*, quick: bool = False, decisions: int = 1000) -> None:
     import warnings
 
@@ -345,5 +356,6 @@ def run_bench(*, quick: bool = False, decisions: int = 1000) -> None:
     sections.append(bench_decisions(decisions))
     sections.append(bench_tower(mdptoolbox_mdp, mdptoolbox_util, quick=quick))
     sections.append(bench_tower_decisions(decisions))
+    sections.append(bench_chaski(quick=quick))
     print("ratio = pymdptoolbox time / teamstudy time (higher is better for teamstudy)\n")
     print("\n\n".join("\n".join(s) for s in sections), flush=True)

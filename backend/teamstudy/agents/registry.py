@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from teamstudy.agents.explicit.plugin import PLUGIN as EXPLICIT
+from teamstudy.agents.chaski.plugin import PLUGIN as CHASKI
 from teamstudy.agents.plugin import AgentPlugin
 from teamstudy.agents.tasc.plugin import PLUGIN as TASC
 
@@ -11,6 +12,7 @@ __all__ = ["AGENTS", "agent_plugin"]
 AGENTS: dict[str, AgentPlugin] = {p.agent_type: p for p in (
     TASC,
     EXPLICIT,
+    CHASKI,
 )}
 
 

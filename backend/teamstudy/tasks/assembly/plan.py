@@ -22,11 +22,14 @@ Linear in the number of activities.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cache
 from typing import Any
+
+from teamstudy.planning.plan import Activity, Agent, AtMostBetween, Duration, EqualPartnersPlan, Ordering
 
 from teamstudy.tasks.assembly.rules import AssemblySpec, activity_agents, goal_structures
 
-__all__ = ["PLAN_FORMAT", "AssemblyPlan", "compile_plan", "plan_goals"]
+__all__ = ["PLAN_FORMAT", "AssemblyPlan", "compile_plan", "equal_partners_plan", "plan_goals"]
 
 PLAN_FORMAT = "assembly-plan-v1"
 
@@ -47,6 +50,41 @@ class AssemblyPlan:
 
     def to_json(self) -> dict[str, Any]:
         return compile_plan(self.spec, self.goal)
+
+    def equal_partners(self) -> EqualPartnersPlan:
+        """The plan in the planning layer's terms (seconds since the trial's start), for a
+        teammate that executes plans (Chaski); built once per plan."""
+        return _equal_partners(self.spec, self.goal)
+
+
+def equal_partners_plan(spec: AssemblySpec, goal: str) -> EqualPartnersPlan:
+    """The trial's Equal Partners plan (planning/plan.py), durations in seconds (the scaled ms
+    / 1000): each activity with the agents that may do it and their bounds (eq. 2), the orderings
+    (bottom up, a part after its bags, rule 4), and rule 2 as ``AtMostBetween``: in the human's
+    own sequence at most ``human_bags_between_structures`` bags before each structure is complete.
+
+    The task's rules are stricter than this plan in one respect: the participant builds one
+    structure at a time and fetches only when none is under way (rules.py). A plan-executing
+    teammate therefore reasons on a superset of what the participant may do: its bound on the
+    human's idle time stays a lower bound, and a choice the rules refuse is dropped by the play
+    adapter and the teammate asked again.
+    """
+    return _equal_partners(spec, goal)
+
+
+@cache
+def _equal_partners(spec: AssemblySpec, goal: str) -> EqualPartnersPlan:
+    data = compile_plan(spec, goal)
+    activities = tuple(
+        Activity(a["id"], tuple(Duration(who, lo / 1000, hi / 1000) for who, (lo, hi) in a["agents"].items()))
+        for a in data["activities"])
+    orderings = tuple(Ordering(o["before"], o["after"]) for o in data["orderings"])
+    structures = goal_structures(spec, goal)
+    fetches = tuple(a["id"] for a in data["activities"] if a["id"].startswith("fetch:"))
+    rule = AtMostBetween("human", fetches, tuple(s.parts[-1].activity for s in structures),
+                         spec.human_bags_between_structures)
+    return EqualPartnersPlan(agents=(Agent("human", human=True), Agent("robot")), activities=activities,
+                             orderings=orderings, at_most=(rule,) if fetches else (), name=f"assembly {goal}")
 
 
 def compile_plan(spec: AssemblySpec, goal: str) -> dict[str, Any]:

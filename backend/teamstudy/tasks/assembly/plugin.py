@@ -10,7 +10,7 @@ from teamstudy.tasks.assembly.events import BeginEvent, CommandEvent, EndEvent
 from teamstudy.tasks.assembly.export import ACTIVITIES, IDLE
 from teamstudy.tasks.assembly.participant import AssemblyHuman
 from teamstudy.tasks.assembly.play import AssemblyPlay
-from teamstudy.tasks.assembly.plan import compile_plan, plan_goals
+from teamstudy.tasks.assembly.plan import compile_plan, equal_partners_plan, plan_goals
 from teamstudy.tasks.assembly.task import AssemblyTask
 from teamstudy.tasks.plugin import TaskPlugin
 
@@ -26,7 +26,8 @@ def _trial_values(measures: Mapping[str, Any], predictions: Sequence[Any]) -> di
 def _snapshot_extras(params: Mapping[str, Any]) -> dict[str, Any]:
     """The compiled plan of every goal a session plays (the export alone checks robot activities)."""
     spec = AssemblyTask.from_params(params).spec
-    return {"assembly_plans": {goal: compile_plan(spec, goal) for goal in plan_goals(spec)}}
+    return {"assembly_plans": {goal: compile_plan(spec, goal) for goal in plan_goals(spec)},
+            "equal_partners_plans": {goal: equal_partners_plan(spec, goal).to_json() for goal in plan_goals(spec)}}
 
 
 PLUGIN = TaskPlugin(
@@ -36,7 +37,7 @@ PLUGIN = TaskPlugin(
     events=(BeginEvent, EndEvent, CommandEvent),
     page="assembly",
     participant=AssemblyHuman,
-    agents=("explicit",),  # TODO(main): add "chaski" when agents/chaski is registered
+    agents=("chaski", "explicit"),
     dictionary=Path(__file__).with_name("data_dictionary.md"),
     trial_columns=COLUMNS,
     trial_values=_trial_values,
