@@ -28,9 +28,11 @@ import pytest
 import yaml
 from playwright.sync_api import Browser, BrowserContext, Page, expect
 
+from teamstudy.services.participants import participant_for
 from teamstudy.sim.form_answers import answer_form
 from teamstudy.tasks.tower.participant import planned_move
 from tests.conftest import STUDIES, AppServer
+from tests.utils import SIM_KEY
 from tests.e2e.page_audit import PHONE, SIZES, PageAudit, ParticipantApi, settle
 from tests.e2e.participant import SETTLED, until
 from tests.e2e.test_nav1_browser import shortest_path_step
@@ -118,6 +120,44 @@ def answer_page(page: Page, view: dict) -> None:
 
 def _tower(view: dict) -> bool:
     return view["task"]["type"].startswith("tower")
+
+
+def _played_here(view: dict) -> bool:
+    """The tasks this walk knows how to play in the page (the navigation and the tower); any other
+    task is played through the API by its plug-in's own simulated participant, and in the page by
+    its own browser test (the assembly task: tests/e2e/test_assembly_browser.py)."""
+    return view["task"]["type"].startswith(("tower", "gridworld"))
+
+
+def play_part_by_plugin(api: ParticipantApi, sid: str) -> dict:
+    """Play the rest of the current trials page with the task plug-in's simulated participant,
+    through the participant API; when it lets time pass, poll until the server's clock (the view's
+    ``trial.now_ms``) has moved that far (a wait on the server's state, not on a duration)."""
+    view = api.view(sid)
+    index = view["page"]["index"]
+    human = participant_for(view["task"]["type"])(np.random.default_rng(3), 0.0)
+
+    def send(event: dict) -> dict:
+        return api.call("POST", f"/api/sessions/{sid}/events", event)
+
+    def wait(ms: int) -> dict:
+        seen = api.view(sid)
+        target = int((seen.get("trial") or {}).get("now_ms") or 0) + ms
+        for _ in range(100_000):
+            if seen["status"] != "playing" or int(seen["trial"].get("now_ms") or 0) >= target:
+                return seen
+            seen = api.view(sid)
+        raise AssertionError("the server's clock did not move")
+
+    for _ in range(5000):
+        if view["status"] not in ("ready", "playing") or view["page"]["index"] != index:
+            return view
+        if view["status"] == "ready":
+            human.new_trial()
+            view = api.call("POST", f"/api/sessions/{sid}/trials/{view['trial']['index']}/start")
+            continue
+        view, _ = human.play_step(view, send, lambda: api.view(sid), False, wait)
+    raise AssertionError(f"session {sid}: the trials page {index} did not end")
 
 
 def play_part_by_api(api: ParticipantApi, sid: str) -> dict:
@@ -223,11 +263,14 @@ def walk(page: Page, api: ParticipantApi, base: str, study: str, worker: str, au
             continue
         until(page, SETTLED)
         audit.check(page, study, f"task-{page.evaluate(PHASE)}")
-        if not played:  # the first trial in the real page, at phone size
-            play_trial_in_page(page, api, sid, study, audit)
-            played = True
-        if api.view(sid)["page"]["index"] == view["page"]["index"]:
-            play_part_by_api(api, sid)
+        if not _played_here(view):
+            play_part_by_plugin(api, sid)
+        else:
+            if not played:  # the first trial in the real page, at phone size
+                play_trial_in_page(page, api, sid, study, audit)
+                played = True
+            if api.view(sid)["page"]["index"] == view["page"]["index"]:
+                play_part_by_api(api, sid)
         page.reload()
     raise AssertionError(f"{study}: the walk did not reach the completion page")
 
@@ -240,10 +283,25 @@ def fresh_context(browser: Browser, browser_context_args: dict) -> Iterator[Brow
     context.close()
 
 
+@pytest.fixture(scope="module")
+def pages_server(app_server: AppServer, tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
+    """The shipped studies, with every ``time_scale`` (a timed task's) at 0.02, so that no trial
+    waits out real minutes; a pilot server that knows the tests' simulation key."""
+    folder = tmp_path_factory.mktemp("pages-studies")
+    for path in STUDIES.glob("*.yaml"):
+        study = yaml.safe_load(path.read_text())
+        if "time_scale" in study["task"]["params"]:
+            study["task"]["params"]["time_scale"] = 0.02
+        (folder / path.name).write_text(yaml.safe_dump(study, sort_keys=False))
+    with app_server("pages-walk", STUDIES_DIR=str(folder), ALLOW_CONDITION_OVERRIDE="true",
+                    SIMULATION_KEY=SIM_KEY) as (base, _):
+        yield base
+
+
 @pytest.mark.parametrize("study", STUDY_IDS)
 def test_every_page_of_a_study(study: str, page: Page, context: BrowserContext, fresh_context: BrowserContext,
-                               live_server, audit: PageAudit) -> None:
-    base, _ = live_server
+                               pages_server: str, audit: PageAudit) -> None:
+    base = pages_server
     worker = f"PAGES{study.replace('-', '').upper()}"
     api = ParticipantApi(context.new_page(), base)
     page.bring_to_front()  # a drag in a page behind another tab is not followed (no focus)
