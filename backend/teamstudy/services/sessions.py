@@ -397,7 +397,7 @@ def apply_event(db: Session, catalog: StudyCatalog, session_id: str, event: Task
     except EventConflict as exc:
         raise conflict(str(exc)) from None
     except EventInvalid as exc:
-        raise InvalidRequest(str(exc)) from None
+        raise InvalidRequest(str(exc), session_view(db, session, runtime)) from None
     store_play(db, trial, play)
     if done:
         _finish_trial(db, session, runtime, trial, play)

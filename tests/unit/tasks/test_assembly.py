@@ -155,9 +155,9 @@ def test_at_the_start() -> None:
 
 def test_rule_1_and_3_one_activity_at_a_time() -> None:
     executed = ex(("robot", "fetch:blue_squares", 0, None))
-    assert "the robot is still doing fetch:blue_squares" in begin_refusal(SPEC, "all", executed, "robot", "fetch:red_squares")
+    assert "the robot is still fetching the Blue Squares: finish it first" == begin_refusal(SPEC, "all", executed, "robot", "fetch:red_squares")
     executed = ex(("human", "build:S1:base", 0, None))
-    assert "still doing build:S1:base" in begin_refusal(SPEC, "all", executed, "human", "build:S2:base")
+    assert "you are still building the base of Structure 1: finish it first" == begin_refusal(SPEC, "all", executed, "human", "build:S2:base")
 
 
 def test_rule_2_one_bag_between_structures() -> None:
@@ -177,7 +177,7 @@ def test_rule_4_and_bags_and_bottom_up() -> None:
     base = ex(("human", "build:S1:base", 0, 20000))
     assert "Blue Squares are still on the floor" in begin_refusal(SPEC, "all", base, "human", "build:S1:middle")
     carried = base + ex(("robot", "fetch:blue_squares", 0, None))
-    assert "on its way" in begin_refusal(SPEC, "all", carried, "human", "build:S1:middle")
+    assert "on their way" in begin_refusal(SPEC, "all", carried, "human", "build:S1:middle")
     assert "one structure at a time" in begin_refusal(SPEC, "all", base, "human", "build:S2:base")
     assert "only the person builds" in begin_refusal(SPEC, "all", [], "robot", "build:S1:base")
 
@@ -217,14 +217,14 @@ def test_an_explicit_trial_by_hand() -> None:
     robot_row = play.steps[-1]
     due = robot_row.details["due_ms"]
     assert 1000 + 26000 <= due <= 1000 + 48000 and robot_row.details["commanded"]
-    with pytest.raises(EventConflict, match="the robot is still doing fetch:blue_squares"):
+    with pytest.raises(EventConflict, match="the robot is still fetching the Blue Squares"):
         send(a, play, "command", bag="red_squares")
     clock.ms = 17_999
     with pytest.raises(EventConflict, match="takes at least 18.0 s: 18.0 s so far"):
         send(a, play, "end", activity="build:S1:base")
     clock.ms = 18_000
     send(a, play, "end", activity="build:S1:base")
-    with pytest.raises(EventConflict, match="on its way"):
+    with pytest.raises(EventConflict, match="on their way"):
         send(a, play, "begin", activity="build:S1:middle")
     clock.ms = due + 5000  # the robot's end falls due before this request: stamped at due, not now
     send(a, play, "begin", activity="build:S1:middle")

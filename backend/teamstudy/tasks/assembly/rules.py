@@ -227,20 +227,31 @@ def _needed_bags(spec: AssemblySpec, goal: str) -> set[str]:
     return {b for s in goal_structures(spec, goal) for p in s.parts for b in p.bags}
 
 
+def doing(spec: AssemblySpec, activity: str) -> str:
+    """An activity as a participant reads it: "fetching the Blue Squares", "building the base of
+    Structure 2"."""
+    kind, first, second = parse_activity(activity)
+    if kind == "fetch":
+        return f"fetching the {spec.bag(first).label}"
+    return f"building the {second} of {spec.structure(first).label}"
+
+
 def begin_refusal(spec: AssemblySpec, goal: str, executed: Sequence[Executed], agent: str,
                   activity: str) -> str | None:
     """Why ``agent`` may not begin ``activity`` now (a sentence for the participant), or None
     when it may; raises UnknownActivity for a name that is not an activity of this task."""
     kind, first, second = parse_activity(activity)
     if agent not in activity_agents(spec, activity):
-        return f"only the person builds: the robot cannot {activity}"
+        return f"only the person builds: the robot cannot be {doing(spec, activity)}"
     busy = current_activity(executed, agent)
     if busy is not None:
         who = "you are" if agent == "human" else "the robot is"
-        return f"{who} still doing {busy.activity}: finish it first"
+        return f"{who} still {doing(spec, busy.activity)}: finish it first"
     structures = goal_structures(spec, goal)
     if _begun(executed, activity):
-        return f"{activity} was already done or begun"
+        if kind == "fetch":
+            return f"the {spec.bag(first).label} were already fetched, or are on their way"
+        return f"the {second} of {spec.structure(first).label} is already built, or under way"
     if kind == "fetch":
         if first not in _needed_bags(spec, goal):
             return f"this trial does not need the {spec.bag(first).label}"
@@ -271,7 +282,7 @@ def begin_refusal(spec: AssemblySpec, goal: str, executed: Sequence[Executed], a
     for bag in structure.parts[index].bags:
         place = bag_place(executed, bag)
         if place != "table":
-            where = "still on the floor" if place == "floor" else "on its way"
+            where = "still on the floor" if place == "floor" else "on their way"
             return f"the {spec.bag(bag).label} are {where}: they must be at the table"
     return None
 

@@ -16,7 +16,7 @@ const els = {
   workspace: $("workspace"), bags: $("bags"), table: $("table"), structures: $("structures"),
   robot: $("robot"), bubble: $("bubble"), work: $("work"), workTitle: $("work-title"), tray: $("tray"),
   outline: $("outline"), bar: $("bar"), barFill: $("bar-fill"), commands: $("commands"),
-  commandButtons: $("command-buttons"), overlayButton: $("overlay-button"),
+  commandButtons: $("command-buttons"), commandNote: $("command-note"), overlayButton: $("overlay-button"),
 };
 
 let view = null;
@@ -101,11 +101,17 @@ function render() {
     return chip;
   }));
   els.commands.hidden = !t.takes_commands;
+  let anyFloor = false;
   for (const button of els.commandButtons.children) {
     const b = t.bags.find((x) => x.name === button.dataset.bag);
-    button.hidden = !b.needed;
+    // Only the bags still on the floor can be asked for; a disabled button says why.
+    button.hidden = !b.needed || b.place !== "floor";
+    anyFloor = anyFloor || !button.hidden;
     button.disabled = !b.may_command || inFlight;
+    button.title = button.disabled ? "The robot is busy: ask again when it is back." : "";
   }
+  els.commandNote.textContent = !anyFloor ? "Every bag you need is at the table or on its way."
+    : t.robot ? "The robot is busy: you can ask again when it is back." : "";
   showWork(t.human);
   instruct();
   setPhase(inFlight ? "busy" : t.human ? "working" : "your-turn");
@@ -159,6 +165,8 @@ function showWork(human) {
   const kind = human.activity.split(":")[0];
   work = { activity: human.activity, kind, begin: human.begin_ms, lo: human.bounds_ms[0], pieces: 0, placed: 0, sent: false };
   els.work.hidden = false;
+  // On a small screen the panel opens below the workspace: bring it into view.
+  els.work.scrollIntoView({ block: "nearest" });
   els.workTitle.textContent = kind === "build" ? `Building ${label(human.activity)}` : `Fetching ${label(human.activity)}`;
   if (kind === "build") {
     const part = view.task.structures.flatMap((s) => s.parts).find((p) => p.activity === human.activity);
@@ -166,7 +174,7 @@ function showWork(human) {
     work.pieces = part.pieces;
     buildPieces(part.pieces, bag ? bag.color : "#8a94a6", els.tray, els.outline, placed);
     const first = els.tray.querySelector("button");
-    if (first) first.focus({ preventScroll: true });
+    if (first) first.focus();
   } else {
     els.tray.replaceChildren();
     els.outline.replaceChildren();
@@ -179,7 +187,7 @@ function placed() {
   if (slot) slot.classList.add("filled");
   work.placed += 1;
   const next = els.tray.querySelector("button");
-  if (next) next.focus({ preventScroll: true });
+  if (next) next.focus();
   instruct();
 }
 
