@@ -30,7 +30,9 @@ task:
     # 15% lower than the pilot study best completion time". Ours is 15% below the best completion
     # time of simulated participants: tests/unit/tasks/test_assembly_best_time.py plays 200
     # simulated trials per condition (seeds 0-199) on a virtual clock with the explicit robot and
-    # with a greedy implicit stand-in; the best was 192.5 s, and 0.85 x 192.5 = 163.7 s.
+    # with a greedy implicit stand-in; the best was 192.5 s, and 0.85 x 192.5 = 163.7 s. With Chaski
+    # in the implicit condition the best of the same 200 seeds is the same 192.532 s (mean 224.6 s;
+    # explicit 234.2 s). It is a time at this time_scale: re-measure it when time_scale changes.
     best_time_s: 163.7
     human_bags_between_structures: 1   # rule 2
     # Table 1: retrieval 15-30 s (human), 65-120 s (robot), for every bag (the defaults).
