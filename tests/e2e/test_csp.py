@@ -45,8 +45,10 @@ _DB_URLS: dict[str, str] = {}
 
 @pytest.fixture(scope="module")
 def csp_server(app_server: AppServer) -> Iterator[str]:
-    """`teamstudy serve` with the researcher side open."""
-    with app_server("csp", RESEARCHER_TOKEN=TOKEN) as (base, db_url):
+    """`teamstudy serve` with the researcher side open; a pilot server, so that the nav 1 trial is
+    played with the Equal robot (with the Legibility robot a shortest-path clicker can run out of
+    moves: the robot's legible detours and the clicks undo each other)."""
+    with app_server("csp", RESEARCHER_TOKEN=TOKEN, ALLOW_CONDITION_OVERRIDE="true") as (base, db_url):
         _DB_URLS[base] = db_url
         yield base
 
@@ -83,7 +85,8 @@ def test_a_participant_plays_with_no_csp_violation(page: Page, violations: list[
 
     page.route(f"{SANDBOX}/mturk/externalSubmit", mturk)
     page.goto(f"{csp_server}/")
-    page.goto(f"{csp_server}/s/tasc-nav1?workerId=CSPW1&assignmentId=CSPA1&hitId=CSPH1&turkSubmitTo={SANDBOX}")
+    page.goto(f"{csp_server}/s/tasc-nav1?workerId=CSPW1&assignmentId=CSPA1&hitId=CSPH1&turkSubmitTo={SANDBOX}"
+              "&condition=equal")
     expect(page.get_by_role("heading", name="Drive the car together")).to_be_visible()
     through_consent(page)
     sid = page.url.rsplit("/", 1)[1]
