@@ -42,6 +42,7 @@ divide the remaining subtasks between the co-leader and the human assistant").
 
 from __future__ import annotations
 
+import math
 from collections.abc import Collection, Iterator, Mapping
 from dataclasses import dataclass
 from typing import Literal
@@ -195,7 +196,8 @@ def next_best_allocations(
     fixed: Mapping[str, str] | None = None,
     fixed_agents: Collection[str] = (),
     objective: Objective = "makespan_bound",
-    solve_time_limit: float | None = 1.0,
+    solve_time_limit: float | None = None,
+    node_limit: int | None = None,
 ) -> Iterator[Allocation]:
     """Allocations in order of the objective, each excluded from the next by a no-good cut.
 
@@ -209,9 +211,15 @@ def next_best_allocations(
     objective : {"makespan_bound", "max_min", "min_max"}
         See the module docstring; ``max_min`` is eq. 13 as written, ``min_max`` eq. 12.
     solve_time_limit : float or None
-        HiGHS's time limit per solve, in seconds. A solve it stops yields its best allocation
-        with HiGHS's dual bound as ``bound`` (still a valid lower bound); ``None``: no limit. The
-        paper's instance solves in tens of milliseconds; 40 tasks can take seconds per solve.
+        HiGHS's time limit per solve, in seconds (``None``: no limit). A solve it stops yields
+        its best allocation with HiGHS's dual bound as ``bound`` (still a valid lower bound).
+        Which allocation that is depends on the machine's speed and load, so a study's teammate
+        must not use it (its decisions could not be recomputed from the export): use
+        ``node_limit``.
+    node_limit : int or None
+        HiGHS's branch-and-bound node limit per solve (``mip_max_nodes``; ``None``: no limit):
+        the same bounded effort, but deterministic. A solve it stops yields its best allocation
+        as above; one stopped before it found any allocation ends the generator.
 
     Yields
     ------
@@ -268,7 +276,8 @@ def next_best_allocations(
         raise ValueError(f"unknown objective {objective!r}")
     base = csr_array(np.array(rows))
     integrality = np.concatenate([np.ones(p), [0.0, 0.0]])
-    bounds = Bounds(np.zeros(p + 2), np.concatenate([np.ones(p), [np.inf, np.inf]]))
+    lower = np.zeros(p + 2)
+    upper = np.concatenate([np.ones(p), [np.inf, np.inf]])
     cuts: list[np.ndarray] = []
     while True:
         if cuts:
@@ -286,8 +295,9 @@ def next_best_allocations(
             c,
             constraints=LinearConstraint(matrix, lo_k, hi_k),
             integrality=integrality,
-            bounds=bounds,
-            options={} if solve_time_limit is None else {"time_limit": solve_time_limit},
+            bounds=Bounds(lower, upper),
+            options={**({} if solve_time_limit is None else {"time_limit": solve_time_limit}),
+                     **({} if node_limit is None else {"mip_max_nodes": int(node_limit)})},
         )
         if res.x is None:
             return
@@ -308,6 +318,15 @@ def next_best_allocations(
             bound = value if res.status == 0 else float(getattr(res, "mip_dual_bound", 0.0) or 0.0)
         yield Allocation(allocation, work_of, float(value), bound)
         cuts.append(np.sort(chosen))
+        # Every allocation left is no better than the dual bound of this solve (it was optimal
+        # over a superset of them): give it to the next solve as a bound on its objective, which
+        # then stops at the first allocation that reaches it instead of proving the plateau again.
+        dual = float(res.get("mip_dual_bound", np.nan))
+        if math.isfinite(dual):
+            if objective == "max_min":
+                upper[w_min] = -dual  # HiGHS minimizes -w_min
+            else:
+                lower[z] = dual
 
 
 def allocate(

@@ -84,7 +84,8 @@ def tercio(
     iterations: int = 25,
     objective: Objective = "makespan_bound",
     target_makespan: float | None = None,
-    solve_time_limit: float | None = 1.0,
+    solve_time_limit: float | None = None,
+    node_limit: int | None = None,
 ) -> TercioResult:
     """Schedule a problem with Tercio.
 
@@ -103,8 +104,9 @@ def tercio(
         as written, or eq. 12.
     target_makespan : float, optional
         Stop at the first schedule whose makespan is at most this.
-    solve_time_limit : float or None
-        HiGHS's time limit per allocation (see ``next_best_allocations``).
+    solve_time_limit, node_limit : float or int, optional
+        HiGHS's time or node limit per allocation (see ``next_best_allocations``: a time limit
+        makes the answer depend on the machine's load; a node limit does not).
 
     Returns
     -------
@@ -133,6 +135,7 @@ def tercio(
         fixed_agents=fixed_agents,
         objective=objective,
         solve_time_limit=solve_time_limit,
+        node_limit=node_limit,
     ):
         schedule = _sequence_best(problem, allocation.agent_of)
         if schedule is None:

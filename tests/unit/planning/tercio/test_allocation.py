@@ -9,7 +9,7 @@ from teamstudy.planning.tercio.optimal import optimal_schedule
 from teamstudy.planning.tercio.problem import TercioProblem
 
 from tests.unit.planning.tercio.brute_force import all_allocations
-from tests.unit.planning.tercio.tiny import three_agents, two_kits
+from tests.unit.planning.tercio.tiny import PROOF_S, three_agents, two_kits
 
 # two_kits: the fetches go to the fetcher (F) or the worker (W); the builds are W's.
 # (t1.fetch, t2.fetch): work (F, W); max-min; min-max; makespan bound max(W_F + 6, W_W).
@@ -61,10 +61,10 @@ def test_next_best_values_match_brute_force(objective, reverse) -> None:
 
 def test_makespan_bound_is_a_lower_bound_on_the_optimal_makespan() -> None:
     p = TercioProblem.from_json(three_agents())
-    best = optimal_schedule(p, time_limit=5)
+    best = optimal_schedule(p, time_limit=PROOF_S)
     assert best.proven_optimal
     for i, a in enumerate(itertools.islice(next_best_allocations(p), 4)):
-        fixed = optimal_schedule(p, fixed=a.as_dict(p), time_limit=5)
+        fixed = optimal_schedule(p, fixed=a.as_dict(p), time_limit=PROOF_S)
         assert fixed.proven_optimal
         assert a.bound <= fixed.makespan + 1e-6  # valid for this allocation ...
         if i == 0:

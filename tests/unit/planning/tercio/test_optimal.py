@@ -10,7 +10,7 @@ from teamstudy.planning.tercio.problem import TercioProblem, paper_instance
 from teamstudy.planning.tercio.tercio import tercio
 
 from tests.unit.planning.tercio.schedule_checker import makespan, violations
-from tests.unit.planning.tercio.tiny import two_kits
+from tests.unit.planning.tercio.tiny import PROOF_S, two_kits
 
 
 def _rows(problem, best):
@@ -38,7 +38,7 @@ def test_hand_computed_optimum() -> None:
 @pytest.mark.parametrize("seed", range(4))
 def test_tercio_near_cp_sat_on_small_instances(seed) -> None:
     p = generated_instance(5, 3, seed=seed)
-    best = optimal_schedule(p, time_limit=10)
+    best = optimal_schedule(p, time_limit=PROOF_S)
     assert best.proven_optimal
     rows = _rows(p, best)
     assert violations(p.to_json(), rows, durations="expected") == []
@@ -50,7 +50,7 @@ def test_tercio_near_cp_sat_on_small_instances(seed) -> None:
 
 def test_tercio_within_5_percent_on_the_papers_instance() -> None:
     p = paper_instance()
-    best = optimal_schedule(p, time_limit=20)
+    best = optimal_schedule(p, time_limit=PROOF_S)
     assert best.proven_optimal
     assert violations(p.to_json(), _rows(p, best), durations="expected") == []
     result = tercio(p)

@@ -57,3 +57,8 @@ def three_agents() -> dict:
         "stations": [{"name": "inspection", "kits": ["t1", "t2"]}],
         "precedences": [{"before": "t1.build", "after": "t3.fetch"}],
     }
+
+#: CP-SAT's wall-time limit in the tests: far above what a proof takes on an idle machine (seconds),
+#: so that a test waits for the proof, however busy the machine, instead of failing at a duration
+#: (a 20 s limit was not enough for the paper's instance with both cores loaded).
+PROOF_S = 900.0
