@@ -10,6 +10,9 @@ Rules (each can be switched off in the study's ``exclusions``):
 - ``failed_attention_check``: an attention item answered other than asked (or not at all);
 - ``final_prediction_wrong`` (nav 2): the last goal prediction of a test trial was wrong;
 - ``too_many_moves`` (tower): more than the limit of participant moves on a test trial.
+
+A post-test section's page counts as a questionnaire page for the three questionnaire rules (the
+same kind of statements on a scale, asked once after the conditions).
 """
 
 from __future__ import annotations
@@ -21,6 +24,7 @@ from teamstudy.core.worker_identity import worker_key
 from teamstudy.db.models import Prediction, Response, StudySession, Trial
 from teamstudy.study.assignment import level_of
 from teamstudy.study.level_view import level_config
+from teamstudy.study.page_plan import likert_form
 from teamstudy.study.schema import StudyConfig
 
 __all__ = ["exclusion_reasons"]
@@ -64,10 +68,10 @@ def exclusion_reasons(
             reasons.append("repeat_session")
         if s.status != "completed":
             reasons.append("not_completed")
-        q = config.questionnaire
         incomplete = straight = attention = False
         for index, page in enumerate(s.pages):
-            if page["kind"] != "questionnaire" or q is None or index >= s.page_index and s.status != "completed":
+            q = likert_form(config, page)  # a questionnaire's, or a post-test section's
+            if q is None or index >= s.page_index and s.status != "completed":
                 continue
             answers = by_page.get((s.id, index), {})
             scored = [i for i in q.items if i.attention_answer is None]

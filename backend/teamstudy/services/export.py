@@ -5,7 +5,8 @@ timestamps, exclusion flags; a last ``level`` column, the session's level of the
 between-subjects factor, only when a study in the export has one: see participant_columns), ``trials.csv`` (the paper's measures per trial), ``steps.csv`` (every
 move; robot rows carry the decision's explanation), ``predictions.csv`` (nav 2's goal predictions),
 ``survey.csv`` (long format: raw and scored answers, then subscale scores per participant and
-condition), ``configs/<hash>.json`` (each configuration snapshot, named by the hash every row cites).
+condition, and per post-test section; a last ``section`` column, the post-test section of an
+answer, only when a study in the export has post-test sections: see survey_columns), ``configs/<hash>.json`` (each configuration snapshot, named by the hash every row cites).
 Text that a spreadsheet would run as a formula is neutralized with a leading apostrophe.
 """
 
@@ -33,8 +34,9 @@ from teamstudy.study.assignment import level_of
 from teamstudy.tasks.registry import PLUGINS
 
 __all__ = [
-    "ExportSummary", "LEVEL_COLUMN", "PARTICIPANT_COLUMNS", "STEP_COLUMNS", "TRIAL_COLUMNS", "export_all",
-    "export_zip", "neutralize", "participant_columns", "pseudonym",
+    "ExportSummary", "LEVEL_COLUMN", "PARTICIPANT_COLUMNS", "SECTION_COLUMN", "STEP_COLUMNS", "SURVEY_COLUMNS",
+    "TRIAL_COLUMNS", "export_all", "export_zip", "neutralize", "participant_columns", "pseudonym",
+    "survey_columns",
 ]
 
 PARTICIPANT_COLUMNS = [
@@ -85,6 +87,33 @@ SURVEY_COLUMNS = [
     "participant_id", "session_id", "study", "condition", "page", "row_type", "item_id", "subscale",
     "reverse", "raw", "scored", "text", "simulated", "excluded",
 ]
+#: survey.csv's last column when a study in the export has post-test sections.
+SECTION_COLUMN = "section"
+
+
+def survey_columns(has_sections: bool) -> list[str]:
+    """survey.csv's columns: SURVEY_COLUMNS, then ``section`` (the post-test section of a
+    ``post_test`` row, blank in every other row) when a study in the export has post-test
+    sections; an export without one keeps its columns, byte for byte (as participant_columns)."""
+    return [*SURVEY_COLUMNS, SECTION_COLUMN] if has_sections else list(SURVEY_COLUMNS)
+
+
+def _asked(config: Any, s: StudySession, r: Response, q: Any, items: dict[str, Any]) -> tuple[Any, Any, str | None]:
+    """(the form, the Likert item, the post-test section id) a stored answer belongs to: the
+    questionnaire's item on a questionnaire page; on a post-test page the section the session's
+    page plan names at the answer's page, and its item (None for an open question's answer)."""
+    if r.page == "questionnaire":
+        return q, items.get(r.item_id), None
+    if r.page == "post_test":
+        section_id = str(s.pages[r.page_index].get("section", ""))
+        try:
+            section = config.post_test_section(section_id)
+        except KeyError:
+            return None, None, section_id
+        return section, next((i for i in section.items if i.id == r.item_id), None), section_id
+    return None, None, None
+
+
 # What a spreadsheet may take for the start of a formula (or of a DDE command): the ASCII signs,
 # their full-width and small forms (some spreadsheets fold them to ASCII), and the minus sign.
 FORMULA_SIGNS = frozenset("=+-@|;" "\uff1d\uff0b\uff0d\uff20\uff5c\uff1b"
@@ -237,28 +266,39 @@ def export_all(
             w.row([who(s), s.id, s.study_id, t.condition, p.trial_index, int(t.practice), t.goal,
                    p.step_index, p.robot_move, p.goal, p.confidence, int(p.correct), p.t_ms, int(s.simulated)])
     with open(out / "survey.csv", "w", newline="", encoding="utf-8") as fh:
-        w = _Writer(fh, SURVEY_COLUMNS)
+        has_sections = any(configs[s.config_hash].post_test for s in sessions.values())
+        w = _Writer(fh, survey_columns(has_sections))
         for session_id, rows in _group(responses).items():
             s = sessions[session_id]
             config = configs[s.config_hash]
             q = config.questionnaire
             items = {i.id: i for i in q.items} if q else {}
             sums: dict[tuple[str, str], list[int]] = defaultdict(list)
+            section_sums: dict[tuple[str, str], list[int]] = defaultdict(list)
             for r in rows:
-                item = items.get(r.item_id) if r.page == "questionnaire" else None
+                form, item, section = _asked(config, s, r, q, items)
                 scored = r.value
                 if item is not None and item.reverse and r.value is not None:
-                    scored = q.scale.points + 1 - r.value  # type: ignore[union-attr]
+                    scored = form.scale.points + 1 - r.value  # type: ignore[union-attr]
                 if item is not None and item.subscale and scored is not None:
-                    sums[(r.condition or "", item.subscale)].append(scored)
+                    if section is None:
+                        sums[(r.condition or "", item.subscale)].append(scored)
+                    else:
+                        section_sums[(section, item.subscale)].append(scored)
+                tail = [_blank(section)] if has_sections else []
                 w.row([who(s), s.id, s.study_id, _blank(r.condition), r.page, "item", r.item_id,
                        _blank(item.subscale if item else None), int(bool(item and item.reverse)),
                        _blank(r.value), _blank(scored), _blank(r.text), int(s.simulated),
-                       int(bool(reasons[s.id]))])
+                       int(bool(reasons[s.id])), *tail])
             for (condition, subscale), values in sorted(sums.items()):
+                tail = [""] if has_sections else []
                 w.row([who(s), s.id, s.study_id, condition, "questionnaire", "subscale", subscale,
                        subscale, "", "", sum(values) / len(values), "", int(s.simulated),
-                       int(bool(reasons[s.id]))])
+                       int(bool(reasons[s.id])), *tail])
+            for (section, subscale), values in sorted(section_sums.items()):
+                w.row([who(s), s.id, s.study_id, "", "post_test", "subscale", subscale,
+                       subscale, "", "", sum(values) / len(values), "", int(s.simulated),
+                       int(bool(reasons[s.id])), section])
     for digest, snapshot in sorted(snapshots.items()):
         (out / "configs" / f"{digest}.json").write_text(
             json.dumps({"hash": digest, "config": snapshot.config}, indent=2, sort_keys=True),

@@ -1,5 +1,5 @@
-"""The participant's page sequence: consent, instructions, trials, questionnaires, post-study,
-demographics, completion. The server holds the position; a page is submitted with its index, so a
+"""The participant's page sequence: consent, instructions, trials, questionnaires, post-test
+sections, post-study, demographics, completion. The server holds the position; a page is submitted with its index, so a
 stale or repeated submission cannot skip ahead or go back.
 """
 
@@ -15,6 +15,7 @@ from teamstudy.core.text_fields import ANSWERS_MAX, FREE_TEXT_MAX, ITEM_ID_MAX, 
 from teamstudy.db.models import Response, StudySession
 from teamstudy.core.clock import utcnow
 from teamstudy.services.errors import InvalidRequest
+from teamstudy.study.page_plan import likert_form
 from teamstudy.study.schema import OpenQuestion, StudyConfig
 from teamstudy.study.teammates import preference_choices
 
@@ -83,10 +84,10 @@ def _check_sizes(answers: dict[str, str], names: dict[str, str]) -> None:
 
 
 def _open_questions(config: StudyConfig, page: dict[str, Any]) -> list[OpenQuestion]:
-    """The open questions a page asks (a questionnaire's; none on any other page)."""
-    if page["kind"] == "questionnaire" and config.questionnaire is not None:
-        return list(config.questionnaire.open_questions)
-    return []
+    """The open questions a page asks (a questionnaire's or a post-test section's; none on any
+    other page)."""
+    q = likert_form(config, page)
+    return list(q.open_questions) if q is not None else []
 
 
 def _given(answers: dict[str, str], open_ids: Collection[str] = ()) -> dict[str, str]:
@@ -102,8 +103,8 @@ def unanswered(config: StudyConfig, page: dict[str, Any], answers: dict[str, str
     ids; ``choice``, ``age``, ``gender``), in the page's order: what the server refuses and the
     page marks."""
     kind = page["kind"]
-    if kind == "questionnaire" and config.questionnaire is not None:
-        q = config.questionnaire
+    q = likert_form(config, page)
+    if q is not None:
         given = _given(answers, {o.id for o in q.open_questions})
         return ([i.id for i in q.items if q.is_required(i) and i.id not in given]
                 + [o.id for o in q.open_questions if o.required and o.id not in given])
@@ -121,8 +122,11 @@ def _quoted(texts: list[str]) -> str:
 
 
 def _questionnaire_rows(config: StudyConfig, page: dict[str, Any], given: dict[str, str]) -> list[Row]:
-    q = config.questionnaire
-    assert q is not None
+    """The rows of a questionnaire or post-test page: its statements (on its scale), then its
+    open questions; an id the page does not ask, or a point off the scale, is refused whole."""
+    q = likert_form(config, page)
+    if q is None:  # a stored post-test page whose section the configuration lacks: nothing to store
+        raise InvalidRequest("This page asks no questions.")
     known = {i.id for i in q.items} | {o.id for o in q.open_questions}
     unknown = sorted(set(given) - known)
     if unknown:
@@ -219,7 +223,7 @@ def _answers_for(config: StudyConfig, page: dict[str, Any], answers: dict[str, s
             raise InvalidRequest("To take part, please press the button that says you agree; to "
                                  "leave, simply close the page.")
         return [("agree", 1, None)]
-    if kind == "questionnaire":
+    if kind in ("questionnaire", "post_test"):
         return _questionnaire_rows(config, page, given)
     if kind == "post_study":
         assert config.post_study is not None

@@ -15,6 +15,7 @@ from sqlalchemy.orm import Session
 
 from teamstudy.db.models import StudySession, Trial
 from teamstudy.services.trial_play import measures_of, play_of
+from teamstudy.study.page_plan import likert_form
 from teamstudy.study.runtime import StudyRuntime
 from teamstudy.study.schema import Robot, StudyConfig
 from teamstudy.study.teammates import preference_choices, teammates
@@ -45,10 +46,13 @@ def _form(config: StudyConfig, page: dict[str, Any], order: list[str]) -> dict[s
     participants): ``required`` says which questions must be answered before the page is accepted."""
     kind = page["kind"]
     robots = teammates(config, order)
-    if kind == "questionnaire" and config.questionnaire is not None:
-        q = config.questionnaire
-        return {"kind": kind, "points": q.scale.points, "labels": q.scale.labels,
-                "teammate": _robot(robots[page["condition"]]),
+    q = likert_form(config, page)
+    if q is not None:
+        # A questionnaire is about the condition's robot; a post-test section, about the whole
+        # study (its ``section`` id, and its title, since its page has one of its own).
+        about = ({"teammate": _robot(robots[page["condition"]])} if kind == "questionnaire"
+                 else {"section": page["section"], "title": q.title, "intro": q.intro})
+        return {"kind": kind, "points": q.scale.points, "labels": q.scale.labels, **about,
                 "items": [{"id": i.id, "text": i.text, "required": q.is_required(i)} for i in q.items],
                 "open_questions": [{"id": o.id, "text": o.text, "required": o.required}
                                    for o in q.open_questions]}

@@ -14,7 +14,7 @@ study with optional items ends up with an incomplete questionnaire and its exclu
 A questionnaire's open questions (the view's ``form["open_questions"]``: ``[{"id", "text",
 "required"}]``) are answered after the statements with one of OPEN_TEXT each, drawn from the
 same generator; an ``incomplete`` participant leaves them blank (prompted, it answers the required
-ones). A form without open questions draws exactly what it drew before they existed, so that
+ones). A post-test section's page is answered the same way. A form without open questions draws exactly what it drew before they existed, so that
 simulated TASC studies export the same data.
 """
 
@@ -27,6 +27,9 @@ import numpy as np
 
 __all__ = ["BEHAVIOURS", "OPEN_TEXT", "answer_form", "fill_required"]
 
+#: The pages of Likert statements and open questions, answered alike: a condition's questionnaire
+#: and a post-test section (its ``form`` has the same points, labels, items and open questions).
+LIKERT_PAGES = ("questionnaire", "post_test")
 BEHAVIOURS = ("straight_line", "fail_attention", "incomplete", "refresh", "repeat_worker")
 ASKED = re.compile(r"select (.+?) for this statement", re.IGNORECASE)
 FREE_TEXT = [
@@ -60,7 +63,7 @@ def answer_form(form: dict[str, Any], rng: np.random.Generator, behaviour: str |
     kind = form["kind"]
     if kind == "consent":
         return {"agree": "yes"}
-    if kind == "questionnaire":
+    if kind in LIKERT_PAGES:
         points, labels = form["points"], form["labels"]
         answers: dict[str, str] = {}
         for item in form["items"]:
@@ -100,7 +103,7 @@ def fill_required(form: dict[str, Any], answers: dict[str, str], rng: np.random.
     as a careful participant would (an asked-for scale point where the statement asks for one)."""
     filled = dict(answers)
     kind = form["kind"]
-    if kind == "questionnaire":
+    if kind in LIKERT_PAGES:
         points, labels = form["points"], form["labels"]
         for item in form["items"]:
             if item.get("required", True) and not filled.get(item["id"]):

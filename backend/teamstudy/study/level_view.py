@@ -1,8 +1,8 @@
 """A study as the participants of one level of its between-subjects factor meet it.
 
 ``level_config`` returns the configuration with that level's wording filled into every
-participant-facing text (study/wording.py) and without the questionnaire, items, open questions
-and post-study question given only to other levels. Everything a session shows, checks and
+participant-facing text (study/wording.py) and without the questionnaire, post-test sections,
+items, open questions and post-study question given only to other levels. Everything a session shows, checks and
 scores then reads this configuration (the page plan, the forms, the answers a page accepts,
 the exclusions), so that a participant cannot see, or be required to answer, what their level is
 not given. The snapshot (and its hash) is the whole study, as written.
@@ -79,6 +79,13 @@ def level_config(config: StudyConfig, level: str | None) -> StudyConfig:
             update["questionnaire"] = q.model_copy(update={
                 "items": [i for i in q.items if _given(i.levels, level)],
                 "open_questions": [o for o in q.open_questions if _given(o.levels, level)]})
+    # A post-test section given to other levels only is left out (validation ensures a section
+    # given to a level keeps a statement or a question for it).
+    update["post_test"] = [
+        section.model_copy(update={
+            "items": [i for i in section.items if _given(i.levels, level)],
+            "open_questions": [o for o in section.open_questions if _given(o.levels, level)]})
+        for section in config.post_test if _given(section.levels, level)]
     if config.post_study is not None and not _given(config.post_study.levels, level):
         update["post_study"] = None
     mine = config.model_copy(update=update)

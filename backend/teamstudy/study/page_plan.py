@@ -4,7 +4,11 @@ The study's ``pages`` list, in order (by default consent, instructions, conditio
 demographics; sections the study does not configure are left out), then the completion page.
 ``conditions`` expands, per condition in the session's order, to practice trials (before the first
 condition, or before each), the test trials, and the questionnaire about that condition's robot.
-The post-study preference question is for within-subjects designs only.
+The post-study preference question is for within-subjects designs only. The post-test sections
+(``post_test``), one page each, come where ``pages`` lists ``post_test``, or right after the
+conditions when it does not: after the last condition's questionnaire, before the post-study
+question, demographics and the completion page (Tercio, section 4: "the experiment concluded
+with a final post-test questionnaire").
 
 Two short pages say what changes: ``practice_over`` after every practice block ("the practice is
 over, the real trials begin"), and ``new_teammate`` before every condition after the first ("from
@@ -18,9 +22,9 @@ from typing import Any
 
 import numpy as np
 
-from teamstudy.study.schema import StudyConfig
+from teamstudy.study.schema import Questionnaire, StudyConfig
 
-__all__ = ["SessionPlan", "plan_session"]
+__all__ = ["SessionPlan", "likert_form", "plan_session"]
 
 
 @dataclass(frozen=True)
@@ -45,7 +49,10 @@ def plan_session(config: StudyConfig, order: list[str], goals: list[str], seed: 
         pages.append({"kind": "trials", "condition": condition, "practice": practice,
                       "trials": list(range(first, len(trials)))})
 
-    for section in config.pages:
+    sections = list(config.pages)
+    if config.post_test and "post_test" not in sections:
+        sections.insert(sections.index("conditions") + 1, "post_test")
+    for section in sections:
         if section == "consent" and config.consent is not None:
             pages.append({"kind": "consent"})
         elif section == "instructions":
@@ -66,9 +73,25 @@ def plan_session(config: StudyConfig, order: list[str], goals: list[str], seed: 
                 block(condition, sequence, False)
                 if config.questionnaire is not None:
                     pages.append({"kind": "questionnaire", "condition": condition, "position": k + 1})
+        elif section == "post_test":
+            pages += [{"kind": "post_test", "section": s.id} for s in config.post_test]
         elif section == "post_study" and config.post_study is not None and config.design == "within":
             pages.append({"kind": "post_study"})
         elif section == "demographics" and config.demographics is not None:
             pages.append({"kind": "demographics"})
     pages.append({"kind": "complete"})
     return SessionPlan(pages, trials)
+
+
+def likert_form(config: StudyConfig, page: dict[str, Any]) -> Questionnaire | None:
+    """The statements and open questions a page asks: the questionnaire of a questionnaire page,
+    the section of a post-test page (as ``config``, the session's level, has it); None for any
+    other page, or a section ``config`` does not have (a stored plan read with another level)."""
+    if page["kind"] == "questionnaire":
+        return config.questionnaire
+    if page["kind"] == "post_test":
+        try:
+            return config.post_test_section(page["section"])
+        except KeyError:
+            return None
+    return None

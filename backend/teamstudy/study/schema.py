@@ -42,7 +42,7 @@ from teamstudy.tasks.registry import PLUGINS, params_model, plugin
 
 __all__ = [
     "COMPILED", "AgentSection", "Assignment", "BetweenFactor", "Condition", "Consent", "DEFAULT_ROBOTS", "Demographics", "Exclusions",
-    "Level", "LikertItem", "OpenQuestion", "PostStudy", "Questionnaire", "Recruitment", "Robot", "StudyConfig",
+    "Level", "LikertItem", "OpenQuestion", "PostStudy", "PostTestSection", "Questionnaire", "Recruitment", "Robot", "StudyConfig",
     "TaskConfig", "WeightsConfig",
 ]
 
@@ -374,6 +374,36 @@ class Questionnaire(OmitsDefaults):
         return self
 
 
+class PostTestSection(Questionnaire):
+    """A questionnaire asked once, after the last condition's trials and questionnaire: its own
+    page, Likert statements then open questions (the Tercio paper's post-test questionnaires,
+    Table 2, "three additional Likert-scale questions summarizing the experience of the subject,
+    along with two open-ended questions", and Table 3, given to the human co-leader level only).
+
+    The same statements, scale, open questions, ``required`` and ``levels`` as the post-trial
+    Questionnaire (so the same page, the same checks and the same export rows), with an ``id``
+    that names the section in the page plan and in survey.csv's ``section`` column, and about no
+    robot in particular (the page names none). ``items`` may be empty when the section has open
+    questions (a section needs one or the other). Item and question ids are unique across all the
+    study's post-test sections, so that an id names one question in the export.
+    """
+
+    id: Slug
+    title: str = "About the study as a whole"
+    items: list[LikertItem] = []
+
+    @model_validator(mode="after")
+    def _asks_something(self) -> PostTestSection:
+        if not self.items and not self.open_questions:
+            raise located_problems([(("items",), f"the post-test section {self.id!r} asks nothing: "
+                                                 "give it a statement (items) or an open question")])
+        return self
+
+
+#: How many post-test sections a study may have (each is a page).
+MAX_POST_TEST_SECTIONS = 10
+
+
 class PostStudy(OmitsDefaults):
     """The within-subjects preference question: which teammate, and why (choice + free text)."""
 
@@ -534,7 +564,7 @@ class BetweenFactor(StrictModel):
 
 
 class StudyConfig(OmitsDefaults):
-    OMITTED_DEFAULTS: ClassVar[dict[str, Any]] = {"between_factor": None}
+    OMITTED_DEFAULTS: ClassVar[dict[str, Any]] = {"between_factor": None, "post_test": []}
 
     id: Slug
     title: str
@@ -547,6 +577,9 @@ class StudyConfig(OmitsDefaults):
     trials: TrialsConfig = TrialsConfig()
     consent: Consent | None = None
     questionnaire: Questionnaire | None = None
+    # Questionnaires asked once each, in this order, after the conditions (PostTestSection). Left
+    # out of the snapshot when empty, so that a study without them keeps its hash.
+    post_test: list[PostTestSection] = Field([], max_length=MAX_POST_TEST_SECTIONS)
     post_study: PostStudy | None = None
     demographics: Demographics | None = None
     debrief: str = "Thank you for taking part."
@@ -557,8 +590,10 @@ class StudyConfig(OmitsDefaults):
     devices: list[Literal["desktop", "phone"]] = Field(["desktop", "phone"], min_length=1)
     # The page sequence, in order. ``conditions`` stands for every condition's practice, trials and
     # questionnaire; the completion page (with the debrief) always comes last. Default: every
-    # configured section in this order.
-    pages: list[Literal["consent", "instructions", "conditions", "post_study", "demographics"]] = [
+    # configured section in this order. ``post_test`` stands for every post-test section; when
+    # it is not listed, they come right after ``conditions`` (the default list does not name it,
+    # so that the snapshot of a study written before post-test sections keeps its hash).
+    pages: list[Literal["consent", "instructions", "conditions", "post_test", "post_study", "demographics"]] = [
         "consent", "instructions", "conditions", "post_study", "demographics",
     ]
     assignment: Assignment = Assignment()
@@ -606,6 +641,7 @@ class StudyConfig(OmitsDefaults):
         if "conditions" not in self.pages:
             problems.append((("pages",), "pages: 'conditions' (the trials) is required"))
         problems += self._teammate_problems(task.agents)
+        problems += self._post_test_problems()
         problems += self._level_problems()
         if problems:
             raise located_problems(problems)
@@ -623,12 +659,9 @@ class StudyConfig(OmitsDefaults):
             texts += [(("consent", "title"), c.title), (("consent", "agree_label"), c.agree_label)]
             texts += [(("consent", "paragraphs", i), t) for i, t in enumerate(c.paragraphs)]
         if self.questionnaire is not None:
-            q = self.questionnaire
-            texts += [(("questionnaire", "title"), q.title), (("questionnaire", "intro"), q.intro)]
-            texts += [(("questionnaire", "scale", "labels", i), t) for i, t in enumerate(q.scale.labels)]
-            texts += [(("questionnaire", "items", i, "text"), it.text) for i, it in enumerate(q.items)]
-            texts += [(("questionnaire", "open_questions", i, "text"), o.text)
-                      for i, o in enumerate(q.open_questions)]
+            texts += _form_texts(("questionnaire",), self.questionnaire)
+        for k, section in enumerate(self.post_test):
+            texts += _form_texts(("post_test", k), section)
         if self.post_study is not None:
             texts.append((("post_study", "question"), self.post_study.question))
             texts += [(("post_study", "choices", i), t) for i, t in enumerate(self.post_study.choices or [])]
@@ -637,12 +670,13 @@ class StudyConfig(OmitsDefaults):
     def _level_uses(self) -> list[tuple[Location, list[str]]]:
         """Where the study gives a section, item or question to some levels only."""
         uses: list[tuple[Location, list[str] | None]] = []
-        if self.questionnaire is not None:
-            q = self.questionnaire
-            uses.append((("questionnaire",), q.levels))
-            uses += [(("questionnaire", "items", i), it.levels) for i, it in enumerate(q.items)]
-            uses += [(("questionnaire", "open_questions", i), o.levels)
-                     for i, o in enumerate(q.open_questions)]
+        forms: list[tuple[Location, Questionnaire]] = [(("questionnaire",), self.questionnaire)] \
+            if self.questionnaire is not None else []
+        forms += [(("post_test", k), section) for k, section in enumerate(self.post_test)]
+        for at, q in forms:
+            uses.append((at, q.levels))
+            uses += [((*at, "items", i), it.levels) for i, it in enumerate(q.items)]
+            uses += [((*at, "open_questions", i), o.levels) for i, o in enumerate(q.open_questions)]
         if self.post_study is not None:
             uses.append((("post_study",), self.post_study.levels))
         return [(where, levels) for where, levels in uses if levels is not None]
@@ -681,7 +715,37 @@ class StudyConfig(OmitsDefaults):
                 if not any(it.levels is None or name in it.levels for it in q.items):
                     problems.append((("questionnaire", "items"),
                                      f"the questionnaire is given to level {name!r} but none of its items is"))
+        for k, section in enumerate(self.post_test):
+            asks = [*section.items, *section.open_questions]
+            for name in (section.levels or names):
+                if not any(a.levels is None or name in a.levels for a in asks):
+                    problems.append((("post_test", k), f"the post-test section {section.id!r} is given "
+                                     f"to level {name!r} but none of its statements or questions is"))
         return problems
+
+    def _post_test_problems(self) -> list[tuple[Location, str]]:
+        """Post-test section ids are unique, and so are their item and question ids across all
+        sections (one survey.csv ``item_id`` names one question)."""
+        problems = _repeats("post-test section id", [s.id for s in self.post_test], "post_test",
+                            prefix=("post_test",), suffix=("id",))
+        places: list[tuple[Location, str]] = [
+            (("post_test", k, part, i, "id"), a.id) for k, s in enumerate(self.post_test)
+            for part, asks in (("items", s.items), ("open_questions", s.open_questions))
+            for i, a in enumerate(asks)]
+        first: dict[str, Location] = {}
+        for where, ident in places:
+            if ident in first and first[ident][1] != where[1]:  # a repeat within a section is its own
+                k, part, i = first[ident][1:4]
+                problems.append((where, f"id {ident!r} is used twice (first at post_test[{k}].{part}[{i}])"))
+            first.setdefault(ident, where)
+        return problems
+
+    def post_test_section(self, section_id: str) -> PostTestSection:
+        """The post-test section called ``section_id``; KeyError when there is none."""
+        for section in self.post_test:
+            if section.id == section_id:
+                return section
+        raise KeyError(section_id)
 
     def agent_for(self, condition: Condition) -> AgentParams:
         """The teammate section of ``condition``: its own, or the study's."""
@@ -741,6 +805,15 @@ class StudyConfig(OmitsDefaults):
             task["params"] = known
             return cls.model_validate({**data, "task": task}, strict=False,
                                       context={"stored_snapshot": True})
+
+
+def _form_texts(at: Location, q: Questionnaire) -> list[tuple[Location, str]]:
+    """The texts a questionnaire or post-test page shows, at their locations under ``at``."""
+    texts: list[tuple[Location, str]] = [((*at, "title"), q.title), ((*at, "intro"), q.intro)]
+    texts += [((*at, "scale", "labels", i), t) for i, t in enumerate(q.scale.labels)]
+    texts += [((*at, "items", i, "text"), it.text) for i, it in enumerate(q.items)]
+    texts += [((*at, "open_questions", i, "text"), o.text) for i, o in enumerate(q.open_questions)]
+    return texts
 
 
 def _robot_problems(conditions: list[Condition]) -> list[tuple[Location, str]]:

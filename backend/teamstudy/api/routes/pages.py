@@ -24,6 +24,7 @@ from teamstudy.db.models import StudySession
 from teamstudy.core.clock import utcnow
 from teamstudy.services import flow, sessions
 from teamstudy.services.errors import Conflict, InvalidRequest, NotFound
+from teamstudy.study.page_plan import likert_form
 from teamstudy.study.teammates import preference_choices, teammates
 
 router = APIRouter(tags=["pages"])
@@ -223,9 +224,10 @@ def _render_page(request: Request, session: StudySession, runtime: Any, settings
         context["practice"] = study.trials.practice_trials > 0
         context["first_teammate"] = robots[order[0]]
         context["teammate_count"] = len(order)
-    elif kind == "questionnaire":
+    elif kind in ("questionnaire", "post_test"):
+        # A post-test section is the same page, about no robot in particular (no teammate).
         name = "questionnaire.html"
-        context["q"] = study.questionnaire
+        context["q"] = likert_form(study, page)
     elif kind == "post_study":
         name = "post_study.html"
         context.update(ps=study.post_study, choices=preference_choices(study, order))
