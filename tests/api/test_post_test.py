@@ -232,3 +232,48 @@ def test_the_export_says_which_section_each_answer_belongs_to(client, db_url, tm
     with open(tmp_path / "all" / "participants.csv", newline="", encoding="utf-8") as fh:
         me = next(r for r in csv.DictReader(fh) if r["session_id"] == sid)
     assert (me["status"], me["excluded"], me["level"]) == ("completed", "0", "human")
+
+
+def test_simulated_participants_answer_the_sections_and_are_excluded_by_them_exactly(db_url, tmp_path) -> None:
+    """Simulated participants through the real API on a copy of the example whose Table 2 is
+    optional and holds an attention item: a post-test page counts for the questionnaire rules."""
+    import yaml
+
+    from teamstudy.sim.runner import simulate
+
+    data = yaml.safe_load((EXAMPLES / "post-test.yaml").read_text(encoding="utf-8"))
+    table_2 = data["post_test"][0]
+    table_2["required"] = False
+    table_2["items"].append({"id": "attention", "text": "Please select Disagree for this statement.",
+                             "attention_answer": 2})
+    study = tmp_path / "post-test.yaml"
+    study.write_text(yaml.safe_dump(data, sort_keys=False), encoding="utf-8")
+    summary = simulate(study, participants=18, seed=4, misbehave=0.5, database_url=db_url)
+    expected = {
+        None: "", "refresh": "", "repeat_worker": "",
+        # No statement of the study is reversed, so answering "2" to all is no straight-lining; and
+        # "Disagree" is what the attention item asks.
+        "straight_line": "",
+        "fail_attention": "failed_attention_check",
+        # Table 2 is optional: its two blanks are accepted (the required questionnaire and Table 3
+        # prompt the participant, who answers).
+        "incomplete": "incomplete_questionnaire",
+    }
+    assert {p.behaviour for p in summary.participants} == set(expected)
+    with session_factory(db_url)() as db:
+        export_all(db, tmp_path / "out", key=b"k")
+    with open(tmp_path / "out" / "participants.csv", newline="", encoding="utf-8") as fh:
+        rows = {r["session_id"]: r for r in csv.DictReader(fh)}
+    with open(tmp_path / "out" / "survey.csv", newline="", encoding="utf-8") as fh:
+        survey = [r for r in csv.DictReader(fh) if r["page"] == "post_test" and r["row_type"] == "item"]
+    for p in summary.participants:
+        row = rows[p.session_id]
+        assert (row["status"], row["exclusion_reasons"]) == ("completed", expected[p.behaviour]), p.behaviour
+        mine = {(r["section"], r["item_id"]) for r in survey if r["session_id"] == p.session_id}
+        sections = {s for s, _ in mine}
+        assert sections == ({"overall_preference", "allocation_strategy"} if row["level"] == "human"
+                            else {"overall_preference"})
+        if row["level"] == "human":  # Table 3 is required: all eight, whatever the behaviour
+            assert {i for s, i in mine if s == "allocation_strategy"} == {f"q{n}" for n in range(27, 35)}
+        if p.behaviour == "incomplete":
+            assert {i for s, i in mine if s == "overall_preference"} == {"q24", "attention"}
