@@ -2,6 +2,10 @@
 
 from __future__ import annotations
 
+from collections.abc import Iterator
+from contextlib import contextmanager
+from pathlib import Path
+
 from sqlalchemy import select
 
 from teamstudy.db.engine import session_factory
@@ -34,3 +38,33 @@ def steps_of(db_url: str, sid: str, actor: str | None = None) -> list[Step]:
         query = query.where(Step.actor == actor)
     with session_factory(db_url)() as db:
         return list(db.scalars(query.order_by(Step.trial_index, Step.step_index, Step.id)))
+
+
+#: The example studies of the unit tests (tests/unit/study/examples).
+EXAMPLES = Path(__file__).parent / "unit" / "study" / "examples"
+
+
+def example_catalog(cache_dir: Path, example: str):  # type: ignore[no-untyped-def]
+    """A catalog of one example study (``<example>.yaml`` in EXAMPLES) beside the shipped nav 1,
+    so that an export holds a study with the example's feature and one without."""
+    from teamstudy.core.settings import REPO_ROOT
+    from teamstudy.services.catalog import StudyCatalog
+    from teamstudy.study.loader import load_study
+
+    studies = {example: load_study(EXAMPLES / f"{example}.yaml"),
+               "tasc-nav1": load_study(REPO_ROOT / "studies" / "tasc-nav1.yaml")}
+    return StudyCatalog(studies, cache_dir)
+
+
+@contextmanager
+def pilot_client(db_url: str, cache_dir: Path, catalog) -> Iterator:  # type: ignore[no-untyped-def]
+    """A test client of the app on ``catalog``: a pilot server that knows the simulation key."""
+    from fastapi.testclient import TestClient
+
+    from teamstudy.core.settings import Settings
+    from teamstudy.main import create_app
+
+    settings = Settings(database_url=db_url, studies_dir=EXAMPLES, cache_dir=cache_dir,
+                        allow_condition_override=True, simulation_key=SIM_KEY)
+    with TestClient(create_app(settings, catalog)) as c:
+        yield c

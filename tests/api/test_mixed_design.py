@@ -13,12 +13,11 @@ from pathlib import Path
 import httpx
 import pytest
 
-from teamstudy.core.settings import REPO_ROOT, Settings
+from teamstudy.core.settings import REPO_ROOT
 from teamstudy.db.engine import session_factory
 from teamstudy.services.catalog import StudyCatalog
 from teamstudy.services.export import PARTICIPANT_COLUMNS, export_all
-from teamstudy.study.loader import load_study
-from tests.utils import SIM_KEY, to_trials
+from tests.utils import example_catalog, pilot_client, to_trials
 
 EXAMPLES = REPO_ROOT / "tests" / "unit" / "study" / "examples"
 ORDERS = [",".join(p) for p in itertools.permutations(["manual", "semi", "autonomous"])]
@@ -26,20 +25,12 @@ ORDERS = [",".join(p) for p in itertools.permutations(["manual", "semi", "autono
 
 @pytest.fixture(scope="module")
 def mixed_catalog(cache_dir: Path) -> StudyCatalog:
-    studies = {"mixed-design": load_study(EXAMPLES / "mixed-design.yaml"),
-               "tasc-nav1": load_study(REPO_ROOT / "studies" / "tasc-nav1.yaml")}
-    return StudyCatalog(studies, cache_dir)
+    return example_catalog(cache_dir, "mixed-design")
 
 
 @pytest.fixture
 def mixed(db_url: str, cache_dir: Path, mixed_catalog: StudyCatalog) -> Iterator[httpx.Client]:
-    from fastapi.testclient import TestClient
-
-    from teamstudy.main import create_app
-
-    settings = Settings(database_url=db_url, studies_dir=EXAMPLES, cache_dir=cache_dir,
-                        allow_condition_override=True, simulation_key=SIM_KEY)
-    with TestClient(create_app(settings, mixed_catalog)) as c:
+    with pilot_client(db_url, cache_dir, mixed_catalog) as c:
         yield c
 
 

@@ -15,16 +15,15 @@ import httpx
 import pytest
 from sqlalchemy import func, select
 
-from teamstudy.core.settings import REPO_ROOT, Settings
+from teamstudy.core.settings import REPO_ROOT
 from teamstudy.core.text_fields import FREE_TEXT_MAX
 from teamstudy.db.engine import session_factory
 from teamstudy.db.models import Response, StudySession
 from teamstudy.services.catalog import StudyCatalog
 from teamstudy.services.export import SURVEY_COLUMNS, export_all
-from teamstudy.study.loader import load_study
 from tests.api.test_mixed_design import _play_to_page
 from tests.unit.study.test_post_test import TABLE_2_HUMAN, TABLE_2_OPEN, TABLE_2_ROBOT, TABLE_3_FIRST_LAST
-from tests.utils import SIM_KEY, to_trials
+from tests.utils import example_catalog, pilot_client, to_trials
 
 EXAMPLES = REPO_ROOT / "tests" / "unit" / "study" / "examples"
 STUDY = "post-test"
@@ -36,20 +35,12 @@ TABLE_3_ANSWERS = {f"q{n}": str(v) for n, v in zip(range(27, 35), (5, 4, 3, 2, 1
 
 @pytest.fixture(scope="module")
 def post_test_catalog(cache_dir: Path) -> StudyCatalog:
-    studies = {STUDY: load_study(EXAMPLES / "post-test.yaml"),
-               "tasc-nav1": load_study(REPO_ROOT / "studies" / "tasc-nav1.yaml")}
-    return StudyCatalog(studies, cache_dir)
+    return example_catalog(cache_dir, "post-test")
 
 
 @pytest.fixture
 def client(db_url: str, cache_dir: Path, post_test_catalog: StudyCatalog) -> Iterator[httpx.Client]:
-    from fastapi.testclient import TestClient
-
-    from teamstudy.main import create_app
-
-    settings = Settings(database_url=db_url, studies_dir=EXAMPLES, cache_dir=cache_dir,
-                        allow_condition_override=True, simulation_key=SIM_KEY)
-    with TestClient(create_app(settings, post_test_catalog)) as c:
+    with pilot_client(db_url, cache_dir, post_test_catalog) as c:
         yield c
 
 

@@ -57,7 +57,7 @@ def test_tables_2_and_3_for_the_human_co_leader_level(page: Page, server, size: 
     base, db_url = server
     width, height = SIZES[size]
     page.set_viewport_size({"width": width, "height": height})
-    sid, index = at_post_test(base, db_url, "human")
+    sid, _ = at_post_test(base, db_url, "human")
     page.goto(f"{base}/play/{sid}")
     expect(page.get_by_role("heading", name="Your overall preference")).to_be_visible()
     expect(page.locator("fieldset.item legend .statement")).to_have_text(TABLE_2_HUMAN)

@@ -125,7 +125,8 @@ class Step(Base):
 
 
 class Response(Base):
-    """One answer on a questionnaire, post-study or demographics page."""
+    """One answer on a questionnaire, post-test, post-study or demographics page (a post-test
+    page's section is the one the session's page plan names at ``page_index``)."""
 
     __tablename__ = "responses"
     __table_args__ = (UniqueConstraint("session_id", "page_index", "item_id"),)

@@ -418,7 +418,7 @@ def apply_event(db: Session, catalog: StudyCatalog, session_id: str, event: Task
 def submit_page(
     db: Session, catalog: StudyCatalog, session_id: str, page_index: int, answers: dict[str, str]
 ) -> dict[str, Any]:
-    """A consent, instructions, questionnaire, post-study or demographics page, submitted."""
+    """A consent, instructions, questionnaire, post-test, post-study or demographics page, submitted."""
     session, runtime, conflict = _open(db, catalog, session_id)
     flow.record_answers(db, session, runtime.config_for_cell(session.cell), page_index, answers, conflict)
     _commit_or_conflict(db, catalog, session_id, f"page {page_index} was already submitted")

@@ -24,29 +24,29 @@ ORDER = ["semi", "manual", "autonomous"]
 # The paper's Table 2 as the robot level reads it (only "the PR2s job" read as "the PR2's job").
 TABLE_2_ROBOT = [
     "If it was the PR2's job to reschedule the work, I would want to work with the robot again.",
-    "If it was my job to reschedule my work and the PR2 reschedule the work for the PR2 and my human "
-    "teammate, I would want to work with the robot again.",
-    "If it was my job to reschedule the work for myself, my human teammate, and the PR2, I would want "
-    "to work with the robot again.",
+    ("If it was my job to reschedule my work and the PR2 reschedule the work for the PR2 and my human "
+     "teammate, I would want to work with the robot again."),
+    ("If it was my job to reschedule the work for myself, my human teammate, and the PR2, I would want "
+     "to work with the robot again."),
 ]
 # ... and as the human level reads it: "PR2" -> "human co-leader", "human teammate" -> "human
 # assistant" (section 4.10), and "robot" -> "human co-leader" (Table 1's rule).
 TABLE_2_HUMAN = [
-    "If it was the human co-leader's job to reschedule the work, I would want to work with the human "
-    "co-leader again.",
-    "If it was my job to reschedule my work and the human co-leader reschedule the work for the human "
-    "co-leader and my human assistant, I would want to work with the human co-leader again.",
-    "If it was my job to reschedule the work for myself, my human assistant, and the human co-leader, "
-    "I would want to work with the human co-leader again.",
+    ("If it was the human co-leader's job to reschedule the work, I would want to work with the human "
+     "co-leader again."),
+    ("If it was my job to reschedule my work and the human co-leader reschedule the work for the human "
+     "co-leader and my human assistant, I would want to work with the human co-leader again."),
+    ("If it was my job to reschedule the work for myself, my human assistant, and the human co-leader, "
+     "I would want to work with the human co-leader again."),
 ]
 TABLE_2_OPEN = [
     "Which of the three scenarios did you prefer and why?",
-    "If you were going to add a robotic assistant to a manufacturing team, to whom would you give the "
-    "job of rescheduling the work and why?",
+    ("If you were going to add a robotic assistant to a manufacturing team, to whom would you give the "
+     "job of rescheduling the work and why?"),
 ]
 TABLE_3_FIRST_LAST = (
-    "I used a different strategy when scheduling when I could only pick which tasks I would perform "
-    "versus when I could pick which tasks each team member would perform.",
+    ("I used a different strategy when scheduling when I could only pick which tasks I would perform "
+     "versus when I could pick which tasks each team member would perform."),
     "I prefer building.",
 )
 
