@@ -716,7 +716,7 @@ class StudyConfig(OmitsDefaults):
                     problems.append((("questionnaire", "items"),
                                      f"the questionnaire is given to level {name!r} but none of its items is"))
         for k, section in enumerate(self.post_test):
-            asks = [*section.items, *section.open_questions]
+            asks: list[LikertItem | OpenQuestion] = [*section.items, *section.open_questions]
             for name in (section.levels or names):
                 if not any(a.levels is None or name in a.levels for a in asks):
                     problems.append((("post_test", k), f"the post-test section {section.id!r} is given "
@@ -729,9 +729,11 @@ class StudyConfig(OmitsDefaults):
         problems = _repeats("post-test section id", [s.id for s in self.post_test], "post_test",
                             prefix=("post_test",), suffix=("id",))
         places: list[tuple[Location, str]] = [
-            (("post_test", k, part, i, "id"), a.id) for k, s in enumerate(self.post_test)
-            for part, asks in (("items", s.items), ("open_questions", s.open_questions))
-            for i, a in enumerate(asks)]
+            (("post_test", k, "items", i, "id"), it.id) for k, s in enumerate(self.post_test)
+            for i, it in enumerate(s.items)]
+        places += [(("post_test", k, "open_questions", i, "id"), o.id) for k, s in enumerate(self.post_test)
+                   for i, o in enumerate(s.open_questions)]
+        places.sort(key=lambda place: place[0][1])  # by section, items before questions
         first: dict[str, Location] = {}
         for where, ident in places:
             if ident in first and first[ident][1] != where[1]:  # a repeat within a section is its own
