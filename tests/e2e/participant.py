@@ -19,10 +19,15 @@ def until(page: Page, expression: str, timeout: float = 60.0) -> None:
     wait_for_function polls with eval(), which the pages' Content-Security-Policy refuses;
     page.evaluate goes through the debugger, so this works with the policy enforced too."""
     deadline = time.monotonic() + timeout
-    while not _evaluate_across_navigation(page, expression):
+    while not holds(page, expression):
         if time.monotonic() > deadline:
             raise AssertionError(f"timed out waiting for {expression}")
         time.sleep(0.05)
+
+
+def holds(page: Page, expression: str) -> bool:
+    """Whether ``expression`` is true in the page now (false while a navigation replaces it)."""
+    return bool(_evaluate_across_navigation(page, expression))
 
 
 def _evaluate_across_navigation(page: Page, expression: str) -> object:

@@ -5,6 +5,7 @@ runs with a small ``time_scale`` so no trial waits out real minutes; every wait 
 
 from __future__ import annotations
 
+import time
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -17,7 +18,7 @@ from playwright.sync_api import Page, expect
 from teamstudy.tasks.assembly.participant import AssemblyHuman
 from tests.conftest import STUDIES, AppServer
 from tests.e2e.page_audit import PageAudit
-from tests.e2e.participant import SETTLED, through_consent, until
+from tests.e2e.participant import holds, through_consent, until
 from tests.e2e.test_every_page import answer_page
 from tests.utils import SIM_KEY, steps_of
 
@@ -44,26 +45,39 @@ def drag(page: Page, source: str, target: str) -> None:
     page.mouse.up()
 
 
-def act(page: Page, event: dict, keyboard: bool) -> None:
-    """Do in the page what the simulated participant decided."""
+def click(page: Page, selector: str) -> None:
+    """A participant's click on the control where it is, enabled or not: a disabled control takes
+    no click (Playwright's page.click would wait for it to be enabled again)."""
+    box = page.locator(selector).bounding_box()
+    if box is not None:
+        page.mouse.click(box["x"] + box["width"] / 2, box["y"] + box["height"] / 2)
+
+
+def control_of(event: dict) -> str:
+    """The selector of the control that does ``event`` in the page."""
     if event["type"] == "command":
-        page.click(f"#command-buttons button[data-bag='{event['bag']}']")
-        return
+        return f"#command-buttons button[data-bag='{event['bag']}']"
     kind, _, name = event["activity"].partition(":")
     if kind == "fetch":
-        selector = f"#bags .bag[data-bag='{name}']"
-        if keyboard:
-            page.focus(selector)
+        return f"#bags .bag[data-bag='{name}']"
+    return f".part[data-activity='{event['activity']}'] button"
+
+
+def act(page: Page, event: dict, keyboard: bool) -> None:
+    """Do in the page what the simulated participant decided, as a participant does it. The control
+    may have been disabled since the decision (a robot's event shown in between): the press is then
+    lost, as a participant's would be (the caller waits for the step, the page's request or the
+    control's disabled state)."""
+    control = control_of(event)
+    if event["type"] == "begin" and event["activity"].startswith("fetch:") and not keyboard:
+        drag(page, control, "#table")
+    elif keyboard:
+        page.focus(control)
+        # A disabled button takes no focus: Enter would go to whatever has it.
+        if page.evaluate(f"document.activeElement && document.activeElement.matches({control!r})"):
             page.keyboard.press("Enter")
-        else:
-            drag(page, selector, "#table")
-        return
-    button = f".part[data-activity='{event['activity']}'] button"
-    if keyboard:
-        page.focus(button)
-        page.keyboard.press("Enter")
     else:
-        page.click(button)
+        click(page, control)
 
 
 def place_pieces(page: Page, keyboard: bool) -> None:
@@ -78,11 +92,68 @@ def place_pieces(page: Page, keyboard: bool) -> None:
     assert not page.locator("#tray .piece").count(), "the pieces did not go into the outline"
 
 
+def shows(view: dict) -> str:
+    """A page expression: the page rests (no request of its under way) and shows the trial as
+    ``view`` has it: the same step, working exactly when the participant has an activity under way,
+    and the same controls enabled (each part's Build button, each bag, each command button)."""
+    t = view["trial"]
+    working = t["human"] is not None
+
+    def disabled(event: dict, expected: bool) -> str:
+        return f"document.querySelector({control_of(event)!r})?.disabled === {'true' if expected else 'false'}"
+    terms = ["document.querySelector('.play.assembly') !== null",
+             f"['your-turn', 'working'].includes({PHASE})",
+             f"document.body.dataset.step === '{t['step_index']}'",
+             f"({PHASE} === 'working') === {'true' if working else 'false'}"]
+    terms += [disabled({"type": "begin", "activity": p["activity"]}, not p["may_begin"] or working) for p in t["parts"]]
+    terms += [disabled({"type": "begin", "activity": f"fetch:{b['name']}"}, not b["may_fetch"] or working)
+              for b in t["bags"]]
+    if t["takes_commands"]:
+        terms += [disabled({"type": "command", "bag": b["name"]}, not b["may_command"]) for b in t["bags"]]
+    return " && ".join(terms)
+
+
+def agreed_view(page: Page, base: str, sid: str, timeout: float = 60.0) -> dict:
+    """The server's view of the session, read when the page shows the same state (``shows``), so
+    that what the simulated participant decides from it can be done in the page.
+
+    A view read while the page's request is under way (a begin not yet applied: no activity in the
+    view, the page then working; an activity's end the page sends by itself) or before the page has
+    polled a robot's event describes a state the page is not in, and a decision taken from it can
+    wait for something that never comes (a build with no pieces placed, a robot asked for nothing).
+    A view of a trial not being played (a ready card, a part finished, the study completed) is
+    returned as it is: the caller waits for the page's own state then.
+
+    Raises:
+        AssertionError: the page and the server did not agree within ``timeout`` seconds.
+    """
+    deadline = time.monotonic() + timeout
+    while True:
+        view = httpx.get(f"{base}/api/sessions/{sid}").json()
+        if view["status"] != "playing" or holds(page, shows(view)):
+            return view
+        if time.monotonic() > deadline:
+            raise AssertionError(f"the page never showed the server's state: {view['trial']}")
+        time.sleep(0.05)
+
+
+def until_changed(base: str, sid: str, view: dict, timeout: float = 60.0) -> None:
+    """Wait until the server's view of the session differs from ``view`` (its clock apart): a
+    robot's event, a trial's end."""
+    def state(v: dict) -> dict:
+        return {**v, "trial": {k: x for k, x in (v.get("trial") or {}).items() if k != "now_ms"}}
+    deadline = time.monotonic() + timeout
+    while state(httpx.get(f"{base}/api/sessions/{sid}").json()) == state(view):
+        if time.monotonic() > deadline:
+            raise AssertionError(f"the session stayed as it was: {view.get('trial')}")
+        time.sleep(0.05)
+
+
 def play_in_page(page: Page, base: str, sid: str, keyboard: bool, audit: PageAudit | None) -> dict:
     human = AssemblyHuman(np.random.default_rng(0))
     audited: set[str] = set()
     for _ in range(3000):
-        view = httpx.get(f"{base}/api/sessions/{sid}").json()
+        view = agreed_view(page, base, sid)
         if view["status"] == "completed":
             page.wait_for_selector("#completion-code")
             return view
@@ -97,38 +168,44 @@ def play_in_page(page: Page, base: str, sid: str, keyboard: bool, audit: PageAud
                 until(page, form)
             answer_page(page, view)
             continue
-        until(page, RESTING)
-        phase = page.evaluate(PHASE)
-        if phase == "ready":
+        if view["status"] == "ready":
+            until(page, f"{PHASE} === 'ready'")
             page.click("#overlay-button")
             until(page, f"{PHASE} !== 'ready'")
-            continue
-        if audit is not None and phase in ("your-turn", "working") and phase not in audited:
-            audited.add(phase)
-            audit.check(page, "chaski-teaming", f"assembly-{phase}")
-        if phase == "working":
-            if view["trial"]["human"] and view["trial"]["human"]["activity"].startswith("build:"):
-                place_pieces(page, keyboard)
-            step = page.evaluate("document.body.dataset.step")
-            until(page, f"document.body.dataset.step !== '{step}' || {PHASE} !== 'working'")
             continue
         if view["status"] != "playing":
             page.reload()
             continue
+        # The page showed this view's state when it was read (it may have moved on since by itself:
+        # a poll, the end of an activity whose bar is full; the waits below allow for both).
+        phase = "working" if view["trial"]["human"] is not None else "your-turn"
+        if audit is not None and phase not in audited:
+            audited.add(phase)
+            audit.check(page, "chaski-teaming", f"assembly-{phase}")
+        step = view["trial"]["step_index"]
+        if phase == "working":
+            # The pieces the page shows (none for a fetch) go into the outline; then the page ends the
+            # activity by itself once its bar is full. Pieces drawn again (a refused piece: the page
+            # redraws them as the server counts them) are placed again.
+            place_pieces(page, keyboard)
+            until(page, f"document.body.dataset.step !== '{step}' || {PHASE} !== 'working'"
+                        " || document.querySelector('#tray .piece') !== null")
+            continue
         events = human.choose(view)
         if not events:
-            # Nothing to do but wait for the robot: wait for the page to show a new state.
-            due = view["trial"]["next_due_ms"]
-            until(page, f"document.querySelector('#bubble').textContent !== {page.evaluate('document.querySelector(`#bubble`).textContent')!r}"
-                        f" || {PHASE} !== 'your-turn'", timeout=30) if due is not None else page.wait_for_timeout(0)
+            # Nothing to do but wait for the robot: wait for the server's state to change.
+            until_changed(base, sid, view)
             continue
-        step = page.evaluate("document.body.dataset.step")
         for event in events:
             until(page, RESTING)
-            if event["type"] == "command" and page.locator(f"#command-buttons button[data-bag='{event['bag']}']").is_disabled():
-                break
+            control = control_of(event)
+            if page.locator(control).is_disabled() or not page.locator(control).is_visible():
+                break  # the state moved on (the robot is busy, the participant is): decide again
             act(page, event, keyboard)
-            until(page, f"document.body.dataset.step !== '{step}' || !({RESTING})")
+            # The page sends the event (busy, then the next step), or the press was lost (the control
+            # was disabled in between).
+            until(page, f"document.body.dataset.step !== '{step}' || !({RESTING})"
+                        f" || document.querySelector({control!r}).disabled")
             step = page.evaluate("document.body.dataset.step")
     raise AssertionError("the session did not finish in the page")
 
