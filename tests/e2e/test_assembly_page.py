@@ -26,6 +26,7 @@ from playwright.sync_api import Browser, Page, Route
 
 from tests.conftest import STUDIES, AppServer
 from tests.e2e.participant import through_consent, until
+from tests.utils import steps_of
 
 PHASE = "document.body.dataset.phase"
 STEP = "document.body.dataset.step"
@@ -212,3 +213,59 @@ def test_a_poll_crossing_an_event_does_not_bring_back_the_state_before_it(page: 
     assert page.locator("#work").is_hidden()
     assert page.locator(".part[data-activity='build:S2:base']").get_attribute("class") == "part done"
     page.unroute(re.compile(rf".*/api/sessions/{sid}$"))
+
+
+def test_a_piece_whose_answer_is_lost_counts_once(page: Page, fast) -> None:
+    """A piece's request applied by the server and its answer lost (the connection dropped): the
+    page sends it again, the server refuses a piece sent twice (409, with its state), and the page
+    takes the piece as counted: the pieces placed meanwhile go on, none comes back to the tray, no
+    error is shown, and the server stores each piece once. (Before: the refusal emptied the queue
+    and drew the pieces placed meanwhile back in the tray, with the refusal's message.) The retry is
+    held until the other two pieces are placed, so they are always queued behind it."""
+    base, db_url = fast
+    page.set_viewport_size({"width": 1280, "height": 800})
+    page.goto(f"{base}/s/chaski-teaming?condition=implicit")
+    through_consent(page, keyboard=True)
+    sid = page.url.rsplit("/", 1)[1]
+    first_piece: list[Route] = []  # the requests of piece 1, in order
+
+    def lose_first_answer(route: Route) -> None:
+        event = route.request.post_data_json
+        if event["type"] != "place" or event["placed"] != 1:
+            route.continue_()
+            return
+        first_piece.append(route)
+        if len(first_piece) == 1:
+            route.fetch()  # the server applies it...
+            route.abort("connectionreset")  # ...and the page never hears back
+        # the retry waits for the test
+
+    page.route(re.compile(rf".*/api/sessions/{sid}/events$"), lose_first_answer)
+    until(page, f"{PHASE} === 'ready'")
+    page.click("#overlay-button")
+    until(page, f"{PHASE} === 'your-turn'")
+    page.focus(".part[data-activity='build:S2:base'] button")
+    page.keyboard.press("Enter")
+    until(page, f"{PHASE} === 'working'")
+    assert page.locator("#tray .piece").count() == 3
+    page.focus("#tray .piece >> nth=0")
+    page.keyboard.press("Enter")
+    for _ in range(10_000):  # the page's retry of piece 1
+        if len(first_piece) == 2:
+            break
+        page.evaluate("1")
+    else:
+        raise AssertionError("the page did not send the piece again")
+    for _ in range(2):
+        page.focus("#tray .piece >> nth=0")
+        page.keyboard.press("Enter")
+    assert page.locator("#tray .piece").count() == 0
+    first_piece[1].continue_()
+    # The base ends (step 2: its begin was step 0's event, its end step 1's) with no piece to redo.
+    until(page, f"{STEP} === '2' && {PHASE} === 'your-turn'")
+    assert page.locator("#tray .piece").count() == 0
+    assert page.locator("#feedback").inner_text() == "" and page.locator("#error").is_hidden()
+    rows = steps_of(db_url, sid, actor="human")
+    assert [r.details["placed"] for r in rows if r.action == "place:build:S2:base"] == [1, 2, 3]
+    assert [r.action for r in rows if not r.action.startswith("place:")] == ["begin:build:S2:base", "end:build:S2:base"]
+    page.unroute(re.compile(rf".*/api/sessions/{sid}/events$"))

@@ -8,7 +8,8 @@
 // was sent after the request of the view shown (a poll sent before an event answers with the state
 // before it, and must not undo it). The participant's requests go one at a time, in order: a piece
 // placed while a request is under way waits its turn (each piece is an event, so that a reloaded
-// page redraws the pieces already placed).
+// page redraws the pieces already placed). A piece whose answer was lost is sent again (api.js) and
+// refused as sent twice: the refusal's state counts it, so it is taken as placed and the queue goes on.
 import { api } from "../api.js";
 import { fail, hideOverlay, partOver, setPhase, showOverlay, showTeammate } from "../page.js";
 import { placeRobot } from "./robot.js";
@@ -296,6 +297,13 @@ async function send(type, fields, { queued = false } = {}) {
     taker(seq)(next);
   } catch (err) {
     inFlight = false;
+    if (type === "place" && counted(fields, err)) {
+      // The piece's first request was applied and its answer lost; the retry was refused as a
+      // piece sent twice. The server counts it: the pieces placed since go on, nothing to redo.
+      taker(seq)(err.body.state);
+      sendQueued();
+      return;
+    }
     if (work && type === "end") work.sent = false;
     queue.length = 0; // the refusal's state says where the trial is: the page redraws from it
     fail(err, taker(seq));
@@ -303,10 +311,23 @@ async function send(type, fields, { queued = false } = {}) {
     if (work && human && human.activity === work.activity && (human.placed || 0) !== work.placed) resumeFrom(human);
     if (err.body && err.body.detail) els.feedback.textContent = err.body.detail;
   }
+  sendQueued();
+}
+
+// The next piece placed while a request was under way, if any.
+function sendQueued() {
   if (!inFlight && queue.length && view.status === "playing") {
     const nextEvent = queue.shift();
     send(nextEvent.type, nextEvent.fields, { queued: true });
   }
+}
+
+// Whether a refused piece is one the server already counts (the refusal's state has the same build
+// under way with this piece or more placed): a retried request whose first attempt was applied.
+function counted(fields, err) {
+  const state = err.body && err.body.state;
+  const human = state && state.status === "playing" && state.trial ? state.trial.human : null;
+  return !!human && human.activity === fields.activity && (human.placed || 0) >= fields.placed;
 }
 
 // After a refused piece: show the pieces as the server counts them.
