@@ -1,7 +1,13 @@
 """The assembly page in Chromium, in each condition, from the study link to the completion code:
 the participant builds by dragging pieces (or pressing them with the keyboard), fetches bags by
 dragging them to the table, commands the robot in Explicit; the server's record agrees. The study
-runs with a small ``time_scale`` so no trial waits out real minutes; every wait is on a state."""
+runs with a small ``time_scale`` so no trial waits out real minutes; every wait is on a state.
+
+The simulated participant decides from the server's view, and only from a view the page shows
+(``agreed_view``): a view read while the page's own event was on its way (or before the page polled
+a robot's event) is of a state the page is not in, and a decision taken from it used to wait for
+what never came (the flake under load; tests/e2e/test_assembly_endurance.py makes that read happen
+at every event)."""
 
 from __future__ import annotations
 
