@@ -168,6 +168,17 @@ def test_a_practice_trial_by_dragging_with_a_reload_mid_build(device: str, brows
         context.close()
 
 
+def _begin_the_practice_base(page: Page) -> None:
+    """From the practice trial's card, by keyboard: start the trial, begin the base of Structure 2
+    (its pieces are on the table), and wait for its pieces in the tray."""
+    until(page, f"{PHASE} === 'ready'")
+    page.click("#overlay-button")
+    until(page, f"{PHASE} === 'your-turn'")
+    page.focus(".part[data-activity='build:S2:base'] button")
+    page.keyboard.press("Enter")
+    until(page, f"{PHASE} === 'working'")
+
+
 def test_a_poll_crossing_an_event_does_not_bring_back_the_state_before_it(page: Page, slower) -> None:
     base, _ = slower
     page.set_viewport_size({"width": 1280, "height": 800})
@@ -185,12 +196,7 @@ def test_a_poll_crossing_an_event_does_not_bring_back_the_state_before_it(page: 
         route.continue_()
 
     page.route(re.compile(rf".*/api/sessions/{sid}$"), hold)
-    until(page, f"{PHASE} === 'ready'")
-    page.click("#overlay-button")
-    until(page, f"{PHASE} === 'your-turn'")
-    page.focus(".part[data-activity='build:S2:base'] button")
-    page.keyboard.press("Enter")
-    until(page, f"{PHASE} === 'working'")
+    _begin_the_practice_base(page)
     for _ in range(3):
         page.focus("#tray .piece >> nth=0")
         page.keyboard.press("Enter")
@@ -241,12 +247,7 @@ def test_a_piece_whose_answer_is_lost_counts_once(page: Page, fast) -> None:
         # the retry waits for the test
 
     page.route(re.compile(rf".*/api/sessions/{sid}/events$"), lose_first_answer)
-    until(page, f"{PHASE} === 'ready'")
-    page.click("#overlay-button")
-    until(page, f"{PHASE} === 'your-turn'")
-    page.focus(".part[data-activity='build:S2:base'] button")
-    page.keyboard.press("Enter")
-    until(page, f"{PHASE} === 'working'")
+    _begin_the_practice_base(page)
     assert page.locator("#tray .piece").count() == 3
     page.focus("#tray .piece >> nth=0")
     page.keyboard.press("Enter")
