@@ -51,8 +51,13 @@ docker-compose:
 run: install
 	PORT=$(PORT) $(BIN)/teamstudy serve
 
+# The suite runs on PYTEST_WORKERS pytest-xdist workers, a whole test file on one worker (its
+# module fixtures, servers and browsers start once); each worker has its own PostgreSQL cluster,
+# live server, Chromium and temporary folders, all on free ports. PYTEST_WORKERS=0 runs in one process.
+PYTEST_WORKERS ?= 2
+
 test: install-test chromium postgres docker-compose
-	$(BIN)/python -m pytest $(PYTEST_ARGS)
+	$(BIN)/python -m pytest -n $(PYTEST_WORKERS) --dist loadfile $(PYTEST_ARGS)
 
 bench: install-test
 	$(BIN)/teamstudy bench

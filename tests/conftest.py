@@ -96,7 +96,16 @@ def db_url(request: pytest.FixtureRequest, tmp_path: Path) -> Iterator[str]:
 
 @pytest.fixture(scope="session")
 def cache_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """One solution cache for the whole run: each configuration is solved once."""
+    """One solution cache for the whole run: each configuration is solved once.
+
+    Under pytest-xdist the workers share it (a folder of the run's temporary root, beside the
+    workers' own): a solution is stored by an atomic rename, so a worker either reads a whole
+    file or solves the configuration itself.
+    """
+    if os.environ.get("PYTEST_XDIST_WORKER"):
+        shared = tmp_path_factory.getbasetemp().parent / "cache"
+        shared.mkdir(exist_ok=True)
+        return shared
     return tmp_path_factory.mktemp("cache")
 
 
