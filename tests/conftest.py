@@ -29,6 +29,26 @@ CHROMIUM_ARGS = [
 STUDIES = REPO_ROOT / "studies"
 
 
+# Under pytest-xdist (`make test`: --dist loadfile) a worker takes the next file when it finishes
+# one, in collection order: the folders whose files run longest (browsers, simulated cohorts) go
+# first, so that the many short unit files even out the two workers at the end.
+LONGEST_FIRST = ("e2e", "sim", "api")
+
+
+def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    """Under pytest-xdist, order the tests by folder, longest-running first (a stable sort:
+    within a folder the collection order is kept; every worker computes the same order)."""
+    if not os.environ.get("PYTEST_XDIST_WORKER"):
+        return
+    tests = Path(__file__).parent
+
+    def rank(item: pytest.Item) -> int:
+        parts = item.path.relative_to(tests).parts if item.path.is_relative_to(tests) else ("",)
+        return LONGEST_FIRST.index(parts[0]) if parts[0] in LONGEST_FIRST else len(LONGEST_FIRST)
+
+    items.sort(key=rank)
+
+
 PG_BIN = Path("/usr/lib/postgresql/15/bin")
 
 
