@@ -29,6 +29,26 @@ CHROMIUM_ARGS = [
 STUDIES = REPO_ROOT / "studies"
 
 
+# Under pytest-xdist (`make test`: --dist loadfile) a worker takes the next file when it finishes
+# one, in collection order: the folders whose files run longest (browsers, simulated cohorts) go
+# first, so that the many short unit files even out the two workers at the end.
+LONGEST_FIRST = ("e2e", "sim", "api")
+
+
+def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    """Under pytest-xdist, order the tests by folder, longest-running first (a stable sort:
+    within a folder the collection order is kept; every worker computes the same order)."""
+    if not os.environ.get("PYTEST_XDIST_WORKER"):
+        return
+    tests = Path(__file__).parent
+
+    def rank(item: pytest.Item) -> int:
+        parts = item.path.relative_to(tests).parts if item.path.is_relative_to(tests) else ("",)
+        return LONGEST_FIRST.index(parts[0]) if parts[0] in LONGEST_FIRST else len(LONGEST_FIRST)
+
+    items.sort(key=rank)
+
+
 PG_BIN = Path("/usr/lib/postgresql/15/bin")
 
 
@@ -96,7 +116,16 @@ def db_url(request: pytest.FixtureRequest, tmp_path: Path) -> Iterator[str]:
 
 @pytest.fixture(scope="session")
 def cache_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """One solution cache for the whole run: each configuration is solved once."""
+    """One solution cache for the whole run: each configuration is solved once.
+
+    Under pytest-xdist the workers share it (a folder of the run's temporary root, beside the
+    workers' own): a solution is stored by an atomic rename, so a worker either reads a whole
+    file or solves the configuration itself.
+    """
+    if os.environ.get("PYTEST_XDIST_WORKER"):
+        shared = tmp_path_factory.getbasetemp().parent / "cache"
+        shared.mkdir(exist_ok=True)
+        return shared
     return tmp_path_factory.mktemp("cache")
 
 
