@@ -41,10 +41,10 @@ export function manipulationsOf(task, subtask) {
   return kit.pieces.map((p) => `place:${p.name}`);
 }
 
-// A duration in seconds as the page shows it: "9.8 s", "1 min 12 s" past a minute.
+// An expected duration as the allocation screen shows it: "9.8 s", "18.0 s", "2 min 0 s" past a minute.
 export function secondsText(s) {
   if (s === null || s === undefined) return "";
-  if (s < 60) return `${s < 10 ? s.toFixed(1) : Math.round(s)} s`;
+  if (s < 60) return `${s.toFixed(1)} s`;
   const m = Math.floor(s / 60), r = Math.round(s - 60 * m);
   return `${m} min ${r} s`;
 }
@@ -53,7 +53,8 @@ export function secondsText(s) {
 export function whenText(dueMs, nowMs) {
   if (dueMs === null || dueMs === undefined) return "";
   const s = Math.round((dueMs - nowMs) / 1000);
-  return s <= 0 ? "now" : `in about ${secondsText(s)}`;
+  if (s <= 0) return "now";
+  return s < 60 ? `in about ${s} s` : `in about ${Math.floor(s / 60)} min ${s % 60} s`;
 }
 
 // A coloured swatch of a part or piece, in its shape (brick, plate, round...), for the lists.
