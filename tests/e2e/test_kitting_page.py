@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import json
 import re
+import time
 from pathlib import Path
 from typing import Any
 
@@ -33,7 +34,7 @@ from playwright.sync_api import Browser, Page, Route, expect
 
 from teamstudy.core.settings import REPO_ROOT
 from tests.e2e.participant import until
-from tests.e2e.screen import scrolls_sideways
+from tests.e2e.screen import inside_viewport, scrolls_sideways
 
 BASE = "http://kitting.test"
 SID = "s-kitting"
@@ -320,36 +321,42 @@ def drag(page: Page, source: str, target: str) -> None:
 
 
 class Finger:
-    """Drags by touch, through Chrome's touch events (as the assembly page's test does)."""
+    """Touches through Chrome's touch events (as the assembly page's test drags), each stamped with
+    a person's pace: moves 16 ms apart, a finger at rest on the target before it lifts, a tap held
+    for 80 ms and begun 300 ms after the touch before it. The stamps are the events' own
+    timestamps, nothing waits on them; without them Chrome takes a lift while moving as a fling
+    and swallows the next tap (to stop it), which no person's hand does."""
 
     def __init__(self, page: Page) -> None:
         self.page = page
         self.cdp = page.context.new_cdp_session(page)
+        self.t = 0.0
+
+    def _send(self, kind: str, points: list[dict[str, float]], after: float) -> None:
+        self.t = max(time.time(), self.t + after)
+        self.cdp.send("Input.dispatchTouchEvent", {"type": kind, "touchPoints": points, "timestamp": self.t})
+
+    def _centre(self, selector: str) -> dict[str, float]:
+        box = self.page.locator(selector).bounding_box()
+        assert box is not None
+        return {"x": box["x"] + box["width"] / 2, "y": box["y"] + box["height"] / 2}
 
     def drag(self, source: str, target: str, steps: int = 10) -> None:
-        a = self.page.locator(source).bounding_box()
-        b = self.page.locator(target).bounding_box()
-        assert a is not None and b is not None
-        x0, y0 = a["x"] + a["width"] / 2, a["y"] + a["height"] / 2
-        x1, y1 = b["x"] + b["width"] / 2, b["y"] + b["height"] / 2
-        self.cdp.send("Input.dispatchTouchEvent", {"type": "touchStart", "touchPoints": [{"x": x0, "y": y0}]})
+        a, b = self._centre(source), self._centre(target)
+        self._send("touchStart", [a], 0.3)
         for i in range(1, steps + 1):
             f = i / steps
-            self.cdp.send("Input.dispatchTouchEvent", {"type": "touchMove", "touchPoints": [{"x": x0 + (x1 - x0) * f, "y": y0 + (y1 - y0) * f}]})
-        # The finger comes to rest on the target before it lifts, as a person's does: a lift while
-        # still moving starts a fling, and Chrome swallows the next tap to stop it.
-        for _ in range(8):
-            self.cdp.send("Input.dispatchTouchEvent", {"type": "touchMove", "touchPoints": [{"x": x1, "y": y1}]})
-        self.cdp.send("Input.dispatchTouchEvent", {"type": "touchEnd", "touchPoints": []})
+            self._send("touchMove", [{"x": a["x"] + (b["x"] - a["x"]) * f, "y": a["y"] + (b["y"] - a["y"]) * f}], 0.016)
+        for _ in range(4):
+            self._send("touchMove", [b], 0.05)
+        self._send("touchEnd", [], 0.05)
 
     def tap(self, selector: str) -> None:
         """A tap: a touch that starts and ends at the element's centre."""
         self.page.locator(selector).scroll_into_view_if_needed()
-        a = self.page.locator(selector).bounding_box()
-        assert a is not None
-        point = {"x": a["x"] + a["width"] / 2, "y": a["y"] + a["height"] / 2}
-        self.cdp.send("Input.dispatchTouchEvent", {"type": "touchStart", "touchPoints": [point]})
-        self.cdp.send("Input.dispatchTouchEvent", {"type": "touchEnd", "touchPoints": []})
+        point = self._centre(selector)
+        self._send("touchStart", [point], 0.3)
+        self._send("touchEnd", [], 0.08)
 
 
 def settled(page: Page) -> None:
@@ -432,10 +439,12 @@ def test_a_fetch_by_mouse_then_a_build_by_keyboard(page: Page) -> None:
     contract = Contract("autonomous")
     open_page(page, contract)
     until(page, f"{STEP} === 'begin'")
-    expect(page.locator("#speech")).to_have_text("Please fetch Kit 1 now.")
-    expect(page.locator("#turn")).to_have_text("Now: fetch kit 1. Press Begin.")
+    expect(page.locator("#speech")).to_have_text("Robot co-leader: Please fetch Kit 1 now.")
+    expect(page.locator("#turn")).to_have_text("Now: fetch Kit 1. Press Begin.")
     expect(page.locator("#my-tasks li")).to_have_count(3)
-    expect(page.locator("#team-tasks li")).to_have_count(13)
+    # The team's: the 2 under way, the next 4, and "7 more later" (13 subtasks).
+    expect(page.locator("#team-tasks li")).to_have_count(7)
+    expect(page.locator("#team-tasks li").last).to_have_text("7 more later")
     shoot(page, "fetch-due-1366x768")
     page.click("#begin")
     until(page, f"{STEP} === 'work'")
@@ -516,7 +525,8 @@ def test_a_fetch_and_a_build_by_finger_on_a_phone(browser: Browser, size: dict[s
         finger.tap(f"input[data-what='check:{p}']")
         settled(page)
     # The kit carried by a drag onto the build station on the floor, above the panel on a phone.
-    page.locator(".station[data-station='build_subject']").scroll_into_view_if_needed()
+    page.evaluate("window.scrollBy(0, document.querySelector(\".station[data-station='build_subject']\").getBoundingClientRect().top - 10)")
+    assert inside_viewport(page, ".station[data-station='build_subject']") and inside_viewport(page, "button[data-what='carry']")
     finger.drag("button[data-what='carry']", ".station[data-station='build_subject']")
     until(page, "document.querySelector('#done').disabled === false")
     shoot(page, "fetch-checked-390x844")

@@ -7,16 +7,18 @@ import { agentLabel, buildStationOf, el, kindOf } from "./names.js";
 // Where each worker stands beside a station's card (fractions of the card), so that two workers
 // at one station never hide each other.
 const SPOT = { subject: [0.18, 1.0], "co-leader": [0.5, 1.0], assistant: [0.82, 1.0] };
-const CARD_W = 0.3; // a station card's width (fraction of the floor), see .station in kitting.css
 
-export function buildFloor(task, floor) {
+// The floor's cards are placed by CSS from --x and --y (kitting.css: .station), so that a phone's
+// narrower floor can give them more of its width. `bubble` is the co-leader's speech bubble, above
+// the floor (it never covers a station or a worker).
+export function buildFloor(task, floor, bubble) {
   const stations = new Map();
   const kits = new Map();
   for (const s of task.stations) {
     const card = el("div", `station ${s.kind}`);
     card.dataset.station = s.name;
-    card.style.left = `${100 * Math.min(1 - CARD_W, Math.max(0, s.x - CARD_W / 2))}%`;
-    card.style.top = `${100 * s.y}%`;
+    card.style.setProperty("--x", String(s.x));
+    card.style.setProperty("--y", String(s.y));
     card.append(el("h3", "", s.label));
     const shelf = el("div", "kits");
     shelf.setAttribute("role", "list");
@@ -42,11 +44,6 @@ export function buildFloor(task, floor) {
     floor.append(av);
     avatars.set(a.name, av);
   }
-  const bubble = el("p", "speech");
-  bubble.id = "speech";
-  bubble.setAttribute("role", "status");
-  bubble.setAttribute("aria-live", "polite");
-  floor.append(bubble);
   return { floor, stations, kits, avatars, bubble };
 }
 
@@ -85,8 +82,10 @@ export function drawFloor(plan, task, trial, current) {
     av.style.top = `${Math.round(c.top - floorBox.top + c.height * fy)}px`;
     av.setAttribute("aria-label", `${agent === "subject" ? "You" : agentLabel(task, agent)}: at ${at.station.label}`);
   }
-  plan.bubble.textContent = trial.message || "";
-  plan.bubble.classList.toggle("from-co-leader", !!trial.message);
+  // An empty bubble keeps its room (the floor below never jumps under a finger or a drag).
+  plan.bubble.querySelector(".speech-text").textContent = trial.message || "…";
+  plan.bubble.classList.toggle("quiet", !trial.message);
+  plan.bubble.hidden = false;
 }
 
 // Where the participant's subtask is done: a fetch's inspection station until the kit is carried,

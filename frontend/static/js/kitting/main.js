@@ -12,7 +12,7 @@ import { draggable } from "../assembly/workspace.js";
 import { fail, hideOverlay, partOver, setPhase, showError, showOverlay, showTeammate } from "../page.js";
 import { buildAllocation } from "./allocation.js";
 import { buildFloor, drawFloor } from "./floor.js";
-import { kitOf, kindOf, stationOf, subtaskLabel, whenText } from "./names.js";
+import { agentLabel, kitOf, kindOf, stationOf, subtaskLabel, whenText } from "./names.js";
 import { drawTasks } from "./tasklist.js";
 import { buildWork, targetOf } from "./work.js";
 
@@ -125,7 +125,8 @@ const statusOf = (subtask) => {
 const doneOf = () => (view.trial.mine && view.trial.mine.done) || [];
 
 function setUpFloor(task) {
-  plan = buildFloor(task, els.floor);
+  plan = buildFloor(task, els.floor, $("speech"));
+  $("speech-who").textContent = `${agentLabel(task, "co-leader")}:`;
   // Walking: drag your avatar onto the station of the kit (or press it), when a fetch begins.
   const me = plan.avatars.get("subject");
   const walk = () => { if (!me.disabled) manipulate("walk"); };
@@ -182,12 +183,13 @@ function instruction(t, task) {
   const cur = mine.current;
   if (cur) {
     const label = subtaskLabel(task, cur);
+    const doing = `${label[0].toLowerCase()}${label.slice(1)}`; // "fetch Kit 3"
     const status = statusOf(cur);
-    if (status === "due") return `Now: ${label.toLowerCase()}. Press Begin.`;
+    if (status === "due") return `Now: ${doing}. Press Begin.`;
     if (status === "running") {
       const left = work ? work.ctl.left([...doneOf(), ...sentBefore]) : [];
       const kit = kitOf(task, cur);
-      if (!left.length) return `Now: ${label.toLowerCase()} is done: press Done.`;
+      if (!left.length) return `Every step is done: press Done to finish (${doing}).`;
       if (kindOf(cur) === "build") return `Now: place the pieces of ${kit.label} in the outline (${left.length} left).`;
       if (left[0] === "walk") return `Now: walk to ${stationOf(task, kit.station).label}: drag your avatar there, or press Walk.`;
       const checks = left.filter((m) => m.startsWith("check:")).length;
@@ -195,7 +197,10 @@ function instruction(t, task) {
       return `Now: carry ${kit.label} to your build station: drag it there, or press Carry.`;
     }
   }
-  if (mine.next) return `Wait. Next: ${subtaskLabel(task, mine.next).toLowerCase()}, ${whenText(mine.next_due_ms, now())}.`;
+  if (mine.next) {
+    const next = subtaskLabel(task, mine.next);
+    return `Wait. Next for you: ${next[0].toLowerCase()}${next.slice(1)}, ${whenText(mine.next_due_ms, now())}.`;
+  }
   return "Wait: the team is doing the other subtasks.";
 }
 

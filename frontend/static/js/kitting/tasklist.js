@@ -2,6 +2,7 @@
 // and the team's, smaller (who does what, and where it stands), from trial.subtasks.
 import { agentLabel, el, subtaskLabel, whenText } from "./names.js";
 
+const TEAM_NEXT = 4; // the team's next subtasks listed
 const STATUS = { waiting: "scheduled", due: "start now", running: "under way", done: "done" };
 
 function item(task, s, nowMs, withAgent) {
@@ -19,5 +20,12 @@ export function drawTasks(mineEl, teamEl, task, trial, nowMs) {
   const team = subtasks.filter((s) => s.agent !== "subject");
   mineEl.replaceChildren(...(mine.length ? mine.map((s) => item(task, s, nowMs, false))
     : [el("li", "task none", trial.phase === "allocate" ? "Not allocated yet." : "None: the team does every subtask.")]));
-  teamEl.replaceChildren(...team.map((s) => item(task, s, nowMs, true)));
+  // The team's: what is under way and the next few; the rest as a count (the list stays short).
+  const now = team.filter((s) => s.status === "running" || s.status === "due");
+  const later = team.filter((s) => s.status === "waiting");
+  const done = team.length - now.length - later.length;
+  const shown = [...now, ...later.slice(0, TEAM_NEXT)].map((s) => item(task, s, nowMs, true));
+  const rest = later.length - Math.min(later.length, TEAM_NEXT);
+  if (done || rest) shown.push(el("li", "task summary", [done ? `${done} done` : "", rest ? `${rest} more later` : ""].filter(Boolean).join(", ")));
+  teamEl.replaceChildren(...shown);
 }

@@ -109,6 +109,7 @@ export function buildWork(task, subtask, box, plan, manipulate) {
           c.disabled = has(m) || (m === "carry" && (!walked || !checked));
           c.classList.toggle("done", isDone);
           c.closest("li").classList.toggle("done", isDone);
+          c.dataset.doneMark = isDone ? "✓ " : "";
         }
       }
       const avatar = plan.avatars.get("subject");
