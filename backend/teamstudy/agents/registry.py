@@ -6,6 +6,7 @@ from teamstudy.agents.explicit.plugin import PLUGIN as EXPLICIT
 from teamstudy.agents.chaski.plugin import PLUGIN as CHASKI
 from teamstudy.agents.plugin import AgentPlugin
 from teamstudy.agents.tasc.plugin import PLUGIN as TASC
+from teamstudy.agents.tercio.plugin import PLUGIN as TERCIO
 
 __all__ = ["AGENTS", "agent_plugin"]
 
@@ -13,6 +14,7 @@ AGENTS: dict[str, AgentPlugin] = {p.agent_type: p for p in (
     TASC,
     EXPLICIT,
     CHASKI,
+    TERCIO,
 )}
 
 

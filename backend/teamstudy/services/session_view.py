@@ -15,9 +15,11 @@ from sqlalchemy.orm import Session
 
 from teamstudy.db.models import StudySession, Trial
 from teamstudy.services.trial_play import measures_of, play_of
+from teamstudy.study.assignment import level_of
 from teamstudy.study.runtime import StudyRuntime
 from teamstudy.study.schema import Robot, StudyConfig
 from teamstudy.study.teammates import preference_choices, teammates
+from teamstudy.study.wording import fill_texts
 
 __all__ = ["session_view"]
 
@@ -65,6 +67,16 @@ def _form(config: StudyConfig, page: dict[str, Any], order: list[str]) -> dict[s
     return {"kind": kind}
 
 
+def _wording(runtime: StudyRuntime, cell: str) -> dict[str, str]:
+    """The session's level's wording (empty without a between_factor): it fills the task view's
+    texts too (e.g. the kitting task's co-leader label), so a task's page says what its level says
+    without the service knowing the task."""
+    factor, level = runtime.config.between_factor, level_of(cell)
+    if factor is None or level is None:
+        return {}
+    return dict(factor.level(level).wording)
+
+
 def session_view(db: Session, session: StudySession, runtime: StudyRuntime) -> dict[str, Any]:
     trials = db.scalars(
         select(Trial).where(Trial.session_id == session.id).order_by(Trial.trial_index)
@@ -75,7 +87,7 @@ def session_view(db: Session, session: StudySession, runtime: StudyRuntime) -> d
         "session_id": session.id,
         "study_id": session.study_id,
         "trial_count": len(trials),
-        "task": runtime.adapter.task_view(),
+        "task": fill_texts(runtime.adapter.task_view(), _wording(runtime, session.cell)),
         "previous_trial": None,
         "trial": None,
     }

@@ -50,10 +50,18 @@ def play_of(db: Session, session: StudySession, trial: Trial) -> TrialPlay:
         ).all()
         return [PlayedStep(int(i), a, b) for i, a, b in rows]
 
+    def earlier() -> list[dict[str, Any]]:
+        rows = db.scalars(
+            select(Trial).where(Trial.session_id == trial.session_id, Trial.trial_index < trial.trial_index)
+            .order_by(Trial.trial_index)
+        ).all()
+        return [{"trial_index": t.trial_index, "goal": t.goal, "condition": t.condition, "practice": t.practice,
+                 "status": t.status, "state": t.task_state, "measures": measures_of(t)} for t in rows]
+
     return TrialPlay(
         goal=trial.goal, condition=trial.condition, practice=trial.practice, simulated=session.simulated,
         state=trial.task_state, next_step=trial.next_step, belief=trial.belief,
-        started_ms=trial.started_ms or 0, now_ms=now_ms, history=history,
+        started_ms=trial.started_ms or 0, now_ms=now_ms, history=history, earlier=earlier,
     )
 
 

@@ -24,8 +24,9 @@ from __future__ import annotations
 
 import re
 from collections.abc import Mapping
+from typing import Any
 
-__all__ = ["PLACEHOLDER_NAME", "WordingError", "placeholders", "substitute"]
+__all__ = ["PLACEHOLDER_NAME", "WordingError", "fill_texts", "placeholders", "substitute"]
 
 #: What a placeholder's name (and a level's ``wording`` key) may be.
 PLACEHOLDER_NAME = r"^[A-Za-z_][A-Za-z0-9_]*$"
@@ -107,3 +108,41 @@ def substitute(text: str, wording: Mapping[str, str]) -> str:
     O(len(text) + len(result)).
     """
     return "".join(wording[piece] if is_name else piece for piece, is_name in _pieces(text))
+
+
+def fill_texts(node: Any, wording: Mapping[str, str]) -> Any:
+    """``node`` (plain JSON data: a task's view) with ``wording`` filled into every string that
+    names one of its placeholders; a string with no brace, or whose braces are not all placeholders
+    of ``wording``, is kept as it is (a task's own text is not a study text: it is not validated
+    against the levels, so it is never refused here).
+
+    Parameters
+    ----------
+    node
+        Dicts, lists, strings and scalars.
+    wording
+        A level's placeholder values (empty: ``node`` is returned unchanged).
+
+    Returns
+    -------
+    Any
+        A copy along the changed paths.
+
+    Notes
+    -----
+    O(size of ``node``).
+    """
+    if not wording:
+        return node
+    if isinstance(node, str):
+        if "{" not in node:
+            return node
+        try:
+            return substitute(node, wording)
+        except (WordingError, KeyError):
+            return node
+    if isinstance(node, dict):
+        return {k: fill_texts(v, wording) for k, v in node.items()}
+    if isinstance(node, list):
+        return [fill_texts(v, wording) for v in node]
+    return node

@@ -94,7 +94,10 @@ class TrialPlay:
     appends to ``steps`` and ``predictions``.
 
     ``history`` returns the steps stored before this request, in order (loaded on demand);
-    ``now_ms`` is the server's clock, ``started_ms`` the trial's start on it.
+    ``now_ms`` is the server's clock, ``started_ms`` the trial's start on it; ``earlier`` returns
+    the session's earlier trials, in order, each as ``{"trial_index", "goal", "condition",
+    "practice", "status", "state", "measures"}`` (loaded on demand: a task whose trials depend on
+    earlier ones, such as the kitting task's durations measured in its training trial, reads them).
     """
 
     goal: str
@@ -109,6 +112,7 @@ class TrialPlay:
     history: Callable[[], Sequence[PlayedStep]]
     steps: list[StepRecord] = field(default_factory=list)
     predictions: list[PredictionRecord] = field(default_factory=list)
+    earlier: Callable[[], Sequence[Mapping[str, Any]]] = field(default=lambda: ())
 
 
 @dataclass(frozen=True)

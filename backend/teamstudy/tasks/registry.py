@@ -8,6 +8,7 @@ from typing import Any
 
 from teamstudy.tasks.assembly.plugin import PLUGIN as ASSEMBLY
 from teamstudy.tasks.gridworld.plugin import PLUGIN as GRIDWORLD
+from teamstudy.tasks.kitting.plugin import PLUGIN as KITTING
 from teamstudy.tasks.params import TaskParams
 from teamstudy.tasks.plugin import PlayableTask, TaskPlugin
 from teamstudy.tasks.play import TaskEvent
@@ -20,6 +21,7 @@ PLUGINS: dict[str, TaskPlugin] = {p.task_id: p for p in (
     GRIDWORLD,
     TOWER,
     ASSEMBLY,
+    KITTING,
 )}
 
 #: A built task (each plug-in's ``task_class``); the layers above use it through the plug-in.

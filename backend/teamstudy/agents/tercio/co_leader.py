@@ -1,0 +1,109 @@
+"""The Tercio co-leader of the kitting task: allocation by decision-making authority, sequencing,
+re-sequencing when the participant runs late.
+
+Authority (a condition's ``agent.authority``, Gombolay et al. 2015, section 4.3):
+
+- ``manual``: the participant's full assignment is fixed; Tercio only sequences it (one
+  iteration: there is one allocation);
+- ``semi``: the participant's picks are fixed and they do nothing else (``fixed_agents``); Tercio
+  allocates the rest between the co-leader and the assistant, 25 iterations;
+- ``autonomous``: Tercio allocates everything, 25 iterations (the paper's count);
+- the training trial (any condition): the participant does every subtask alone, kit by kit
+  (``training_plan``), so their durations can be measured.
+
+The schedule is handed to the dispatcher as a ``DispatchPlan`` on the trial's clock, made at the
+time the allocation arrives. ``wall_s`` of each answer is the solver's own time (the paper's
+rescheduling time adds the time on the allocation screen).
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any, Literal
+
+from teamstudy.planning.tercio import TercioProblem, tercio
+from teamstudy.planning.tercio.allocation import allocation_work
+from teamstudy.planning.tercio.dispatch_plan import DispatchPlan, plan_of_schedule, resequence
+
+__all__ = ["AUTHORITIES", "Authority", "Planned", "TercioCoLeader"]
+
+Authority = Literal["manual", "semi", "autonomous"]
+AUTHORITIES: tuple[str, ...] = ("manual", "semi", "autonomous")
+SUBJECT = "subject"
+
+
+@dataclass(frozen=True)
+class Planned:
+    """A schedule and how it was found: the solver's iterations (makespans, None: unschedulable),
+    the best one's index, the wall time (s) and the participant's share of the expected work."""
+
+    plan: DispatchPlan
+    makespans: tuple[float | None, ...]
+    best: int
+    wall_s: float
+    subject_share: float
+
+    def to_json(self) -> dict[str, Any]:
+        return {"iterations": len(self.makespans), "makespans_s": list(self.makespans), "best": self.best,
+                "solver_s": self.wall_s, "subject_share": self.subject_share}
+
+
+def _share(problem: TercioProblem, agent_of: tuple[str, ...]) -> float:
+    work = allocation_work(problem, agent_of)
+    return float(work[problem.agent_index[SUBJECT]] / sum(work))
+
+
+class TercioCoLeader:
+    """One condition's co-leader (``authority``), Tercio with ``iterations`` per allocation."""
+
+    def __init__(self, authority: Authority, iterations: int = 25) -> None:
+        self.authority = authority
+        self.iterations = iterations
+
+    def allocate(self, problem: TercioProblem, picks: Mapping[str, str], now_s: float) -> Planned:
+        """The schedule for ``picks`` (manual: every subtask; semi: the participant's own;
+        autonomous: none), made at ``now_s``.
+
+        Raises
+        ------
+        InvalidAllocation
+            A pick names an agent that cannot do the subtask (the adapter checks this first).
+        NoSchedulableAllocation
+            No allocation tried could be sequenced.
+        """
+        if self.authority == "manual":
+            result = tercio(problem, fixed=picks, iterations=1)
+        elif self.authority == "semi":
+            result = tercio(problem, fixed=picks, fixed_agents=(SUBJECT,), iterations=self.iterations)
+        else:
+            result = tercio(problem, iterations=self.iterations)
+        return Planned(plan_of_schedule(result.schedule, now_s), tuple(i.makespan for i in result.iterations),
+                       result.best, result.wall_time, _share(problem, result.schedule.agent_of))
+
+    def reference_share(self, problem: TercioProblem) -> tuple[float, float]:
+        """The participant's share under the autonomous allocation of ``problem`` (Fig. 8's
+        reference) and the solver's time."""
+        result = tercio(problem, iterations=self.iterations)
+        return _share(problem, result.schedule.agent_of), result.wall_time
+
+    @staticmethod
+    def training_plan(problem: TercioProblem, now_s: float) -> Planned:
+        """The training round: the participant fetches and builds every kit alone, kit by kit."""
+        began = time.perf_counter()
+        n = len(problem.subtasks)
+        chain = DispatchPlan(problem, (SUBJECT,) * n, tuple(map(float, range(n))), tuple(map(float, range(1, n + 1))),
+                             tuple((problem.subtasks if a == SUBJECT else ()) for a in problem.agents),
+                             tuple(() for _ in problem.stations))
+        plan = resequence(chain, done={}, running={}, now=now_s)
+        return Planned(plan, (plan.makespan - now_s,), 0, time.perf_counter() - began, 1.0)
+
+    @staticmethod
+    def resequence(plan: DispatchPlan, done: Mapping[str, tuple[float, float]], running: Mapping[str, float],
+                   now_s: float) -> tuple[DispatchPlan, float]:
+        """Re-sequence the rest from ``now_s`` keeping the allocation and the facts; returns the
+        plan and the wall time (s)."""
+        began = time.perf_counter()
+        new = resequence(plan, done=done, running=running, now=now_s)
+        return new, time.perf_counter() - began

@@ -1,0 +1,122 @@
+# The Tercio study (Gombolay, Gutierrez, Clarke, Sturla and Shah 2015, "Decision-making authority,
+# team efficiency and human worker satisfaction in mixed human-robot teams"): a participant, a
+# co-leader and an assistant fetch and build eight part kits. The co-leader schedules the team
+# with Tercio; how much of the allocation the participant decides is the condition. Within
+# subjects: manual, semi-autonomous, autonomous, all 3! = 6 orders balanced; between subjects:
+# the co-leader presented as a robot (experiment 1) or as a human (experiment 2). A training
+# round first measures the participant's own durations.
+id: tercio-authority
+title: Build the part kits with your {co_leader}
+description: >
+  You fetch and build part kits on a small factory floor with a co-leader and an assistant.
+  The co-leader schedules the team; in some rounds you decide who does what.
+instructions:
+  - "Eight part kits must be fetched from two inspection stations and built. Fetching a kit: walk to its station, tick each of its parts against the list, carry it to the build station. Building a kit: place each of its pieces into its outline."
+  - "You work with a {co_leader}, who only fetches, and an assistant, who fetches and builds. The {co_leader} schedules the team and tells you, in the task list and in a speech bubble, what to start and when. Press Begin when you start a subtask and Done when you finish it."
+  - "First a training round: you fetch and build every kit alone, so that the {co_leader} learns how long each takes you. Then three rounds with the team. Before some rounds you decide who does what: all of it, or only which subtasks are yours; in one round the {co_leader} decides everything."
+  - "With the keyboard: Tab moves between the controls, Enter or Space uses them."
+design: within
+between_factor:
+  name: co_leader
+  levels:
+    - name: robot
+      label: Robot co-leader (experiment 1)
+      # The paper's wording swap is written as placeholders: "robot" and "human worker" each
+      # become "human co-leader" in the human level (Table 1, section 4).
+      wording: {co_leader: robot co-leader, Co_leader: Robot co-leader, robot: robot, Robot: The robot, human_worker: human worker}
+    - name: human
+      label: Human co-leader (experiment 2)
+      wording: {co_leader: human co-leader, Co_leader: Human co-leader, robot: human co-leader, Robot: The human co-leader, human_worker: human co-leader}
+task:
+  type: kitting-v1
+  participant_knows_goal: true
+  params:
+    # The participant's real manipulations take about 8-15 s a fetch and 10-20 s a build in a
+    # browser; the paper instance's subject takes 60-85 s and 80-120 s (planning/tercio/
+    # paper_instance.json). 0.15 keeps the ratios: the co-leader's 120 s fetch becomes 18 s, the
+    # assistant's 60 s fetch and 85 s build 9 s and 12.75 s, D = 600 s becomes 90 s. A team
+    # trial then lasts about 80-100 s after its allocation screen, the training round (16
+    # subtasks alone) about 3.5 minutes.
+    time_scale: 0.15
+    co_leader_label: "{Co_leader}"
+    # Everything else is the defaults (tasks/kitting/params.py): the paper's eight kits, kits
+    # 1-4 at inspection station 1 and 5-8 at station 2, D = 600 plan s (eq. 9), kit 3 built
+    # before kit 4 is fetched (eq. 11), the paper instance's durations, 25 Tercio iterations.
+agent:
+  type: tercio
+  authority: autonomous
+conditions:
+  - name: manual
+    label: You allocate every subtask
+    agent: {type: tercio, authority: manual}
+  - name: semi
+    label: You pick your own subtasks; the {co_leader} allocates the rest
+    agent: {type: tercio, authority: semi}
+  - name: autonomous
+    label: The {co_leader} allocates every subtask
+    agent: {type: tercio, authority: autonomous}
+trials:
+  goal_order: yaml                 # one team trial per condition
+  practice_trials: 1               # the training round (goal "training"), before the first condition
+consent:
+  paragraphs:
+    - "This is a research study about how people work in teams whose schedule is made by a {co_leader}. You will fetch and build part kits on a simulated factory floor, then answer questions. It takes about 20 minutes."
+    - Taking part is voluntary; you may stop at any time by closing the page. We record what you do in the game, when, and your answers. We do not ask for your name; your worker id is stored only in a coded (pseudonymized) form in the data we analyse.
+    - If you have questions about this study, contact the researcher named in the task listing.
+questionnaire:
+  title: About this round
+  intro: Please rate how much you agree with each statement about the round you just finished.
+  scale: {points: 5, labels: [Strongly disagree, Disagree, Neither agree nor disagree, Agree, Strongly agree]}
+  # Table 1, in the paper's order and words, with the paper's swap as placeholders (the human
+  # level reads "human co-leader" for "robot" and for "human worker", so item 20 reads as item 19
+  # there, as the paper's swap makes it). Subscales are the paper's three groups.
+  items:
+    - {id: q1, subscale: teammate_traits, text: "{Robot} was intelligent."}
+    - {id: q2, subscale: teammate_traits, text: "{Robot} was trustworthy."}
+    - {id: q3, subscale: teammate_traits, text: "{Robot} was committed to the task."}
+    - {id: q4, subscale: working_alliance, reverse: true, text: "I feel uncomfortable with the {robot}."}
+    - {id: q5, subscale: working_alliance, text: "{Robot} and I understand each other."}
+    - {id: q6, subscale: working_alliance, text: "I believe the {robot} likes me."}
+    - {id: q7, subscale: working_alliance, text: "{Robot} and I respect each other."}
+    - {id: q8, subscale: working_alliance, text: "I feel that the {robot} worker appreciates me."}
+    - {id: q9, subscale: working_alliance, text: "{Robot} worker and I trust each other."}
+    - {id: q10, subscale: working_alliance, text: "{Robot} worker perceives accurately what my goals are."}
+    - {id: q11, subscale: working_alliance, reverse: true, text: "{Robot} worker does not understand what I am trying to accomplish."}
+    - {id: q12, subscale: working_alliance, text: "{Robot} worker and I are working towards mutually agreed upon goals."}
+    - {id: q13, subscale: working_alliance, reverse: true, text: "I find what I am doing with the {robot} worker confusing."}
+    - {id: q14, subscale: team_fluency, text: "I was satisfied by the team's performance."}
+    - {id: q15, subscale: team_fluency, text: "I would work with the {robot} the next time the tasks were to be completed."}
+    - {id: q16, subscale: team_fluency, text: "{Robot} increased the productivity of the team."}
+    - {id: q17, subscale: team_fluency, text: "The team collaborated well together."}
+    - {id: q18, subscale: team_fluency, text: "The team performed the tasks in the least time possible."}
+    - {id: q19, subscale: team_fluency, text: "{Robot} worker was necessary to the successful completion of the tasks."}
+    - {id: q20, subscale: team_fluency, text: "The {human_worker} was necessary to the successful completion of the tasks."}
+    - {id: q21, subscale: team_fluency, text: "I was necessary to the successful completion of the tasks."}
+# TODO post_test: Table 2 (items 22-26, both levels, "PR2" -> {co_leader}, "human teammate" ->
+# "human assistant") and Table 3 (items 27-34, the human level only) go here, in the post-test
+# section type another helper is adding.
+demographics:
+  ask_age: true
+debrief: "Thank you for taking part! The {co_leader} and the assistant were computer programs; every participant met the same scheduling algorithm (Tercio), with more or less of the allocation left to them. This helps us learn how much decision-making authority workers want to keep."
+recruitment:
+  platform: link
+  payment: "about 20 minutes"
+assignment:
+  per_cell: 4                      # the paper: four subjects per sequence of the conditions
+  lease_minutes: 40
+exclusions:
+  first_session_only: true
+  incomplete_questionnaire: true
+  straight_lining: false           # three reverse-scored items only: agreeing throughout is plausible
+  attention_check: false           # Table 1 is kept whole, as the paper's
+notes:
+  - "time_scale 0.15: the co-leader's 120 s fetch and the assistant's paces stand to a browser participant's 8-15 s fetch and 10-20 s build as the paper instance's stand to its subject's 60-85 s and 80-120 s."
+  - "Training round: the participant fetches and builds every kit alone, kit by kit, dispatched through the same task list (so it is also the practice round on the dispatcher); its per-subtask durations are the expected durations of every later trial; lower bounds 25% faster (x 0.75, as the paper), upper bounds x 1.5 (ours; the paper gives none)."
+  - "Allocation: manual fixes the participant's full assignment (Tercio only sequences it); semi fixes their picks and gives them nothing else, Tercio allocates the rest between the co-leader and the assistant; autonomous: Tercio alone, 25 iterations (the paper's), its default objective (a makespan bound, planning/tercio/allocation.py says why)."
+  - "Rescheduling time = time on the allocation screen (from the trial's start to the allocate event) + the solver's wall time; autonomous has no screen."
+  - "The co-leader and the assistant begin a subtask as soon as the dispatcher enables it; their durations are seeded draws uniform within their scaled bounds."
+  - "Running late: when the dispatcher can no longer meet the schedule's network (a window closed, or an execution fell outside it), the co-leader re-sequences the rest from now, keeping the allocation and the facts; a deadline the new order cannot meet is dropped (recorded), so a re-sequence always gives a schedule."
+  - "An end is accepted whenever every manipulation is done (the participant's durations are their own); a fetch is walk, then every check in any order, then carry; a build is every piece in any order."
+  - "Idle time: the parts of [dispatch, the participant's last end] when none of their subtasks runs."
+  - "Table 1 item 20 ('the human worker') reads 'the human co-leader' in the human level: the paper's swap, kept as written."
+  - "Event names begin_subtask / end_subtask (the contract's begin / end are taken by the assembly task in the one event namespace)."
