@@ -14,6 +14,13 @@ Authority (a condition's ``agent.authority``, Gombolay et al. 2015, section 4.3)
 The schedule is handed to the dispatcher as a ``DispatchPlan`` on the trial's clock, made at the
 time the allocation arrives. ``wall_s`` of each answer is the solver's own time (the paper's
 rescheduling time adds the time on the allocation screen).
+
+``solve_time_limit`` (s per allocation MILP, 0.05 by default): with the participant's measured
+durations (no round numbers, unlike the paper instance's) HiGHS rarely proves an allocation
+optimal within 1 s, and 25 iterations at 1 s each would put 25 s of solver time into every
+autonomous trial's rescheduling time; at the limit HiGHS returns its incumbent (a feasible
+allocation), which the sequencer then orders. Measured on one participant's problem: 25
+iterations in 2.5 s instead of 25 s, best makespan 75.5 s instead of 75.7 s.
 """
 
 from __future__ import annotations
@@ -58,9 +65,10 @@ def _share(problem: TercioProblem, agent_of: tuple[str, ...]) -> float:
 class TercioCoLeader:
     """One condition's co-leader (``authority``), Tercio with ``iterations`` per allocation."""
 
-    def __init__(self, authority: Authority, iterations: int = 25) -> None:
+    def __init__(self, authority: Authority, iterations: int = 25, solve_time_limit: float = 0.05) -> None:
         self.authority = authority
         self.iterations = iterations
+        self.solve_time_limit = solve_time_limit
 
     def allocate(self, problem: TercioProblem, picks: Mapping[str, str], now_s: float) -> Planned:
         """The schedule for ``picks`` (manual: every subtask; semi: the participant's own;
@@ -74,18 +82,19 @@ class TercioCoLeader:
             No allocation tried could be sequenced.
         """
         if self.authority == "manual":
-            result = tercio(problem, fixed=picks, iterations=1)
+            result = tercio(problem, fixed=picks, iterations=1, solve_time_limit=self.solve_time_limit)
         elif self.authority == "semi":
-            result = tercio(problem, fixed=picks, fixed_agents=(SUBJECT,), iterations=self.iterations)
+            result = tercio(problem, fixed=picks, fixed_agents=(SUBJECT,), iterations=self.iterations,
+                            solve_time_limit=self.solve_time_limit)
         else:
-            result = tercio(problem, iterations=self.iterations)
+            result = tercio(problem, iterations=self.iterations, solve_time_limit=self.solve_time_limit)
         return Planned(plan_of_schedule(result.schedule, now_s), tuple(i.makespan for i in result.iterations),
                        result.best, result.wall_time, _share(problem, result.schedule.agent_of))
 
     def reference_share(self, problem: TercioProblem) -> tuple[float, float]:
         """The participant's share under the autonomous allocation of ``problem`` (Fig. 8's
         reference) and the solver's time."""
-        result = tercio(problem, iterations=self.iterations)
+        result = tercio(problem, iterations=self.iterations, solve_time_limit=self.solve_time_limit)
         return _share(problem, result.schedule.agent_of), result.wall_time
 
     @staticmethod

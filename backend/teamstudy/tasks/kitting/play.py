@@ -64,6 +64,12 @@ from teamstudy.tasks.play import EventConflict, EventInvalid, PlaySetup, StepRec
 __all__ = ["KittingPlay", "KittingTeammate"]
 
 SIMULATED = (CO_LEADER, ASSISTANT)
+#: The step rows' actor of the participant (every task's participant rows say ``human``).
+HUMAN = "human"
+
+
+def _actor(agent: str) -> str:
+    return HUMAN if agent == SUBJECT else agent
 
 
 class KittingTeammate(Protocol):
@@ -304,7 +310,7 @@ class KittingPlay:
         if agent != SUBJECT:
             record["due_ms"] = t_ms + self._draw_ms(run, agent, s)
             details["due_ms"] = record["due_ms"]
-        run.record(agent, f"begin:{s}", t_ms, lambda: data["runs"].__setitem__(s, record), details=details)
+        run.record(_actor(agent), f"begin:{s}", t_ms, lambda: data["runs"].__setitem__(s, record), details=details)
         self._execute(run, start_point(s), t_ms)
 
     def _end(self, run: _Run, s: str, t_ms: int) -> None:
@@ -314,7 +320,7 @@ class KittingPlay:
         def change() -> None:
             record["end_ms"] = t_ms
             record["end_s"] = t_ms / 1000
-        run.record(record["agent"], f"end:{s}", t_ms, change,
+        run.record(_actor(record["agent"]), f"end:{s}", t_ms, change,
                    details={"agent": record["agent"], "duration_ms": t_ms - record["begin_ms"]})
         self._execute(run, finish_point(s), t_ms)
         if all(s2 in data["runs"] and data["runs"][s2]["end_ms"] is not None for s2 in self.task.subtasks):
@@ -412,7 +418,7 @@ class KittingPlay:
             if data["phase"] != "allocate":
                 raise EventConflict("the allocation is made: nothing to allocate now")
             self._check_assignment(data["authority"], event.assignment)
-            run.record(SUBJECT, "allocate", t, lambda: None, details={"assignment": dict(event.assignment)})
+            run.record(HUMAN, "allocate", t, lambda: None, details={"assignment": dict(event.assignment)})
             self._schedule(run, dict(event.assignment), t)
         else:
             if data["phase"] != "dispatch":
@@ -454,7 +460,7 @@ class KittingPlay:
             if refusal.invalid:
                 raise EventInvalid(str(refusal))
             raise EventConflict(str(refusal))
-        run.record(SUBJECT, f"manipulate:{s}:{what}", t, lambda: record["done"].append(what),
+        run.record(HUMAN, f"manipulate:{s}:{what}", t, lambda: record["done"].append(what),
                    details={"what": what})
 
     def _participant_ends(self, run: _Run, s: str, t: int) -> None:
