@@ -25,6 +25,7 @@ iterations in 2.5 s instead of 25 s, best makespan 75.5 s instead of 75.7 s.
 
 from __future__ import annotations
 
+import json
 import time
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -69,6 +70,7 @@ class TercioCoLeader:
         self.authority = authority
         self.iterations = iterations
         self.solve_time_limit = solve_time_limit
+        self._references: dict[str, tuple[float, float]] = {}
 
     def allocate(self, problem: TercioProblem, picks: Mapping[str, str], now_s: float) -> Planned:
         """The schedule for ``picks`` (manual: every subtask; semi: the participant's own;
@@ -93,9 +95,15 @@ class TercioCoLeader:
 
     def reference_share(self, problem: TercioProblem) -> tuple[float, float]:
         """The participant's share under the autonomous allocation of ``problem`` (Fig. 8's
-        reference) and the solver's time."""
-        result = tercio(problem, iterations=self.iterations, solve_time_limit=self.solve_time_limit)
-        return _share(problem, result.schedule.agent_of), result.wall_time
+        reference) and the solver's time; kept per problem (a session's manual and semi trials
+        share their problem: the training's durations), in this process."""
+        key = json.dumps(problem.to_json(), sort_keys=True)
+        if key not in self._references:
+            result = tercio(problem, iterations=self.iterations, solve_time_limit=self.solve_time_limit)
+            if len(self._references) > 256:
+                self._references.clear()
+            self._references[key] = (_share(problem, result.schedule.agent_of), result.wall_time)
+        return self._references[key]
 
     @staticmethod
     def training_plan(problem: TercioProblem, now_s: float) -> Planned:
