@@ -59,7 +59,7 @@ def task_view() -> dict[str, Any]:
                   for j, n in enumerate("abc")]
         kits.append({"name": f"k{i}", "label": f"Kit {i}", "station": "inspect_1" if i <= 4 else "inspect_2",
                      "parts": parts, "pieces": pieces})
-    return {
+    view = {
         "time_scale": 0.15,
         "stations": [
             {"name": "inspect_1", "label": "Inspection station 1", "kind": "fetch", "kits": ["k1", "k2", "k3", "k4"], "x": 0.15, "y": 0.2},
@@ -70,8 +70,10 @@ def task_view() -> dict[str, Any]:
         "kits": kits,
         "agents": [{"name": "subject", "label": "You"}, {"name": "co-leader", "label": "Robot co-leader"},
                    {"name": "assistant", "label": "Assistant"}],
-        "manipulations": {"fetch": ["walk", "check:<part>", "carry"], "build": ["place:<piece>"]},
     }
+    view["manipulations"] = {k["name"]: {"fetch": ["walk", *[f"check:{p['name']}" for p in k["parts"]], "carry"],
+                                         "build": [f"place:{p['name']}" for p in k["pieces"]]} for k in kits}
+    return view
 
 
 def manipulations(task: dict[str, Any], subtask: str) -> list[str]:
@@ -159,7 +161,8 @@ class Contract:
             self.phase = "over"
 
     def mine(self) -> dict[str, Any]:
-        current = next((s["subtask"] for s in self.subtasks if s["agent"] == "subject" and s["status"] in ("due", "running")), None)
+        # As the backend: current is the subtask under way; one due to begin is only in the subtasks.
+        current = next((s["subtask"] for s in self.subtasks if s["agent"] == "subject" and s["status"] == "running"), None)
         later = [s for s in self.subtasks if s["agent"] == "subject" and s["status"] == "waiting"]
         return {"current": current, "done": list(self.done), "next": later[0]["subtask"] if later else None,
                 "next_due_ms": later[0]["scheduled_begin_ms"] if later else None}
@@ -170,7 +173,7 @@ class Contract:
         positions = {"subject": self.subject_at,
                      "co-leader": running["co-leader"]["station"] if "co-leader" in running else "inspect_1",
                      "assistant": running["assistant"]["station"] if "assistant" in running else "build_assistant"}
-        cur = mine["current"]
+        cur = mine["current"] or next((s["subtask"] for s in self.subtasks if s["agent"] == "subject" and s["status"] == "due"), None)
         message = ""
         if cur:
             kit = cur.split(".")[0].replace("k", "Kit ")

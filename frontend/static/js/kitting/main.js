@@ -107,7 +107,9 @@ function render() {
   }
   if (alloc) alloc.ctl.setBusy(pending > 0);
   const mine = t.mine || {};
-  const current = t.phase === "dispatch" ? mine.current : null;
+  // The participant's subtask: the one under way (mine.current), or the one due to begin now.
+  const due = (t.subtasks || []).find((s) => s.agent === "subject" && s.status === "due");
+  const current = t.phase !== "dispatch" ? null : mine.current || (due ? due.subtask : null);
   showWork(current);
   drawFloor(plan, v.task, t, current);
   clock();
@@ -180,7 +182,8 @@ function instruction(t, task) {
     return "The co-leader is scheduling…";
   }
   const mine = t.mine || {};
-  const cur = mine.current;
+  const due = (t.subtasks || []).find((s) => s.agent === "subject" && s.status === "due");
+  const cur = mine.current || (due ? due.subtask : null);
   if (cur) {
     const label = subtaskLabel(task, cur);
     const doing = `${label[0].toLowerCase()}${label.slice(1)}`; // "fetch Kit 3"
@@ -197,7 +200,7 @@ function instruction(t, task) {
       return `Now: carry ${kit.label} to your build station: drag it there, or press Carry.`;
     }
   }
-  if (mine.next) {
+  if (mine.next && mine.next !== cur) {
     const next = subtaskLabel(task, mine.next);
     return `Wait. Next for you: ${next[0].toLowerCase()}${next.slice(1)}, ${whenText(mine.next_due_ms, now())}.`;
   }

@@ -31,12 +31,12 @@ export const stationOf = (task, name) => task.stations.find((s) => s.name === na
 export const buildStationOf = (task, builder) => task.stations.find((s) => s.kind === "build" && s.builder === builder);
 
 // The manipulations of a subtask, in the contract's order: walk, a check per part, carry; or a
-// place per piece. The task view may list them per subtask (task.manipulations["k3.fetch"]); where
-// it does not, they follow from the kit's parts and pieces (the contract's rule).
+// place per piece. The task view lists them per kit (task.manipulations.k3.fetch); where it does
+// not, they follow from the kit's parts and pieces (the contract's rule).
 export function manipulationsOf(task, subtask) {
-  const listed = task.manipulations && task.manipulations[subtask];
-  if (Array.isArray(listed)) return listed;
   const kit = kitOf(task, subtask);
+  const listed = task.manipulations && task.manipulations[kit.name] && task.manipulations[kit.name][kindOf(subtask)];
+  if (Array.isArray(listed)) return listed;
   if (kindOf(subtask) === "fetch") return ["walk", ...kit.parts.map((p) => `check:${p.name}`), "carry"];
   return kit.pieces.map((p) => `place:${p.name}`);
 }
