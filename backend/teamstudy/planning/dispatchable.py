@@ -66,6 +66,10 @@ class DispatchableNetwork:
 def _rigid_leaders(d: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     n = d.shape[0]
     rigid = np.abs(d + d.T) <= TOLERANCE
+    # A point is rigid with itself even when the APSP's diagonal is a float's breadth below 0
+    # (Johnson's potentials are exact to TOLERANCE only: d[i, i] of about -1e-9 was seen on a
+    # consistent network with times near 200 s, which left a point in no component).
+    np.fill_diagonal(rigid, True)
     leader = np.arange(n)
     offset = np.zeros(n)
     seen = np.zeros(n, dtype=bool)

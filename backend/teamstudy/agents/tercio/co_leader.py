@@ -28,10 +28,10 @@ from __future__ import annotations
 import json
 import time
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any, Literal
 
-from teamstudy.planning.tercio import TercioProblem, tercio
+from teamstudy.planning.tercio import NoSchedulableAllocation, TercioProblem, TercioResult, tercio
 from teamstudy.planning.tercio.allocation import allocation_work
 from teamstudy.planning.tercio.dispatch_plan import DispatchPlan, plan_of_schedule, resequence
 
@@ -72,6 +72,22 @@ class TercioCoLeader:
         self.solve_time_limit = solve_time_limit
         self._references: dict[str, tuple[float, float]] = {}
 
+    def _tercio(self, problem: TercioProblem, **kwargs: Any) -> TercioResult:
+        """Tercio with the short HiGHS limit, then (when no allocation was found in it: a loaded
+        machine) with 1 s and with none; the wall time is the sum of the tries."""
+        spent = 0.0
+        for limit in (self.solve_time_limit, 1.0, None):
+            began = time.perf_counter()
+            try:
+                result = tercio(problem, solve_time_limit=limit, **kwargs)
+            except NoSchedulableAllocation:
+                if limit is None:
+                    raise
+                spent += time.perf_counter() - began
+                continue
+            return replace(result, wall_time=result.wall_time + spent)
+        raise AssertionError("unreachable")  # pragma: no cover
+
     def allocate(self, problem: TercioProblem, picks: Mapping[str, str], now_s: float) -> Planned:
         """The schedule for ``picks`` (manual: every subtask; semi: the participant's own;
         autonomous: none), made at ``now_s``.
@@ -84,12 +100,11 @@ class TercioCoLeader:
             No allocation tried could be sequenced.
         """
         if self.authority == "manual":
-            result = tercio(problem, fixed=picks, iterations=1, solve_time_limit=self.solve_time_limit)
+            result = self._tercio(problem, fixed=picks, iterations=1)
         elif self.authority == "semi":
-            result = tercio(problem, fixed=picks, fixed_agents=(SUBJECT,), iterations=self.iterations,
-                            solve_time_limit=self.solve_time_limit)
+            result = self._tercio(problem, fixed=picks, fixed_agents=(SUBJECT,), iterations=self.iterations)
         else:
-            result = tercio(problem, iterations=self.iterations, solve_time_limit=self.solve_time_limit)
+            result = self._tercio(problem, iterations=self.iterations)
         return Planned(plan_of_schedule(result.schedule, now_s), tuple(i.makespan for i in result.iterations),
                        result.best, result.wall_time, _share(problem, result.schedule.agent_of))
 
@@ -99,7 +114,7 @@ class TercioCoLeader:
         share their problem: the training's durations), in this process."""
         key = json.dumps(problem.to_json(), sort_keys=True)
         if key not in self._references:
-            result = tercio(problem, iterations=self.iterations, solve_time_limit=self.solve_time_limit)
+            result = self._tercio(problem, iterations=self.iterations)
             if len(self._references) > 256:
                 self._references.clear()
             self._references[key] = (_share(problem, result.schedule.agent_of), result.wall_time)

@@ -38,6 +38,10 @@ from teamstudy.planning.tercio.sequencer import ORIGIN, Schedule, finish_point, 
 
 __all__ = ["DispatchPlan", "plan_of_schedule", "resequence"]
 
+#: A bound the expected times meet by less than this (s, a ms: the network's grain in a trial)
+#: counts as broken, so the network in whole ms stays consistent.
+MARGIN = 1e-3
+
 
 @dataclass(frozen=True)
 class DispatchPlan:
@@ -78,23 +82,37 @@ class DispatchPlan:
         """The last expected finish, on the trial's clock."""
         return max(self.finish)
 
-    def stn(self) -> STN:
-        """The network the dispatcher executes (see the module's docstring)."""
+    def stn(self, unit: float = 1.0) -> STN:
+        """The network the dispatcher executes (see the module's docstring), in seconds x ``unit``.
+
+        With ``unit`` 1000 the network is in whole ms: every lower bound rounded up and every
+        upper bound down to the ms (tighter by less than 1 ms), so that every path sum is exact
+        and the dispatcher's windows carry no float error (at times of a few hundred seconds,
+        Johnson's potentials in s are exact only to about 1e-9, the tolerance of a rigid
+        component, and a fact fixed to its time could then fall out of its own window).
+        """
         p = self.problem
         fixed = dict(self.fixed)
         names = p.subtasks
         points = (ORIGIN, *(f(s) for s in names for f in (start_point, finish_point)))
-        cons = [Constraint(ORIGIN, q, t, t) for q, t in self.fixed]
+
+        def lo_of(x: float) -> float:
+            return x * unit if unit == 1.0 or not math.isfinite(x) else float(math.ceil(x * unit - 1e-6))
+
+        def hi_of(x: float) -> float:
+            return x * unit if unit == 1.0 or not math.isfinite(x) else float(math.floor(x * unit + 1e-6))
+
+        cons = [Constraint(ORIGIN, q, lo_of(t), lo_of(t)) for q, t in self.fixed]
 
         def link(a: str, b: str, lo: float, hi: float) -> None:
             if not (a in fixed and b in fixed):
-                cons.append(Constraint(a, b, lo, hi))
+                cons.append(Constraint(a, b, lo_of(lo), hi_of(hi)))
 
         for j, s in enumerate(names):
             row = p.agent_index[self.agent_of[j]]
             for q in (start_point(s), finish_point(s)):
                 if q not in fixed:
-                    cons.append(Constraint(ORIGIN, q, self.not_before, INF))
+                    cons.append(Constraint(ORIGIN, q, lo_of(self.not_before), INF))
             hi = INF if s in self.open_upper else float(p.upper[row, j])
             link(start_point(s), finish_point(s), float(p.lower[row, j]), hi)
         for b, a in p.precedence_pairs:
@@ -201,7 +219,7 @@ def resequence(
         start[j] = b
         fixed[start_point(s)] = b
         finish[j] = max(now, b + expected[j])
-        if b + upper[j] < now - TOLERANCE:
+        if b + upper[j] < now + MARGIN:
             open_upper.append(s)
         agent_free[rows[j]] = max(agent_free[rows[j]], finish[j])
         if station[j] >= 0:
@@ -228,7 +246,7 @@ def resequence(
             station_free[station[j]] = finish[j]
         left.remove(j)
     dropped = tuple(t.name for i, t in enumerate(p.tasks)
-                    if finish[2 * i + 1] - start[2 * i] > t.deadline + TOLERANCE)
+                    if finish[2 * i + 1] - start[2 * i] > t.deadline - MARGIN)
 
     def ordered(members: list[int]) -> tuple[str, ...]:
         return tuple(names[j] for j in sorted(members, key=lambda j: (start[j], j)))

@@ -95,8 +95,12 @@ def _problem(text: str) -> TercioProblem:
 @lru_cache(maxsize=256)
 def _network(problem_text: str, plan_text: str) -> tuple[DispatchPlan, DispatchableNetwork, dict[str, int]]:
     plan = DispatchPlan.from_json(_problem(problem_text), json.loads(plan_text))
-    net = minimal_dispatchable_network(plan.stn())
+    net = minimal_dispatchable_network(plan.stn(unit=1000.0))  # whole ms: exact windows
     return plan, net, {p: i for i, p in enumerate(net.points)}
+
+
+#: The latest replay of each plan in this process: (points executed, the dispatcher's state).
+_REPLAYS: dict[tuple[str, str], tuple[list[tuple[str, float]], DispatchState]] = {}
 
 
 def _ms(seconds: float) -> int:
@@ -114,19 +118,47 @@ class _Run:
         self.plan: DispatchPlan | None = None
         self.net: DispatchableNetwork | None = None
         self.index: dict[str, int] = {}
-        self.state: DispatchState | None = None
+        self._state: DispatchState | None = None
+        self._enabled: np.ndarray | None = None
+        self.problem_text = json.dumps(data["problem"], sort_keys=True) if data.get("problem") else ""
         if data.get("plan") is not None:
             self.load()
 
+    @property
+    def state(self) -> DispatchState | None:
+        return self._state
+
+    @state.setter
+    def state(self, value: DispatchState | None) -> None:
+        self._state, self._enabled = value, None
+
+    @property
+    def enabled(self) -> np.ndarray:
+        """The dispatcher's enabled points in the current state (computed once per state)."""
+        assert self.net is not None and self._state is not None
+        if self._enabled is None:
+            self._enabled = enabled(self.net, self._state)
+        return self._enabled
+
     def load(self) -> None:
-        """The dispatcher's state: the plan's network, its facts, then every point executed since."""
+        """The dispatcher's state (ms): the plan's network, its facts, then every point executed
+        since (the replay of the last request is kept, so a request replays only what it adds)."""
         d = self.data
-        self.plan, self.net, self.index = _network(json.dumps(d["problem"], sort_keys=True),
-                                                   json.dumps(d["plan"], sort_keys=True))
-        state = start_dispatch(self.net)
-        state = execute(self.net, state, int(self.net.leader[self.index[ORIGIN]]), 0.0)
-        for point, t in d["executed"]:
-            state = execute(self.net, state, point, float(t))
+        plan_text = json.dumps(d["plan"], sort_keys=True)
+        self.plan, self.net, self.index = _network(self.problem_text, plan_text)
+        executed = [(p, float(t)) for p, t in d["executed"]]
+        key = (self.problem_text, plan_text)
+        kept = _REPLAYS.get(key)
+        if kept is not None and kept[0] == executed[:len(kept[0])]:
+            done, state = kept
+        else:
+            done = []
+            state = execute(self.net, start_dispatch(self.net), int(self.net.leader[self.index[ORIGIN]]), 0.0)
+        for point, t in executed[len(done):]:
+            state = execute(self.net, state, point, t)
+        if len(_REPLAYS) > 512:
+            _REPLAYS.clear()
+        _REPLAYS[key] = (executed, state)
         self.state = state
 
     def summary(self) -> dict[str, Any]:
@@ -169,7 +201,7 @@ class KittingPlay:
         play, data = run.play, run.data
         key = f"{play.condition}|{play.goal}|{int(play.practice)}|{play.started_ms}|{data['draws']}"
         data["draws"] += 1
-        p = _problem(json.dumps(data["problem"], sort_keys=True))
+        p = _problem(run.problem_text)
         a, j = p.agent_index[agent], p.subtask_index[subtask]
         lo, hi = _ms(float(p.lower[a, j])), int(float(p.upper[a, j]) * 1000)
         rng = np.random.default_rng(zlib.crc32(key.encode()))
@@ -187,14 +219,14 @@ class KittingPlay:
         return next((s for s in order if s not in run.data["runs"]), None)
 
     def _window(self, run: _Run, point: str) -> tuple[bool, float, float]:
-        """(may execute, lower, upper) of a time point now (seconds). A start may execute when the
+        """(may execute, lower, upper) of a time point now (ms). A start may execute when the
         dispatcher enables it and every subtask that must finish before it (fetch before build,
         eq. 11, the agent's and the station's previous subtask) has finished: a zero-length
         ordering edge would let the dispatcher start it first, bounding the predecessor's end by
         its start, and the predecessor's duration is not the dispatcher's to choose."""
         assert run.net is not None and run.state is not None
         i = run.index[point]
-        on = bool(enabled(run.net, run.state)[i])
+        on = bool(run.enabled[i])
         if on and point.endswith(":start"):
             ended = {s for s, r in run.data["runs"].items() if r["end_ms"] is not None}
             on = self._predecessors(run, point.rpartition(":")[0]) <= ended
@@ -231,10 +263,11 @@ class KittingPlay:
                 if s is not None:
                     on, lb, _ = self._window(run, start_point(s))
                     if on:
-                        due.append((max(_ms(lb), _ms(run.state.now)), 1, "begin", s))
+                        due.append((max(int(math.ceil(lb)), int(run.state.now)), 1, "begin", s))
         open_ub = run.state.ub[~run.state.executed]
         if len(open_ub) and np.isfinite(open_ub).any():
-            due.append((int(math.floor(float(np.min(open_ub)) * 1000)) + 1, 2, "late", None))
+            # 1 ms past the closing window (a whole ms past it, not a float's breadth).
+            due.append((int(math.floor(float(np.min(open_ub)))) + 1, 2, "late", None))
         return min(due) if due else None
 
     def _run_until(self, run: _Run, until: int) -> None:
@@ -261,11 +294,14 @@ class KittingPlay:
         dispatcher refuses, re-sequence (the fact is already in ``runs``)."""
         assert run.net is not None and run.state is not None
         _, lb, ub = self._window(run, point)
-        t = t_ms / 1000
-        if lb - 0.001 <= t < lb:
+        t = float(t_ms)
+        if lb - 1 <= t < lb:
             t = lb
-        elif ub < t <= ub + 0.001:
+        elif ub < t <= ub + 1:
             t = ub
+        # The fact is the time executed (a re-sequence fixes it: it must agree with the network).
+        subtask, _, end = point.rpartition(":")
+        run.data["runs"][subtask]["begin_s" if end == "start" else "end_s"] = t / 1000
         try:
             run.state = execute(run.net, run.state, point, t)
         except NotDispatchable as exc:
@@ -351,7 +387,7 @@ class KittingPlay:
         play, data = run.play, run.data
         authority = data["authority"]
         teammate = self.teammates[play.condition]
-        problem = _problem(json.dumps(data["problem"], sort_keys=True))
+        problem = _problem(run.problem_text)
         if authority == TRAINING:
             planned = teammate.training_plan(problem, t_ms / 1000)
             reference: float | None = None
@@ -447,7 +483,7 @@ class KittingPlay:
             raise EventConflict(f"finish {current} first")
         mine = self._next_of(run, SUBJECT)
         on, lb, _ = self._window(run, start_point(s))
-        if s != mine or not on or lb > t / 1000 + 0.001:
+        if s != mine or not on or lb > t + 1:
             raise EventConflict(f"{s} is not due yet" + (f": {mine} comes first" if s != mine else ""))
         self._begin(run, SUBJECT, s, t)
 
@@ -506,7 +542,7 @@ class KittingPlay:
             return "running" if r["end_ms"] is None else "done"
         if self._agent(run, s) == SUBJECT and self._running(run, SUBJECT) is None and self._next_of(run, SUBJECT) == s:
             on, lb, _ = self._window(run, start_point(s))
-            if on and lb <= now / 1000 + 0.001:
+            if on and lb <= now + 1:
                 return "due"
         return "waiting"
 
@@ -558,7 +594,7 @@ class KittingPlay:
         run = _Run(play, copy.deepcopy(play.state))
         self._run_until(run, t)
         data = run.data
-        problem = _problem(json.dumps(data["problem"], sort_keys=True))
+        problem = _problem(run.problem_text)
         expected = {s: {a: round(float(problem.expected[problem.agent_index[a], j]), 1)
                         for a in AGENTS if math.isfinite(problem.expected[problem.agent_index[a], j])}
                     for j, s in enumerate(problem.subtasks)}
@@ -583,8 +619,8 @@ class KittingPlay:
             if mine["next"] is not None:
                 on, lb, _ = self._window(run, start_point(mine["next"]))
                 j = problem.subtask_index[mine["next"]]
-                mine["next_due_ms"] = max(_ms(lb), t) if on else _ms(plan.start[j])
-                mine["due"] = current is None and on and lb <= t / 1000 + 0.001
+                mine["next_due_ms"] = max(int(math.ceil(lb)), t) if on else _ms(plan.start[j])
+                mine["due"] = current is None and on and lb <= t + 1
         due = self._due(run)
         page_due = [d for d in (due and due[0], mine["next_due_ms"] if not mine["due"] else None)
                     if d is not None and d > t]
