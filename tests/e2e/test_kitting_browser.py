@@ -42,10 +42,13 @@ def manual_choice(view: dict) -> dict[str, str]:
 
 @pytest.fixture(scope="module")
 def kitting_server(app_server: AppServer, tmp_path_factory: pytest.TempPathFactory) -> Iterator[tuple[str, str]]:
-    """The Tercio study at time_scale 0.01 (the co-leader's 120 s fetch lasts 1.2 s)."""
+    """The Tercio study at time_scale 0.05 (the co-leader's 120 s fetch lasts 6 s). The page's
+    participant takes 2-4 s a subtask here, 40-80 plan s, within the paper's range; at a scale much
+    smaller the deadline D (600 plan s from a kit's fetch to its build's end) is shorter than the
+    test's own pace and Tercio finds no schedulable allocation."""
     folder = tmp_path_factory.mktemp("kitting-studies")
     study = yaml.safe_load((STUDIES / f"{STUDY}.yaml").read_text())
-    study["task"]["params"]["time_scale"] = 0.01
+    study["task"]["params"]["time_scale"] = 0.05
     (folder / f"{STUDY}.yaml").write_text(yaml.safe_dump(study))
     with app_server("kitting", STUDIES_DIR=str(folder)) as served:
         yield served
@@ -109,7 +112,11 @@ def play(page: Page, base: str, sid: str, audit: PageAudit) -> tuple[dict, dict[
         seen[name] = seen.get(name, 0) + 1
         return seen[name] == 1
 
-    def look(name: str) -> None:
+    def look(name: str, trial: dict | None = None) -> None:
+        # Not while a training subtask runs: the audit's time would be measured as the
+        # participant's own duration (and the deadlines planned from it).
+        if trial is not None and trial.get("authority") == "training":
+            return
         if not first(name):
             return
         audit.check(page, STUDY, f"kitting-{name}")
@@ -148,14 +155,14 @@ def play(page: Page, base: str, sid: str, audit: PageAudit) -> tuple[dict, dict[
             allocate(page, view)
             continue
         if step == "begin":
-            look("begin")
+            look("begin", view["trial"])
             title = page.locator("#work-title").text_content()
             page.click("#begin")
             until(page, f"{STEP} !== 'begin' || document.querySelector('#work-title').textContent !== {title!r}")
             continue
         if step == "work":
             kind = do_subtask(page)
-            look(f"work-{kind}-done")
+            look(f"work-{kind}-done", view["trial"])
             page.click("#done")
             until(page, f"{STEP} !== 'work' || {PHASE} === 'page'")
             seen[f"ended-{kind}"] = seen.get(f"ended-{kind}", 0) + 1
@@ -163,7 +170,7 @@ def play(page: Page, base: str, sid: str, audit: PageAudit) -> tuple[dict, dict[
         # Nothing for the participant: the co-leader or the assistant is at work. Wait for the
         # page to show a new state (a subtask due, the round's end).
         if step == "wait":
-            look("wait")
+            look("wait", view["trial"])
         turn = page.locator("#turn").text_content()
         until(page, f"{STEP} !== {step!r} || {PHASE} === 'page' || document.querySelector('#turn').textContent !== {turn!r}")
     raise AssertionError("the session did not finish in the page")

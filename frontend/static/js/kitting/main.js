@@ -80,6 +80,8 @@ function render() {
   const v = view;
   showTeammate(v);
   if (!plan) setUpFloor(v.task);
+  // The teammate of this task is the co-leader: the header names it as the floor does.
+  if (v.teammate) $("teammate").textContent = `Your co-leader: ${agentLabel(v.task, "co-leader")}`;
   if (partOver(v, outcomeText(v.previous_trial))) { stopPolling(); return; }
   const t = v.trial;
   els.progress.textContent = t.label;
@@ -232,8 +234,10 @@ function send(type, fields) {
     } catch (err) {
       pending -= 1;
       sentBefore.clear(); // the refusal's state says what the server counts
-      if (!fail(err, taker(seq))) render();
-      if (type === "allocate" && alloc) alloc.ctl.refused(err.message);
+      // An allocation's refusal is said under its Send button (not twice, on the error line too).
+      const onScreen = type === "allocate" && alloc;
+      if (!fail(err, taker(seq), { withReason: !onScreen })) render();
+      if (onScreen) { showError(""); alloc.ctl.refused(err.message); }
     }
   });
 }
