@@ -135,7 +135,12 @@ function setUpFloor(task) {
   const me = plan.avatars.get("subject");
   const walk = () => { if (!me.disabled) manipulate("walk"); };
   draggable(me, targetOf(() => (work && work.ctl.walkTarget ? work.ctl.walkTarget() : els.floor)), walk, walk);
-  window.addEventListener("resize", () => { if (view && view.trial) drawFloor(plan, view.task, view.trial, work && work.subtask); });
+  window.addEventListener("resize", () => {
+    if (!view || !view.trial) return;
+    els.floor.classList.add("resizing");
+    drawFloor(plan, view.task, view.trial, work && work.subtask);
+    requestAnimationFrame(() => requestAnimationFrame(() => els.floor.classList.remove("resizing")));
+  });
 }
 
 // The panel of the participant's subtask: Begin when it is due, its steps and Done when under way.
