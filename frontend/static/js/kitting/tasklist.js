@@ -19,7 +19,8 @@ export function drawTasks(mineEl, teamEl, task, trial, nowMs) {
   const mine = subtasks.filter((s) => s.agent === "subject");
   const team = subtasks.filter((s) => s.agent !== "subject");
   mineEl.replaceChildren(...(mine.length ? mine.map((s) => item(task, s, nowMs, false))
-    : [el("li", "task none", trial.phase === "allocate" ? "Not allocated yet." : "None: the team does every subtask.")]));
+    : [el("li", "task none", !trial.phase ? "Given out when the round starts."
+      : trial.phase === "allocate" ? "Not allocated yet." : "None: the team does every subtask.")]));
   // The team's: what is under way and the next few; the rest as a count (the list stays short).
   const now = team.filter((s) => s.status === "running" || s.status === "due");
   const later = team.filter((s) => s.status === "waiting");
