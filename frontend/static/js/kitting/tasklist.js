@@ -3,6 +3,7 @@
 import { agentLabel, el, subtaskLabel, whenText } from "./names.js";
 
 const TEAM_NEXT = 4; // the team's next subtasks listed
+const MINE_NEXT = 4; // the participant's
 const STATUS = { waiting: "scheduled", due: "start now", running: "under way", done: "done" };
 
 function item(task, s, nowMs, withAgent) {
@@ -14,19 +15,27 @@ function item(task, s, nowMs, withAgent) {
   return li;
 }
 
+// A list of at most `next` subtasks not yet begun after those under way, the rest as a count
+// (the training round gives the participant all 16: the list stays short on a phone).
+function shortList(task, subtasks, nowMs, withAgent, next) {
+  const now = subtasks.filter((s) => s.status === "running" || s.status === "due");
+  const later = subtasks.filter((s) => s.status === "waiting");
+  const done = subtasks.length - now.length - later.length;
+  const shown = [...now, ...later.slice(0, next)].map((s) => item(task, s, nowMs, withAgent));
+  const rest = later.length - Math.min(later.length, next);
+  if (done || rest) shown.push(el("li", "task summary", [done ? `${done} done` : "", rest ? `${rest} more later` : ""].filter(Boolean).join(", ")));
+  return shown;
+}
+
 export function drawTasks(mineEl, teamEl, task, trial, nowMs) {
   const subtasks = [...(trial.subtasks || [])].sort((a, b) => a.scheduled_begin_ms - b.scheduled_begin_ms);
   const mine = subtasks.filter((s) => s.agent === "subject");
   const team = subtasks.filter((s) => s.agent !== "subject");
-  mineEl.replaceChildren(...(mine.length ? mine.map((s) => item(task, s, nowMs, false))
+  mineEl.replaceChildren(...(mine.length ? shortList(task, mine, nowMs, false, MINE_NEXT)
     : [el("li", "task none", !trial.phase ? "Given out when the round starts."
       : trial.phase === "allocate" ? "Not allocated yet." : "None: the team does every subtask.")]));
-  // The team's: what is under way and the next few; the rest as a count (the list stays short).
-  const now = team.filter((s) => s.status === "running" || s.status === "due");
-  const later = team.filter((s) => s.status === "waiting");
-  const done = team.length - now.length - later.length;
-  const shown = [...now, ...later.slice(0, TEAM_NEXT)].map((s) => item(task, s, nowMs, true));
-  const rest = later.length - Math.min(later.length, TEAM_NEXT);
-  if (done || rest) shown.push(el("li", "task summary", [done ? `${done} done` : "", rest ? `${rest} more later` : ""].filter(Boolean).join(", ")));
-  teamEl.replaceChildren(...shown);
+  // The team's: what is under way and the next few; hidden when the participant does everything.
+  teamEl.replaceChildren(...shortList(task, team, nowMs, true, TEAM_NEXT));
+  const heading = document.getElementById(teamEl.getAttribute("aria-labelledby"));
+  if (heading) heading.hidden = !team.length;
 }
