@@ -49,6 +49,7 @@ from teamstudy.tasks.assembly.rules import (
 from teamstudy.tasks.assembly.teammate import AssemblyTeammate, Command, Situation
 from teamstudy.tasks.assembly.task import AssemblyTask
 from teamstudy.tasks.play import EventConflict, EventInvalid, PlaySetup, StepRecord, TaskEvent, TrialPlay
+from teamstudy.tasks.step_run import StepRun
 
 __all__ = ["AssemblyPlay"]
 
@@ -63,33 +64,14 @@ def _say(spec: Any, activity: str, ended: bool) -> str:
     return f"Here are the {label}." if ended else f"I'm getting the {label}."
 
 
-class _Run:
+class _Run(StepRun):
     """One request's work on a copy of the trial's state: nothing reaches ``play`` unless it ends well."""
-
-    def __init__(self, play: TrialPlay, data: dict[str, Any]) -> None:
-        self.play = play
-        self.data = data
-        self.rows: list[StepRecord] = []
-        self.next_step = play.next_step
 
     def summary(self) -> dict[str, Any]:
         ex = _executed(self.data)
         h, r = current_activity(ex, "human"), current_activity(ex, "robot")
         return {"human": h and h.activity, "robot": r and r.activity,
                 "done": [e.activity for e in ex if e.end_ms is not None]}
-
-    def record(self, actor: str, action: str, t: int, change: Any, *, details: dict[str, Any] | None = None,
-               decision: dict[str, Any] | None = None) -> None:
-        before = self.summary()
-        change()
-        self.rows.append(StepRecord(self.next_step, actor, before, action, self.summary(), 0.0,
-                                    decision=decision, details=details, t_ms=t))
-        self.next_step += 1
-
-    def commit(self) -> None:
-        self.play.state = self.data
-        self.play.steps.extend(self.rows)
-        self.play.next_step = self.next_step
 
 
 class AssemblyPlay:

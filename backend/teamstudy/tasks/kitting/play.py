@@ -60,6 +60,7 @@ from teamstudy.tasks.kitting.rules import (
 )
 from teamstudy.tasks.kitting.task import TRAINING, KittingTask
 from teamstudy.tasks.play import EventConflict, EventInvalid, PlaySetup, StepRecord, TaskEvent, TrialPlay
+from teamstudy.tasks.step_run import StepRun
 
 __all__ = ["KittingPlay", "KittingTeammate"]
 
@@ -107,14 +108,11 @@ def _ms(seconds: float) -> int:
     return int(math.ceil(seconds * 1000 - 1e-6))
 
 
-class _Run:
+class _Run(StepRun):
     """One request's work on a copy of the trial's state: nothing reaches ``play`` unless it ends well."""
 
     def __init__(self, play: TrialPlay, data: dict[str, Any]) -> None:
-        self.play = play
-        self.data = data
-        self.rows: list[StepRecord] = []
-        self.next_step = play.next_step
+        super().__init__(play, data)
         self.plan: DispatchPlan | None = None
         self.net: DispatchableNetwork | None = None
         self.index: dict[str, int] = {}
@@ -165,19 +163,6 @@ class _Run:
         runs = self.data["runs"]
         return {a: next((s for s, r in runs.items() if r["agent"] == a and r["end_ms"] is None), None)
                 for a in AGENTS} | {"done": sum(1 for r in runs.values() if r["end_ms"] is not None)}
-
-    def record(self, actor: str, action: str, t: int, change: Any, *, details: dict[str, Any] | None = None,
-               decision: dict[str, Any] | None = None) -> None:
-        before = self.summary()
-        change()
-        self.rows.append(StepRecord(self.next_step, actor, before, action, self.summary(), 0.0,
-                                    decision=decision, details=details, t_ms=t))
-        self.next_step += 1
-
-    def commit(self) -> None:
-        self.play.state = self.data
-        self.play.steps.extend(self.rows)
-        self.play.next_step = self.next_step
 
 
 class KittingPlay:
