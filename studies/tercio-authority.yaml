@@ -119,4 +119,7 @@ notes:
   - "An end is accepted whenever every manipulation is done (the participant's durations are their own); a fetch is walk, then every check in any order, then carry; a build is every piece in any order."
   - "Idle time: the parts of [dispatch, the participant's last end] when none of their subtasks runs."
   - "Table 1 item 20 ('the human worker') reads 'the human co-leader' in the human level: the paper's swap, kept as written."
+  - "Tercio's HiGHS time limit is 0.05 s per allocation MILP (agent.solve_time_limit): with measured, non-round durations HiGHS rarely proves an allocation within 1 s, which would put ~25 s of solver time into every autonomous trial; at the limit it returns its incumbent, and when it has none (a loaded machine) the co-leader retries with 1 s, then no limit. The limit makes the allocation depend on the machine's speed, so a re-run is not byte-identical."
+  - "The dispatcher's network is in whole ms (bounds rounded inward by under 1 ms) so its windows are exact."
+  - "The training round (16 subtasks alone) lasts about 3.5 minutes, over the 3-minute aim for a trial: every kit's fetch and build is measured once."
   - "Event names begin_subtask / end_subtask (the contract's begin / end are taken by the assembly task in the one event namespace)."
