@@ -40,7 +40,10 @@ export function buildFloor(task, floor, bubble) {
       av.type = "button";
       av.disabled = true;
     }
-    av.append(el("span", "avatar-head"), el("span", "avatar-name", a.name === "subject" ? "You" : a.label));
+    // Short names under the avatars (two workers at one station stand side by side); the full
+    // label ("Robot co-leader") is in the bubble, the header and the avatar's aria-label.
+    const short = { subject: "You", "co-leader": "Co-leader" }[a.name] || a.label;
+    av.append(el("span", "avatar-head"), el("span", "avatar-name", short));
     floor.append(av);
     avatars.set(a.name, av);
   }
