@@ -23,10 +23,10 @@ between_factor:
       label: Robot co-leader (experiment 1)
       # The paper's wording swap is written as placeholders: "robot" and "human worker" each
       # become "human co-leader" in the human level (Table 1, section 4).
-      wording: {co_leader: robot co-leader, Co_leader: Robot co-leader, robot: robot, Robot: The robot, human_worker: human worker}
+      wording: {co_leader: robot co-leader, Co_leader: Robot co-leader, robot: robot, Robot: The robot, human_worker: human worker, pr2: PR2, human_teammate: human teammate}
     - name: human
       label: Human co-leader (experiment 2)
-      wording: {co_leader: human co-leader, Co_leader: Human co-leader, robot: human co-leader, Robot: The human co-leader, human_worker: human co-leader}
+      wording: {co_leader: human co-leader, Co_leader: Human co-leader, robot: human co-leader, Robot: The human co-leader, human_worker: human co-leader, pr2: human co-leader, human_teammate: human assistant}
 task:
   type: kitting-v1
   participant_knows_goal: true
@@ -92,9 +92,35 @@ questionnaire:
     - {id: q19, subscale: team_fluency, text: "{Robot} worker was necessary to the successful completion of the tasks."}
     - {id: q20, subscale: team_fluency, text: "The {human_worker} was necessary to the successful completion of the tasks."}
     - {id: q21, subscale: team_fluency, text: "I was necessary to the successful completion of the tasks."}
-# TODO post_test: Table 2 (items 22-26, both levels, "PR2" -> {co_leader}, "human teammate" ->
-# "human assistant") and Table 3 (items 27-34, the human level only) go here, in the post-test
-# section type another helper is adding.
+post_test:
+  # Table 2, post-test questionnaire #1: everyone, once, after the three trials. "PR2" becomes
+  # {pr2} and "human teammate" {human_teammate}, as the paper says; "robot" becomes "human
+  # co-leader" in items 22-24 too (a human-only team has no robot to work with again).
+  - id: overall_preference
+    title: Your overall preference
+    intro: >-
+      You have now worked under all three ways of allocating the work. A few last questions
+      about them as a whole.
+    items:
+      - {id: q22, subscale: overall_preference, text: "If it was the {pr2}'s job to reschedule the work, I would want to work with the {robot} again."}
+      - {id: q23, subscale: overall_preference, text: "If it was my job to reschedule my work and the {pr2} reschedule the work for the {pr2} and my {human_teammate}, I would want to work with the {robot} again."}
+      - {id: q24, subscale: overall_preference, text: "If it was my job to reschedule the work for myself, my {human_teammate}, and the {pr2}, I would want to work with the {robot} again."}
+    open_questions:
+      - {id: q25, text: "Which of the three scenarios did you prefer and why?"}
+      - {id: q26, text: "If you were going to add a robotic assistant to a manufacturing team, to whom would you give the job of rescheduling the work and why?"}
+  # Table 3, post-test questionnaire #2: the human co-leader level only (the paper's experiment 2).
+  - id: allocation_strategy
+    title: How you allocated the work
+    levels: [human]
+    items:
+      - {id: q27, text: "I used a different strategy when scheduling when I could only pick which tasks I would perform versus when I could pick which tasks each team member would perform."}
+      - {id: q28, text: "When I could only pick which tasks I would perform, I tried to isolate my work (or work separately) from the rest of the team."}
+      - {id: q29, text: "When I could pick which tasks each team member would perform, I tried to isolate my work (or work separately) from the rest of the team."}
+      - {id: q30, text: "I thought that it would be better if I performed more of the work."}
+      - {id: q31, text: "The teammate that performs the most work is the most important member of the team."}
+      - {id: q32, text: "The teammate that performs the scheduling is the most important member of the team."}
+      - {id: q33, text: "I prefer fetching."}
+      - {id: q34, text: "I prefer building."}
 demographics:
   ask_age: true
 debrief: "Thank you for taking part! The {co_leader} and the assistant were computer programs; every participant met the same scheduling algorithm (Tercio), with more or less of the allocation left to them. This helps us learn how much decision-making authority workers want to keep."
@@ -119,7 +145,9 @@ notes:
   - "An end is accepted whenever every manipulation is done (the participant's durations are their own); a fetch is walk, then every check in any order, then carry; a build is every piece in any order."
   - "Idle time: the parts of [dispatch, the participant's last end] when none of their subtasks runs."
   - "Table 1 item 20 ('the human worker') reads 'the human co-leader' in the human level: the paper's swap, kept as written."
-  - "Tercio's HiGHS time limit is 0.05 s per allocation MILP (agent.solve_time_limit): with measured, non-round durations HiGHS rarely proves an allocation within 1 s, which would put ~25 s of solver time into every autonomous trial; at the limit it returns its incumbent, and when it has none (a loaded machine) the co-leader retries with 1 s, then no limit. The limit makes the allocation depend on the machine's speed, so a re-run is not byte-identical."
+  - "Tercio's HiGHS node limit is 100 branch-and-bound nodes per allocation MILP (agent.node_limit): with measured, non-round durations HiGHS can take seconds to prove an allocation optimal, which would put tens of seconds of solver time into every autonomous trial; at the limit it returns its incumbent, and when no allocation is found at all the co-leader retries with 1,000 nodes, then no limit. A node limit (not a time limit) keeps the schedule independent of the machine's speed and load."
+  - "Tables 2 and 3 are asked once each, after the last trial's questionnaire and before demographics (section 4.7); Table 3 only in the human level, as the paper. Items 22-24 and 27-34 use the study's 5-point agree scale (the paper gives no number of points); items 22-24 form one subscale, overall_preference; open questions 25 and 26 are optional; 'the PR2s job' is read as 'the PR2's job'."
+  - "Manual or semi choices that leave no schedule meeting every kit's deadline are refused (422) with a plain reason; the participant chooses again (the time keeps counting as rescheduling time)."
   - "The dispatcher's network is in whole ms (bounds rounded inward by under 1 ms) so its windows are exact."
   - "The training round (16 subtasks alone) lasts about 3.5 minutes, over the 3-minute aim for a trial: every kit's fetch and build is measured once."
   - "Event names begin_subtask / end_subtask (the contract's begin / end are taken by the assembly task in the one event namespace)."

@@ -6,11 +6,14 @@ from __future__ import annotations
 
 import csv
 from pathlib import Path
+from unittest import mock
 
 import numpy as np
 
+from teamstudy.agents.tercio.co_leader import TercioCoLeader
 from teamstudy.core.clock import VirtualClock, use_clock
 from teamstudy.db.engine import session_factory
+from teamstudy.planning.tercio import NoSchedulableAllocation
 from teamstudy.services.export import export_all
 from teamstudy.sim.form_answers import answer_form
 from teamstudy.tasks.kitting.participant import KittingParticipant
@@ -135,6 +138,10 @@ def play_session(client, clock: VirtualClock, condition: str, seed: int, hostile
                 oversized = {**everything, **{f"z{i}.fetch": "subject" for i in range(20)}}
                 s.refused(422, type="allocate", step_index=step, assignment=oversized)
                 s.refused(422, type="allocate", step_index=step, assignment={**everything, "k1.fetch": "robot"})
+                # Choices Tercio cannot schedule within the deadlines: a choice to make again.
+                with mock.patch.object(TercioCoLeader, "allocate", side_effect=NoSchedulableAllocation(1)):
+                    assert "cannot schedule these choices" in s.refused(422, type="allocate", step_index=step,
+                                                                        assignment=everything)
             else:
                 assert "your own" in s.refused(422, type="allocate", step_index=step,
                                                assignment={"k1.fetch": "co-leader"})

@@ -15,12 +15,15 @@ The schedule is handed to the dispatcher as a ``DispatchPlan`` on the trial's cl
 time the allocation arrives. ``wall_s`` of each answer is the solver's own time (the paper's
 rescheduling time adds the time on the allocation screen).
 
-``solve_time_limit`` (s per allocation MILP, 0.05 by default): with the participant's measured
-durations (no round numbers, unlike the paper instance's) HiGHS rarely proves an allocation
-optimal within 1 s, and 25 iterations at 1 s each would put 25 s of solver time into every
-autonomous trial's rescheduling time; at the limit HiGHS returns its incumbent (a feasible
-allocation), which the sequencer then orders. Measured on one participant's problem: 25
-iterations in 2.5 s instead of 25 s, best makespan 75.5 s instead of 75.7 s.
+``node_limit`` (HiGHS branch-and-bound nodes per allocation MILP, 100 by default): with the
+participant's measured durations (no round numbers, unlike the paper instance's) HiGHS can take
+seconds to prove an allocation optimal, and 25 iterations of that would put tens of seconds of
+solver time into every autonomous trial's rescheduling time. At the limit HiGHS returns its
+incumbent (a feasible allocation), which the sequencer then orders; a solve stopped before it found
+one ends the iterations. When no allocation was found at all, the co-leader tries again with 1,000
+nodes, then with no limit. A node limit, unlike a time limit (which the first version used), does
+not depend on the machine's speed or load: the same problem always gets the same schedule, so every
+recorded schedule can be recomputed from the export.
 """
 
 from __future__ import annotations
@@ -66,20 +69,20 @@ def _share(problem: TercioProblem, agent_of: tuple[str, ...]) -> float:
 class TercioCoLeader:
     """One condition's co-leader (``authority``), Tercio with ``iterations`` per allocation."""
 
-    def __init__(self, authority: Authority, iterations: int = 25, solve_time_limit: float = 0.05) -> None:
+    def __init__(self, authority: Authority, iterations: int = 25, node_limit: int = 100) -> None:
         self.authority = authority
         self.iterations = iterations
-        self.solve_time_limit = solve_time_limit
+        self.node_limit = node_limit
         self._references: dict[str, tuple[float, float]] = {}
 
     def _tercio(self, problem: TercioProblem, **kwargs: Any) -> TercioResult:
-        """Tercio with the short HiGHS limit, then (when no allocation was found in it: a loaded
-        machine) with 1 s and with none; the wall time is the sum of the tries."""
+        """Tercio with the node limit, then (when no allocation was found within it) with 1,000
+        nodes and with none; the wall time is the sum of the tries."""
         spent = 0.0
-        for limit in (self.solve_time_limit, 1.0, None):
+        for limit in (self.node_limit, max(self.node_limit, 1000), None):
             began = time.perf_counter()
             try:
-                result = tercio(problem, solve_time_limit=limit, **kwargs)
+                result = tercio(problem, node_limit=limit, **kwargs)
             except NoSchedulableAllocation:
                 if limit is None:
                     raise

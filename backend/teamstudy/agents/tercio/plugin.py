@@ -17,20 +17,21 @@ __all__ = ["PLUGIN", "TercioConfig"]
 
 class TercioConfig(AgentParams):
     """``agent: {type: tercio, authority: manual | semi | autonomous, iterations: 25,
-    solve_time_limit: 0.05}``."""
+    node_limit: 100}``."""
 
     type: Literal["tercio"] = "tercio"
     authority: Literal["manual", "semi", "autonomous"] = "autonomous"
     iterations: int = Field(25, ge=1, le=100)
-    #: HiGHS's time limit per allocation MILP (s); co_leader.py says why it is short.
-    solve_time_limit: float = Field(0.05, gt=0, le=10)
+    #: HiGHS's node limit per allocation MILP; co_leader.py says why there is one, and why it is
+    #: not a time limit.
+    node_limit: int = Field(100, ge=1, le=1_000_000)
 
 
 def build_tercio(task: Any, config: AgentParams, conditions: Mapping[str, Mapping[str, Any]],
                  cache_dir: Path | None, task_section: Mapping[str, Any]) -> dict[str, TercioCoLeader]:
     assert isinstance(config, TercioConfig)
     # Each condition names its own section (its authority), so each is built from it.
-    return {name: TercioCoLeader(config.authority, config.iterations, config.solve_time_limit) for name in conditions}
+    return {name: TercioCoLeader(config.authority, config.iterations, config.node_limit) for name in conditions}
 
 
 PLUGIN = AgentPlugin(agent_type="tercio", config_model=TercioConfig, build=build_tercio)

@@ -49,7 +49,7 @@ from teamstudy.planning.dispatchable import DispatchableNetwork, minimal_dispatc
 from teamstudy.planning.dispatcher import DispatchState, enabled, execute, start_dispatch
 from teamstudy.planning.errors import NotDispatchable
 from teamstudy.planning.stn import TOLERANCE
-from teamstudy.planning.tercio import TercioProblem
+from teamstudy.planning.tercio import NoSchedulableAllocation, TercioProblem
 from teamstudy.planning.tercio.dispatch_plan import DispatchPlan
 from teamstudy.planning.tercio.sequencer import ORIGIN, finish_point, start_point
 from teamstudy.tasks.kitting.events import AllocateEvent, BeginSubtaskEvent, EndSubtaskEvent, ManipulateEvent
@@ -377,7 +377,18 @@ class KittingPlay:
             planned = teammate.training_plan(problem, t_ms / 1000)
             reference: float | None = None
         else:
-            planned = teammate.allocate(problem, picks, t_ms / 1000)
+            try:
+                planned = teammate.allocate(problem, picks, t_ms / 1000)
+            except NoSchedulableAllocation as exc:
+                if authority not in ("manual", "semi"):
+                    raise
+                # The participant's choices leave no schedule that meets every kit's deadline:
+                # a choice to make again (422), not a server error.
+                limit = self.params.deadline_s * self.params.time_scale
+                raise EventInvalid(
+                    "the co-leader cannot schedule these choices: every kit must be built within "
+                    f"{limit:.0f} s of the start of its fetch, and these choices leave no order that "
+                    "does it. Give some of your subtasks to the others and send again.") from exc
             reference = planned.subject_share if authority == "autonomous" else teammate.reference_share(problem)[0]
         plan_json = planned.plan.to_json()
         chosen_by = {s: ("participant" if authority == "manual" or (authority == "semi" and s in picks)
