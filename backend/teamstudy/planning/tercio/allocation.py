@@ -43,6 +43,7 @@ divide the remaining subtasks between the co-leader and the human assistant").
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Collection, Iterator, Mapping
 from dataclasses import dataclass
 from typing import Literal
@@ -291,14 +292,17 @@ def next_best_allocations(
             hi_k = np.concatenate([hi, np.full(k, n_sub - 1.0)])
         else:
             matrix, lo_k, hi_k = base, np.array(lo), np.array(hi)
-        res = milp(
-            c,
-            constraints=LinearConstraint(matrix, lo_k, hi_k),
-            integrality=integrality,
-            bounds=Bounds(lower, upper),
-            options={**({} if solve_time_limit is None else {"time_limit": solve_time_limit}),
-                     **({} if node_limit is None else {"mip_max_nodes": int(node_limit)})},
-        )
+        with warnings.catch_warnings():
+            # scipy names only its own options; HiGHS's mip_max_nodes goes through verbatim.
+            warnings.filterwarnings("ignore", message="Unrecognized options", category=RuntimeWarning)
+            res = milp(
+                c,
+                constraints=LinearConstraint(matrix, lo_k, hi_k),
+                integrality=integrality,
+                bounds=Bounds(lower, upper),
+                options={**({} if solve_time_limit is None else {"time_limit": solve_time_limit}),
+                         **({} if node_limit is None else {"mip_max_nodes": int(node_limit)})},
+            )
         if res.x is None:
             return
         chosen = np.nonzero(res.x[:p] > 0.5)[0]

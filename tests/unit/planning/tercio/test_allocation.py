@@ -108,3 +108,27 @@ def test_invalid_fixed_raises(fixed, fixed_agents) -> None:
     p = TercioProblem.from_json(three_agents())
     with pytest.raises(InvalidAllocation):
         allocate(p, fixed=fixed, fixed_agents=fixed_agents)
+
+
+def test_a_node_limit_is_respected_and_gives_the_same_allocations_every_time() -> None:
+    """The study's co-leader bounds each MILP by nodes, not seconds, so that its schedule does not
+    depend on the machine's load: the same problem gives the same allocations, run after run."""
+    from unittest import mock
+
+    from teamstudy.planning.tercio import allocation as module
+    from teamstudy.planning.tercio.instance_generator import generated_instance
+
+    p = generated_instance(12, 4, seed=1)
+    counts: list[int] = []
+    real = module.milp
+
+    def counted(*args, **kwargs):  # type: ignore[no-untyped-def]
+        res = real(*args, **kwargs)
+        counts.append(int(res["mip_node_count"]))
+        return res
+
+    with mock.patch.object(module, "milp", counted):
+        runs = [[a.agent_of for a in itertools.islice(next_best_allocations(p, node_limit=7), 3)]
+                for _ in range(2)]
+    assert runs[0] == runs[1] and len(runs[0]) == 3
+    assert max(counts) <= 7
