@@ -39,7 +39,14 @@ from tests.e2e.test_nav1_browser import shortest_path_step
 from tests.e2e.test_tower_browser import drag_block
 
 SANDBOX = "https://workersandbox.mturk.com"
-STUDY_IDS = sorted(yaml.safe_load(p.read_text())["id"] for p in STUDIES.glob("*.yaml"))
+#: Studies whose participant's own durations are real seconds that no time_scale shrinks (the
+#: kitting task: a participant's manipulations are theirs, about five minutes a session in real
+#: time) are walked by their own browser test, with the same audit on every page
+#: (tests/e2e/test_kitting_browser.py); the preview and turned-away pages they share with every
+#: study are checked here on the others.
+WALKED_ELSEWHERE = {"tercio-authority"}
+STUDY_IDS = sorted(sid for p in STUDIES.glob("*.yaml")
+                   if (sid := yaml.safe_load(p.read_text())["id"]) not in WALKED_ELSEWHERE)
 PHASE = "document.body.dataset.phase"
 
 # Problems this harness found in pages that other branches own, as (study, page, size) -> reason.
