@@ -53,8 +53,11 @@ run: install
 
 # The suite runs on PYTEST_WORKERS pytest-xdist workers, a whole test file on one worker (its
 # module fixtures, servers and browsers start once); each worker has its own PostgreSQL cluster,
-# live server, Chromium and temporary folders, all on free ports. PYTEST_WORKERS=0 runs in one process.
-PYTEST_WORKERS ?= 2
+# live server, Chromium and temporary folders, all on free ports. PYTEST_WORKERS=0 (the default)
+# runs in one process: on this 2-core machine two workers took 18:51 against about 19 min in one
+# process, and the tower's drag endurance test failed under their load (a legal fast drag stored
+# with no drop, as once before at a load of 18), so `make test PYTEST_WORKERS=2` is opt-in.
+PYTEST_WORKERS ?= 0
 
 test: install-test chromium postgres docker-compose
 	$(BIN)/python -m pytest -n $(PYTEST_WORKERS) --dist loadfile $(PYTEST_ARGS)

@@ -72,4 +72,5 @@ def test_the_document_names_errors_and_choices(client) -> None:
     assert len(variants) == sum(len(p.events) for p in PLUGINS.values())
     assert models["DropEvent"]["properties"]["type"]["const"] == "drop"
     condition = models["NewSession"]["properties"]["condition"]["anyOf"][0]
-    assert condition["enum"] == ["effort", "equal", "explicit", "implicit", "legibility", "value"]
+    assert condition["enum"] == ["autonomous", "effort", "equal", "explicit", "implicit", "legibility", "manual", "semi",
+                                 "value"]

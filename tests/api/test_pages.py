@@ -39,7 +39,8 @@ def test_unknown_study_and_session_pages_say_what_is_wrong(client) -> None:
 def test_index_lists_the_shipped_studies(client) -> None:
     r = client.get("/")
     assert all(f"/s/{s}" in r.text for s in ("chaski-teaming", "tasc-nav1", "tasc-nav2", "tasc-tower"))
-    assert client.get("/healthz").json() == {"ok": True, "studies": ["chaski-teaming", "tasc-nav1", "tasc-nav2", "tasc-tower"]}
+    assert client.get("/healthz").json() == {"ok": True, "studies": ["chaski-teaming", "tasc-nav1", "tasc-nav2", "tasc-tower",
+                                                                  "tercio-authority"]}
 
 
 def test_static_modules_are_served(client) -> None:

@@ -31,6 +31,11 @@ STEP = "document.body.dataset.kitStep"
 RESTING = "['your-turn', 'waiting', 'ready', 'page', 'completed', 'notice'].includes(document.body.dataset.phase)"
 SHOTS = REPO_ROOT / "exports" / "screens" / "kitting"
 STUDY = "tercio-authority"
+#: How long a read of the server may take: a request that starts a round runs Tercio (25
+#: allocations) in the request, seconds on a busy machine; httpx's default 5 s is a duration, this
+#: is a wait for the answer.
+SERVER_S = 300.0
+
 
 def manual_choice(view: dict) -> dict[str, str]:
     """The manual round's allocation, as the study's simulated participant chooses it (a greedy
@@ -128,7 +133,7 @@ def play(page: Page, base: str, sid: str, audit: PageAudit) -> tuple[dict, dict[
         page.set_viewport_size(size)
 
     for _ in range(5000):
-        view = httpx.get(f"{base}/api/sessions/{sid}").json()
+        view = httpx.get(f"{base}/api/sessions/{sid}", timeout=SERVER_S).json()
         if view["status"] == "completed":
             page.wait_for_selector("#completion-code")
             return view, seen

@@ -11,6 +11,7 @@ from pydantic import ValidationError
 from teamstudy.core.settings import REPO_ROOT
 from teamstudy.study.loader import load_study
 from teamstudy.tasks.assembly.params import AssemblyParams
+from teamstudy.tasks.kitting.params import KittingParams
 from teamstudy.tasks.gridworld.params import ActionName, GridworldParams
 from teamstudy.tasks.gridworld.rules import ACTIONS, GridSpec
 from teamstudy.tasks.gridworld.task import GridworldTask
@@ -41,7 +42,8 @@ def errors(model: type, params: dict) -> list[tuple[tuple, str, str]]:
 
 def test_every_registered_task_has_a_params_model() -> None:
     assert {task_id: params_model(task_id) for task_id in TASKS} == {
-        "gridworld-v1": GridworldParams, "tower-v1": TowerParams, "assembly-v1": AssemblyParams}
+        "gridworld-v1": GridworldParams, "tower-v1": TowerParams, "assembly-v1": AssemblyParams,
+        "kitting-v1": KittingParams}
     with pytest.raises(ValueError, match="unknown task 'maze-v1'"):
         params_model("maze-v1")
 

@@ -21,7 +21,7 @@ SUBTASK_COLUMNS = ("subtask", "kit", "kind", "agent", "station", "chosen_by", "s
                    "scheduled_end_s", "begin_s", "end_s", "deadline_s", "schedule_index")
 
 
-def _s(x: float | None) -> float | None:
+def _s(x: Any) -> float | None:
     return None if x is None else round(float(x), 3)
 
 
@@ -66,7 +66,7 @@ def subtask_rows(trial: Mapping[str, Any], steps: Sequence[Mapping[str, Any]]) -
 
 def schedule_rows(trial: Mapping[str, Any], steps: Sequence[Mapping[str, Any]]) -> list[list[Any]]:
     """A trial's rows of ``schedules.csv``."""
-    rows = []
+    rows: list[list[Any]] = []
     for step in steps:
         d = step.get("decision") or {}
         if step["action"] in ("schedule", "resequence") and "plan" in d:

@@ -14,7 +14,7 @@ from typing import Annotated
 
 from pydantic import Field, model_validator
 
-from teamstudy.tasks.params import FiniteFloat, Name, TaskParams, located_problems, repeats
+from teamstudy.tasks.params import FiniteFloat, Location, Name, TaskParams, located_problems, repeats
 
 __all__ = ["DurationParams", "KitParams", "KittingParams", "PartParams", "PieceParams", "PrecedenceParams",
            "StationParams", "ID_PATTERN", "default_kits"]
@@ -134,7 +134,7 @@ class KittingParams(TaskParams):
 
     @model_validator(mode="after")
     def _names(self) -> KittingParams:
-        problems = []
+        problems: list[tuple[Location, str]] = []
         for what, names in (("kits", [k.name for k in self.kits]), ("stations", [s.name for s in self.stations])):
             problems += [((what, i, "name"), f"repeats {names[j]!r} (at {j})") for i, j in repeats(names)]
         stations = {s.name for s in self.stations}
