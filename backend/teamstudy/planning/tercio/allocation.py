@@ -32,7 +32,12 @@ bound on all their makespans, so Tercio can stop when its best schedule reaches 
 
 Next-best allocations: after each solution ``A*`` a no-good cut ``sum_{(a,j): A*[a,j]=1} A[a, j]
 <= n - 1`` (n subtasks) excludes exactly that allocation, since every subtask has one agent; the
-next solve gives the best allocation not yet found, ties in any order HiGHS returns.
+next solve gives the best allocation not yet found, ties in any order HiGHS returns. On a plateau
+(many allocations with the same bound, as the paper's instance has) the next solve is first a
+feasibility MILP, "any allocation left whose bound is at most the last dual bound": it has the
+same answers as the full solve, since no allocation left is below that bound, and HiGHS stops at
+the first it finds instead of proving the optimum again (3-4 times faster on the paper's instance).
+Only when it finds none is the full MILP solved.
 
 Authority. ``fixed`` maps subtasks to agents (the participant's picks in the semi-autonomous
 condition, every subtask in the manual one); ``fixed_agents`` are agents that do exactly the
@@ -49,7 +54,7 @@ from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
-from scipy.optimize import Bounds, LinearConstraint, milp
+from scipy.optimize import Bounds, LinearConstraint, OptimizeResult, milp
 from scipy.sparse import csr_array, vstack
 
 from teamstudy.planning.tercio.errors import InvalidAllocation
@@ -191,6 +196,20 @@ def _bound_rows(
     return [g.astype(float) for g, _ in groups], [k for _, k in groups]
 
 
+#: How far above the previous dual bound a plateau's allocation may be (relative): HiGHS's own
+#: feasibility tolerance, so that an allocation at the bound is not refused for rounding.
+PLATEAU_TOLERANCE = 1e-7
+
+
+def _solve(c: np.ndarray, constraints: LinearConstraint, integrality: np.ndarray, bounds: Bounds,
+           options: dict[str, float | int]) -> OptimizeResult:
+    """One HiGHS solve of the allocation MILP."""
+    with warnings.catch_warnings():
+        # scipy names only its own options; HiGHS's mip_max_nodes goes through verbatim.
+        warnings.filterwarnings("ignore", message="Unrecognized options", category=RuntimeWarning)
+        return milp(c, constraints=constraints, integrality=integrality, bounds=bounds, options=options)
+
+
 def next_best_allocations(
     problem: TercioProblem,
     *,
@@ -292,17 +311,25 @@ def next_best_allocations(
             hi_k = np.concatenate([hi, np.full(k, n_sub - 1.0)])
         else:
             matrix, lo_k, hi_k = base, np.array(lo), np.array(hi)
-        with warnings.catch_warnings():
-            # scipy names only its own options; HiGHS's mip_max_nodes goes through verbatim.
-            warnings.filterwarnings("ignore", message="Unrecognized options", category=RuntimeWarning)
-            res = milp(
-                c,
-                constraints=LinearConstraint(matrix, lo_k, hi_k),
-                integrality=integrality,
-                bounds=Bounds(lower, upper),
-                options={**({} if solve_time_limit is None else {"time_limit": solve_time_limit}),
-                         **({} if node_limit is None else {"mip_max_nodes": int(node_limit)})},
-            )
+        options = {**({} if solve_time_limit is None else {"time_limit": solve_time_limit}),
+                   **({} if node_limit is None else {"mip_max_nodes": int(node_limit)})}
+        constraints = LinearConstraint(matrix, lo_k, hi_k)
+        res = None
+        if cuts and objective != "max_min" and math.isfinite(lower[z]):
+            # On a plateau: first ask for any allocation left whose bound reaches the previous
+            # solve's dual bound (a feasibility MILP, objective 0). Every allocation left is at
+            # least that bound, so one found is optimal among them, as the full solve's would
+            # be, and HiGHS stops at the first it finds instead of proving the optimum again.
+            at_bound = upper.copy()
+            at_bound[z] = lower[z] + PLATEAU_TOLERANCE * max(1.0, abs(lower[z]))
+            res = _solve(np.zeros_like(c), constraints, integrality, Bounds(lower, at_bound), options)
+            if res.x is not None:
+                res.fun = max(float(lower[z]), float(res.x[z]))
+                res["mip_dual_bound"] = float(lower[z])
+            else:
+                res = None  # the plateau is exhausted (or the node limit came first): solve fully
+        if res is None:
+            res = _solve(c, constraints, integrality, Bounds(lower, upper), options)
         if res.x is None:
             return
         chosen = np.nonzero(res.x[:p] > 0.5)[0]

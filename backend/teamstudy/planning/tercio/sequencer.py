@@ -192,19 +192,23 @@ def sequence(
     """
     allocation_work(problem, agent_of)  # validates
     n = len(problem.subtasks)
-    rows = np.array([problem.agent_index[a] for a in agent_of])
-    duration = problem.expected[rows, np.arange(n)]
-    deadline = problem.deadline
-    station = problem.station_of
+    rows_np = np.array([problem.agent_index[a] for a in agent_of])
+    duration_np = problem.expected[rows_np, np.arange(n)]
+    tail = _tails(problem, duration_np)
+    static_order = np.lexsort((np.arange(n), -tail)).tolist()
+    # The loop below runs on Python floats and lists: numpy's per-element indexing costs more
+    # than the arithmetic at this size.
+    rows: list[int] = rows_np.tolist()
+    duration: list[float] = duration_np.tolist()
+    deadline: list[float] = problem.deadline.tolist()
+    station: list[int] = problem.station_of.tolist()
     preds: list[list[int]] = [[] for _ in range(n)]
     for b, a in problem.precedence_pairs:
         preds[a].append(b)
-    tail = _tails(problem, duration)
-    static_order = np.lexsort((np.arange(n), -tail))
-    start = np.full(n, np.nan)
-    finish = np.full(n, np.nan)
-    agent_free = np.zeros(len(problem.agents))
-    station_free = np.zeros(len(problem.stations))
+    start: list[float | None] = [None] * n
+    finish: list[float | None] = [None] * n
+    agent_free = [0.0] * len(problem.agents)
+    station_free = [0.0] * len(problem.stations)
     agent_orders: list[list[str]] = [[] for _ in problem.agents]
     station_orders: list[list[str]] = [[] for _ in problem.stations]
     # Open builds: task index -> (release, deadline) while its fetch is committed, build not.
@@ -220,11 +224,11 @@ def sequence(
                 return False
         else:
             pending[task] = (end, t + deadline[task])
-        free = np.maximum(agent_free, t)
+        free = [x if x > t else t for x in agent_free]
         free[rows[j]] = end
         by_agent: dict[int, list[tuple[float, float, int]]] = {}
         for k, (release, due) in pending.items():
-            by_agent.setdefault(int(rows[2 * k + 1]), []).append((due, release, k))
+            by_agent.setdefault(rows[2 * k + 1], []).append((due, release, k))
         for agent, builds in by_agent.items():
             cur = free[agent]
             for due, release, k in sorted(builds):
@@ -245,42 +249,42 @@ def sequence(
         before = done
         if priority == "workload":
             remaining = np.zeros(len(problem.agents))
-            np.add.at(remaining, rows, np.where(np.isnan(start), duration, 0.0))
-            order = np.lexsort((np.arange(n), -tail, -remaining[rows]))
+            np.add.at(remaining, rows_np, [d if s is None else 0.0 for d, s in zip(duration, start)])
+            order = np.lexsort((np.arange(n), -tail, -remaining[rows_np])).tolist()
         else:
             order = static_order
         for j in order:
-            j = int(j)
-            a, r = int(rows[j]), int(station[j])
-            if not np.isnan(start[j]) or agent_free[a] > t + TOLERANCE:
+            a, r = rows[j], station[j]
+            if start[j] is not None or agent_free[a] > t + TOLERANCE:
                 continue
             if r >= 0 and station_free[r] > t + TOLERANCE:
                 continue
-            if any(np.isnan(finish[b]) or finish[b] > t + TOLERANCE for b in preds[j]):
+            if any((fb := finish[b]) is None or fb > t + TOLERANCE for b in preds[j]):
                 continue
             if not schedulable(j, t):
                 continue
-            start[j], finish[j] = t, t + duration[j]
-            agent_free[a] = finish[j]
+            end = t + duration[j]
+            start[j], finish[j] = t, end
+            agent_free[a] = end
             agent_orders[a].append(problem.subtasks[j])
             if r >= 0:
-                station_free[r] = finish[j]
+                station_free[r] = end
                 station_orders[r].append(problem.subtasks[j])
             if j % 2 == 0:
-                open_builds[j // 2] = (finish[j], t + deadline[j // 2])
+                open_builds[j // 2] = (end, t + deadline[j // 2])
             else:
                 open_builds.pop(j // 2)
             done += 1
         if done > before:
             continue  # a zero-length commitment may have freed something at t
         later = [
-            *finish[~np.isnan(finish) & (finish > t + TOLERANCE)].tolist(),
+            *(f for f in finish if f is not None and f > t + TOLERANCE),
             *(r for r in retries if r > t + TOLERANCE),
         ]
         retries.clear()
         if done < n:
             if not later:
-                stuck = [problem.subtasks[j] for j in range(n) if np.isnan(start[j])]
+                stuck = [problem.subtasks[j] for j in range(n) if start[j] is None]
                 raise UnschedulableAllocation(
                     f"no commitment of {', '.join(stuck[:4])} passes the schedulability test"
                 )
@@ -288,8 +292,8 @@ def sequence(
     return Schedule(
         problem,
         tuple(agent_of),
-        tuple(float(x) for x in start),
-        tuple(float(x) for x in finish),
+        tuple(float(x) for x in start if x is not None),
+        tuple(float(x) for x in finish if x is not None),
         tuple(tuple(o) for o in agent_orders),
         tuple(tuple(o) for o in station_orders),
     )

@@ -49,7 +49,7 @@ from teamstudy.tasks.assembly.rules import (
 from teamstudy.tasks.assembly.teammate import AssemblyTeammate, Command, Situation
 from teamstudy.tasks.assembly.task import AssemblyTask
 from teamstudy.tasks.play import EventConflict, EventInvalid, PlaySetup, StepRecord, TaskEvent, TrialPlay
-from teamstudy.tasks.step_run import StepRun
+from teamstudy.tasks.step_run import StepRun, TimedPlay
 
 __all__ = ["AssemblyPlay"]
 
@@ -74,8 +74,11 @@ class _Run(StepRun):
                 "done": [e.activity for e in ex if e.end_ms is not None]}
 
 
-class AssemblyPlay:
+class AssemblyPlay(TimedPlay):
     """The play adapter of one assembly study configuration."""
+
+    step_counter = "human_events"
+    event_types = (BeginEvent, EndEvent, CommandEvent, PlaceEvent)
 
     def __init__(self, task: AssemblyTask, teammates: Mapping[str, AssemblyTeammate], setup: PlaySetup) -> None:
         self.task = task
@@ -85,8 +88,8 @@ class AssemblyPlay:
 
     # -- the timeline ---------------------------------------------------------------------------
 
-    def _t(self, play: TrialPlay) -> int:
-        return max(0, int(play.now_ms()) - int(play.started_ms))
+    def _new_run(self, play: TrialPlay, data: dict[str, Any]) -> _Run:
+        return _Run(play, data)
 
     def _situation(self, play: TrialPlay, data: Mapping[str, Any], t: int) -> Situation:
         return Situation(plan=AssemblyPlan(self.spec, play.goal), executed=_executed(data),
@@ -197,26 +200,9 @@ class AssemblyPlay:
         run.commit()
         return False, [self._event_json(r) for r in run.rows]
 
-    def advance(self, play: TrialPlay) -> bool:
-        """Apply every robot event due by now, in time order; returns whether the trial is over."""
-        if play.state is None:
-            return False
-        run = _Run(play, copy.deepcopy(play.state))
-        self._run_until(run, self._t(play))
-        run.commit()
-        return bool(run.data["done"])
-
     def apply(self, play: TrialPlay, event: TaskEvent) -> tuple[bool, dict[str, Any]]:
-        if not isinstance(event, (BeginEvent, EndEvent, CommandEvent, PlaceEvent)):
-            raise EventConflict(f"this task has no {getattr(event, 'type', '?')!r} events")
-        run = _Run(play, copy.deepcopy(play.state or {}))
+        run, t = self._open(play, event)
         data = run.data
-        t = self._t(play)
-        self._run_until(run, t)
-        if data["done"]:
-            raise EventConflict("the trial is over")
-        if event.step_index != data["human_events"]:
-            raise EventConflict(f"expected step {data['human_events']}, got {event.step_index}")
         executed = _executed(data)
         if isinstance(event, BeginEvent):
             self._begin(run, event.activity, executed, t)
@@ -224,14 +210,12 @@ class AssemblyPlay:
             self._end(run, event.activity, executed, t)
         elif isinstance(event, PlaceEvent):
             self._place(run, event.activity, event.placed, executed, t)
-        else:
+        elif isinstance(event, CommandEvent):
             self._command(run, event.bag, executed, t)
         if not isinstance(event, PlaceEvent):  # a piece is no update: step_index and the robot stay
             data["human_events"] += 1
             self._ask(run, t)
-        self._run_until(run, t)
-        run.commit()
-        return bool(data["done"]), {"events": [self._event_json(r) for r in run.rows]}
+        return self._close(run, t)
 
     def _begin(self, run: _Run, activity: str, executed: tuple[Executed, ...], t: int) -> None:
         try:
@@ -293,10 +277,6 @@ class AssemblyPlay:
             raise EventConflict(refusal)
         run.record("human", f"command:{bag}", t, lambda: data["commands"].append({"bag": bag, "t_ms": t}),
                    details={"say": f"Robot, bring me the {label}."})
-
-    @staticmethod
-    def _event_json(row: StepRecord) -> dict[str, Any]:
-        return {"actor": row.actor, "action": row.action, "t_ms": row.t_ms}
 
     # -- what the page sees ---------------------------------------------------------------------
 

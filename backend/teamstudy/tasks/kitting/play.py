@@ -60,7 +60,7 @@ from teamstudy.tasks.kitting.rules import (
 )
 from teamstudy.tasks.kitting.task import TRAINING, KittingTask
 from teamstudy.tasks.play import EventConflict, EventInvalid, PlaySetup, StepRecord, TaskEvent, TrialPlay
-from teamstudy.tasks.step_run import StepRun
+from teamstudy.tasks.step_run import StepRun, TimedPlay
 
 __all__ = ["KittingPlay", "KittingTeammate"]
 
@@ -165,8 +165,11 @@ class _Run(StepRun):
                 for a in AGENTS} | {"done": sum(1 for r in runs.values() if r["end_ms"] is not None)}
 
 
-class KittingPlay:
+class KittingPlay(TimedPlay):
     """The play adapter of one kitting study configuration."""
+
+    step_counter = "events"
+    event_types = (AllocateEvent, BeginSubtaskEvent, ManipulateEvent, EndSubtaskEvent)
 
     def __init__(self, task: KittingTask, teammates: Mapping[str, KittingTeammate], setup: PlaySetup) -> None:
         self.task = task
@@ -176,8 +179,8 @@ class KittingPlay:
 
     # -- helpers --------------------------------------------------------------------------------
 
-    def _t(self, play: TrialPlay) -> int:
-        return max(0, int(play.now_ms()) - int(play.started_ms))
+    def _new_run(self, play: TrialPlay, data: dict[str, Any]) -> _Run:
+        return _Run(play, data)
 
     def _authority(self, play: TrialPlay) -> str:
         return TRAINING if play.goal == TRAINING else self.teammates[play.condition].authority
@@ -426,33 +429,16 @@ class KittingPlay:
         run.commit()
         return False, [self._event_json(r) for r in run.rows]
 
-    def advance(self, play: TrialPlay) -> bool:
-        """Apply every teammate event due by now, in time order; returns whether the trial is over."""
-        if play.state is None:
-            return False
-        run = _Run(play, copy.deepcopy(play.state))
-        self._run_until(run, self._t(play))
-        run.commit()
-        return bool(run.data["done"])
-
     def apply(self, play: TrialPlay, event: TaskEvent) -> tuple[bool, dict[str, Any]]:
-        if not isinstance(event, (AllocateEvent, BeginSubtaskEvent, ManipulateEvent, EndSubtaskEvent)):
-            raise EventConflict(f"this task has no {getattr(event, 'type', '?')!r} events")
-        run = _Run(play, copy.deepcopy(play.state or {}))
+        run, t = self._open(play, event)
         data = run.data
-        t = self._t(play)
-        self._run_until(run, t)
-        if data["done"]:
-            raise EventConflict("the trial is over")
-        if event.step_index != data["events"]:
-            raise EventConflict(f"expected step {data['events']}, got {event.step_index}")
         if isinstance(event, AllocateEvent):
             if data["phase"] != "allocate":
                 raise EventConflict("the allocation is made: nothing to allocate now")
             self._check_assignment(data["authority"], event.assignment)
             run.record(HUMAN, "allocate", t, lambda: None, details={"assignment": dict(event.assignment)})
             self._schedule(run, dict(event.assignment), t)
-        else:
+        elif isinstance(event, (BeginSubtaskEvent, ManipulateEvent, EndSubtaskEvent)):
             if data["phase"] != "dispatch":
                 raise EventConflict("allocate the subtasks first")
             if event.subtask not in self.task.subtasks:
@@ -465,9 +451,7 @@ class KittingPlay:
                 self._participant_ends(run, event.subtask, t)
         if not isinstance(event, ManipulateEvent):
             data["events"] += 1
-        self._run_until(run, t)
-        run.commit()
-        return bool(data["done"]), {"events": [self._event_json(r) for r in run.rows]}
+        return self._close(run, t)
 
     def _participant_begins(self, run: _Run, s: str, t: int) -> None:
         if self._agent(run, s) != SUBJECT:
@@ -503,10 +487,6 @@ class KittingPlay:
             left = [m for m in self.task.manipulations(s) if m not in record["done"]]
             raise EventConflict(f"{s} is not finished: {', '.join(left)} left")
         self._end(run, s, t)
-
-    @staticmethod
-    def _event_json(row: StepRecord) -> dict[str, Any]:
-        return {"actor": row.actor, "action": row.action, "t_ms": row.t_ms}
 
     # -- what the page sees ---------------------------------------------------------------------
 
