@@ -87,7 +87,7 @@ from teamstudy.planning.completion_search import Completion, add_edges, search_c
 from teamstudy.planning.errors import IllegalUpdate, PlanningError
 from teamstudy.planning.execution import Event, ExecutionState, rebuild
 from teamstudy.planning.plan import EqualPartnersPlan
-from teamstudy.planning.stn import INF, TOLERANCE
+from teamstudy.planning.stn import INF, TOLERANCE, json_number
 
 __all__ = [
     "Candidate",
@@ -104,10 +104,6 @@ __all__ = [
 class Unschedulable(PlanningError):
     """No complete execution of the plan exists, or none was found within the search budget (the
     message says which)."""
-
-
-def _num(x: float | None) -> float | None:
-    return None if x is None or math.isinf(x) else float(x)
 
 
 @dataclass(frozen=True)
@@ -150,8 +146,8 @@ class Candidate:
         return {
             "action": self.action,
             "activity": self.activity,
-            "until": _num(self.until),
-            "idle_bound": _num(self.idle_bound),
+            "until": json_number(self.until),
+            "idle_bound": json_number(self.idle_bound),
             "feasible": self.feasible,
             "exact": self.exact,
         }
@@ -198,7 +194,7 @@ class Decision:
             "agent": self.agent,
             "action": self.action,
             "activity": self.activity,
-            "next_decision_at": _num(self.next_decision_at),
+            "next_decision_at": json_number(self.next_decision_at),
             "candidates": [c.to_json() for c in self.candidates],
             "choice": self.choice,
             "replanned": list(self.replanned),

@@ -35,6 +35,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from teamstudy.planning.errors import CyclicOrdering, InvalidPlan, MalformedPlanJSON
+from teamstudy.planning.stn import json_number
 
 __all__ = [
     "MAX_SECONDS",
@@ -53,10 +54,6 @@ INF = math.inf
 # against the absolute tolerance stn.TOLERANCE = 1e-9; one unit in the last place of 1e6 is
 # 1.2e-10, so larger numbers would make that tolerance meaningless (and 1e308 overflows a sum).
 MAX_SECONDS = 1e6
-
-
-def _num(x: float) -> float | None:
-    return None if math.isinf(x) else x
 
 
 def _check_name(name: object, what: str) -> None:
@@ -317,13 +314,13 @@ class EqualPartnersPlan:
         """The plan as a JSON-serializable dict (infinite bounds are ``None``)."""
         return {
             "name": self.name,
-            "horizon": _num(self.horizon),
+            "horizon": json_number(self.horizon),
             "agents": [{"name": a.name, "human": a.human} for a in self.agents],
             "activities": [
                 {
                     "name": a.name,
                     "durations": [
-                        {"agent": d.agent, "lo": d.lo, "hi": _num(d.hi)} for d in a.durations
+                        {"agent": d.agent, "lo": d.lo, "hi": json_number(d.hi)} for d in a.durations
                     ],
                 }
                 for a in self.activities
@@ -333,14 +330,14 @@ class EqualPartnersPlan:
                     "before": o.before,
                     "after": o.after,
                     "min_gap": o.min_gap,
-                    "max_gap": _num(o.max_gap),
+                    "max_gap": json_number(o.max_gap),
                 }
                 for o in self.orderings
             ],
             "deadlines": [
                 {
                     "activity": d.activity,
-                    "latest_end": _num(d.latest_end),
+                    "latest_end": json_number(d.latest_end),
                     "earliest_begin": d.earliest_begin,
                 }
                 for d in self.deadlines

@@ -24,12 +24,19 @@ __all__ = [
     "Constraint",
     "all_pairs_shortest_paths",
     "distance_graph",
+    "json_number",
     "negative_cycle",
 ]
 
 INF = math.inf
 # Bounds are seconds from a plan; sums of a few hundred such numbers stay far above this.
 TOLERANCE = 1e-9
+
+
+def json_number(x: float | None) -> float | None:
+    """A bound as JSON writes it: ``None`` for an infinite (unbounded) one, else ``x`` as it is
+    (an int stays an int, so that stored plans keep their bytes)."""
+    return None if x is None or math.isinf(x) else x
 
 
 @dataclass(frozen=True)
