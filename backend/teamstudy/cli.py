@@ -6,7 +6,7 @@ import argparse
 import os
 import sys
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from teamstudy.core.settings import Settings, get_settings
 
@@ -181,6 +181,20 @@ def cmd_export(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_loadtest(args: argparse.Namespace) -> int:
+    from teamstudy.sim.loadtest import NotLoopback, run_loadtest
+
+    try:
+        report = run_loadtest(Path(args.study), url=args.url, participants=args.participants,
+                              think=args.think, ramp=args.ramp, duration=args.duration,
+                              own_server=args.i_own_this_server, progress=not args.quiet)
+    except (NotLoopback, ValueError, FileNotFoundError) as exc:
+        print(f"teamstudy: {exc}", file=sys.stderr)
+        return 2
+    print("\n".join(report.lines()))
+    return 1 if report.errors or report.missing else 0
+
+
 def cmd_bench(args: argparse.Namespace) -> int:
     from teamstudy.bench import run_bench
 
@@ -243,6 +257,23 @@ def _load_named_study(value: str) -> StudyConfig | None:
     except StudyError as exc:
         print(str(exc), file=sys.stderr)
         return None
+
+
+def _number(kind: type, test: Any, what: str) -> Any:
+    def parse(text: str) -> Any:
+        try:
+            value = kind(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not {what}") from None
+        if not test(value):
+            raise argparse.ArgumentTypeError(f"{text!r} is not {what}")
+        return value
+    return parse
+
+
+_positive_int = _number(int, lambda v: v >= 1, "a whole number of at least 1")
+_positive = _number(float, lambda v: 0 < v < 1e6, "a number of seconds above 0")
+_non_negative = _number(float, lambda v: 0 <= v < 1e6, "a number of seconds of at least 0")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -315,6 +346,18 @@ def build_parser() -> argparse.ArgumentParser:
                    help="where workers reach the server, https (e.g. https://study.example.org)")
     p.add_argument("--url", default=None, help="the study URL (https); default: BASE_URL/s/STUDY")
     p.set_defaults(func=cmd_mturk_create_hit)
+
+    p = sub.add_parser("loadtest", help="many paced simulated participants at once: latency, errors, lost steps")
+    p.add_argument("study", help="a study YAML file (the server must serve it)")
+    p.add_argument("--url", required=True, help="the server, e.g. http://127.0.0.1:8000")
+    p.add_argument("--participants", type=_positive_int, required=True, help="concurrent participants")
+    p.add_argument("--think", type=_non_negative, default=1.0, help="mean seconds between a participant's events")
+    p.add_argument("--ramp", type=_non_negative, default=10.0, help="seconds over which participants start")
+    p.add_argument("--duration", type=_positive, default=60.0, help="seconds the test runs")
+    p.add_argument("--i-own-this-server", action="store_true",
+                   help="allow a server that is not on this machine (never aim this at someone else's)")
+    p.add_argument("--quiet", action="store_true", help="no progress line")
+    p.set_defaults(func=cmd_loadtest)
 
     p = sub.add_parser("bench", help="time the solvers and the agent beside pymdptoolbox")
     p.add_argument("--quick", action="store_true", help="skip the large synthetic MDP")

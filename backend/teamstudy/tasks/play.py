@@ -41,6 +41,10 @@ class TaskEvent(BaseModel):
 
     model_config = ConfigDict(extra="forbid", strict=True)  # "1", 1.0 and true are not 1
     simulation_only: ClassVar[tuple[str, ...]] = ()
+    #: Whether an accepted event of this type stores a row of the participant's (a step whose
+    #: actor is the participant, or a goal prediction): ``teamstudy loadtest`` checks that every
+    #: acknowledged one is in the database.
+    stores_a_row: ClassVar[bool] = True
 
     step_index: int = Field(ge=0, le=STEP_INDEX_MAX, description="the step this event is expected to take")
 

@@ -17,6 +17,8 @@ BLOCK_MAX = 1000
 class PressEvent(TaskEvent):
     """A press on a block begins a time step; ``block: null`` is the idle timeout."""
 
+    stores_a_row: ClassVar[bool] = False  # the step is stored with its drop
+
     type: Literal["press"]
     block: int | None = Field(None, ge=0, le=BLOCK_MAX)
 
