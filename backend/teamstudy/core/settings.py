@@ -6,6 +6,7 @@ import os
 from functools import lru_cache
 from pathlib import Path
 
+from pydantic import Field
 from pydantic_settings import BaseSettings, SettingsConfigDict
 
 __all__ = ["REPO_ROOT", "Settings", "get_settings"]
@@ -24,6 +25,15 @@ class Settings(BaseSettings):
     model_config = SettingsConfigDict(env_file=".env", extra="ignore")
 
     database_url: str = f"sqlite:///{REPO_ROOT / 'data' / 'teamstudy.db'}"
+    # PostgreSQL's connection pool, per worker process. Each worker runs up to 40 requests at once
+    # (anyio's thread pool), so 20 kept connections + 20 more at peak cover it without opening and
+    # closing connections under load (the old 5 + 10 reopened ~2,000 connections in a 70 s test).
+    # No pre-ping (a round trip before every checkout): a connection that a database restart
+    # closed fails its request once and the pool drops it; connections are recycled after 30 min.
+    db_pool_size: int = Field(20, ge=1, le=500)
+    db_max_overflow: int = Field(20, ge=0, le=500)
+    db_pool_recycle_s: int = Field(1800, ge=10)
+    db_pool_pre_ping: bool = False
     studies_dir: Path = REPO_ROOT / "studies"
     cache_dir: Path = REPO_ROOT / "data" / "cache"
     host: str = "127.0.0.1"

@@ -18,7 +18,10 @@ def is_sqlite(url: str) -> bool:
 
 @lru_cache(maxsize=8)
 def get_engine(url: str) -> Engine:
-    """One pooled engine per URL. SQLite gets WAL, foreign keys and a generous busy timeout."""
+    """One pooled engine per URL. SQLite gets WAL, foreign keys and a generous busy timeout;
+    PostgreSQL the pool the settings give (``DB_POOL_SIZE``, ``DB_MAX_OVERFLOW``,
+    ``DB_POOL_RECYCLE_S``, ``DB_POOL_PRE_PING``), handing out the most recently used connection
+    first so that idle ones can be recycled."""
     if is_sqlite(url):
         database = make_url(url).database
         if database and database != ":memory:":
@@ -41,8 +44,15 @@ def get_engine(url: str) -> Engine:
             connection.exec_driver_sql("BEGIN IMMEDIATE")
 
         return engine
-    return create_engine(url, pool_pre_ping=True)
+    from teamstudy.core.settings import get_settings
+
+    settings = get_settings()
+    return create_engine(url, pool_size=settings.db_pool_size, max_overflow=settings.db_max_overflow,
+                         pool_recycle=settings.db_pool_recycle_s, pool_pre_ping=settings.db_pool_pre_ping,
+                         pool_use_lifo=True)
 
 
+@lru_cache(maxsize=8)
 def session_factory(url: str) -> sessionmaker[Session]:
+    """The session factory of ``url``'s engine, made once (a request used to build its own)."""
     return sessionmaker(get_engine(url), expire_on_commit=False)

@@ -50,6 +50,8 @@ from urllib.parse import urlsplit
 import httpx
 import numpy as np
 
+from teamstudy.services.participants import events_storing_a_row
+
 __all__ = [
     "LOADTEST_PREFIX", "LoadReport", "NotLoopback", "RouteStats", "is_loadtest", "is_loopback",
     "run_loadtest", "server_pids",
@@ -172,14 +174,8 @@ def _session_of(path: str) -> str | None:
     return None
 
 
-def _stores_a_row() -> dict[str, bool]:
-    from teamstudy.tasks.registry import PLUGINS
-
-    return {event.event_type(): event.stores_a_row for plugin in PLUGINS.values() for event in plugin.events}
-
-
 #: For every registered event type: whether an accepted one stores a participant row.
-_STORES_A_ROW = _stores_a_row()
+_STORES_A_ROW = events_storing_a_row()
 
 
 class _Recorder:
