@@ -58,6 +58,9 @@ class Settings(BaseSettings):
     max_task_memory_gib: float = 2.0
     # How long a researcher login cookie lasts.
     login_cookie_hours: int = 12
+    # Prolific's API token (``teamstudy prolific``: Settings > API tokens on Prolific) and its API.
+    prolific_token: str | None = None
+    prolific_api_url: str = "https://api.prolific.com"
     # Key of the keyed hash that pseudonymizes recruitment ids in exports; unset, one is generated
     # once and kept in data/pseudonym.key.
     pseudonym_key: str | None = None

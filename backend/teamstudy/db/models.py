@@ -21,7 +21,7 @@ from sqlalchemy.orm import DeclarativeBase, Mapped, mapped_column
 from teamstudy.core.clock import utcnow
 
 __all__ = [
-    "Base", "ConfigSnapshot", "EntryLog", "Prediction", "Response", "Step", "StudySession", "Trial"]
+    "Base", "ConfigSnapshot", "EntryLog", "Payment", "Prediction", "Response", "Step", "StudySession", "Trial"]
 
 
 class Base(DeclarativeBase):
@@ -172,3 +172,32 @@ class EntryLog(Base):
     session_id: Mapped[str | None] = mapped_column(String(36), nullable=True)
     params: Mapped[dict[str, Any]]
     created_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow)
+
+
+class Payment(Base):
+    """One action on a recruitment platform: an approval, a rejection or a bonus.
+
+    Written before the platform is called (``status`` ``pending``) and updated after it answers,
+    so that a run stopped half-way is seen by the next: ``token`` (unique) names the action once
+    per participant, and a bonus whose row exists is never sent a second time
+    (recruitment/payments.py).
+    """
+
+    __tablename__ = "payments"
+
+    id: Mapped[int] = mapped_column(Integer, primary_key=True, autoincrement=True)
+    token: Mapped[str] = mapped_column(String(64), unique=True)
+    study_id: Mapped[str] = mapped_column(String(100), index=True)
+    session_id: Mapped[str | None] = mapped_column(String(36), nullable=True, index=True)
+    platform: Mapped[str] = mapped_column(String(20))
+    sandbox: Mapped[bool] = mapped_column(Boolean, default=False)
+    action: Mapped[str] = mapped_column(String(20))
+    worker_id: Mapped[str] = mapped_column(String(200))
+    assignment_id: Mapped[str] = mapped_column(String(200))
+    amount: Mapped[str | None] = mapped_column(String(20), nullable=True)
+    reason: Mapped[str] = mapped_column(String(1100), default="")
+    status: Mapped[str] = mapped_column(String(20), default="pending")
+    external_id: Mapped[str | None] = mapped_column(String(100), nullable=True)
+    message: Mapped[str | None] = mapped_column(String(1000), nullable=True)
+    created_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow)
+    updated_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow)

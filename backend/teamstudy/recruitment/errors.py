@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-__all__ = ["InsecureURL", "InvalidHitRequest", "MTurkError", "RecruitmentError"]
+__all__ = ["InsecureURL", "InvalidHitRequest", "MTurkError", "ProlificError", "RecruitmentError"]
 
 
 class RecruitmentError(Exception):
@@ -19,3 +19,7 @@ class InvalidHitRequest(RecruitmentError, ValueError):
 
 class MTurkError(RecruitmentError):
     """MTurk cannot be reached or refused the request (no credentials, a refused HIT)."""
+
+
+class ProlificError(RecruitmentError):
+    """Prolific cannot be reached or refused the request (no token, a refused approval)."""

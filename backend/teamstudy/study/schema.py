@@ -41,8 +41,8 @@ from teamstudy.tasks.params import Location, located_problems, repeats
 from teamstudy.tasks.registry import PLUGINS, params_model, plugin
 
 __all__ = [
-    "COMPILED", "AgentSection", "Assignment", "BetweenFactor", "Condition", "Consent", "DEFAULT_ROBOTS", "Demographics", "Exclusions",
-    "Level", "LikertItem", "OpenQuestion", "PostStudy", "PostTestSection", "Questionnaire", "Recruitment", "Robot", "StudyConfig",
+    "COMPILED", "AgentSection", "Assignment", "BetweenFactor", "Bonus", "Condition", "Consent", "DEFAULT_ROBOTS", "Demographics", "Exclusions",
+    "Level", "LikertItem", "MTurkHit", "OpenQuestion", "PostStudy", "PostTestSection", "Questionnaire", "REVIEW_REASONS", "Recruitment", "Review", "Robot", "StudyConfig",
     "TaskConfig", "WeightsConfig",
 ]
 
@@ -451,7 +451,98 @@ class Assignment(StrictModel):
     counterbalance: Literal["permutations", "latin_square"] = "permutations"
 
 
-class Recruitment(StrictModel):
+#: US dollars and cents, as MTurk takes a reward or a bonus ("1.50"); at most $9999.99.
+USD_AMOUNT = r"^\d{1,4}(\.\d{1,2})?$"
+#: An amount of the platform's currency per unit of a measure ("0.01" per point, "-0.05" per
+#: move): up to four decimals, as a per-point rate is often under a cent.
+RATE = r"^-?\d{1,4}(\.\d{1,4})?$"
+#: What review may reject for: a wrong or missing completion code, or an exclusion reason
+#: (services/exclusions.py).
+REVIEW_REASONS = ("wrong_completion_code", "repeat_session", "not_completed", "incomplete_questionnaire",
+                  "straight_lining", "failed_attention_check", "final_prediction_wrong", "too_many_moves")
+#: Prolific refuses a rejection whose message to the participant is under 100 characters.
+MIN_REJECT_MESSAGE = 100
+
+
+def _positive_amount(value: str | None) -> str | None:
+    if value is not None and float(value) <= 0:
+        raise ValueError(f"must be more than 0 (got {value})")
+    return value
+
+
+class MTurkHit(StrictModel):
+    """The HIT ``teamstudy mturk create-hit`` posts: the defaults are the paper's eligibility (US
+    residents with at least 85% approval) and the bounds MTurk itself sets (CreateHIT)."""
+
+    title: str | None = Field(None, min_length=1, max_length=128, description="default: the study's title")
+    description: str | None = Field(None, min_length=1, max_length=2000,
+                                    description="default: the study's description")
+    keywords: list[Annotated[str, Field(min_length=1, max_length=100)]] = Field(
+        ["research", "robot", "game", "study"], max_length=20)
+    reward: str | None = Field(None, pattern=USD_AMOUNT,
+                               description="USD per assignment; --reward overrides it")
+    assignments: int | None = Field(None, ge=1, le=100_000, description="--assignments overrides it")
+    countries: list[Annotated[str, Field(pattern=r"^[A-Z]{2}$")]] = Field(
+        ["US"], description="ISO 3166-1 codes a worker must live in; [] lets any country in")
+    min_approval_percent: int = Field(85, ge=0, le=100, description="0 drops the requirement")
+    lifetime_hours: float = Field(72.0, ge=0.01, le=365 * 24, description="how long the HIT is listed")
+    duration_minutes: float = Field(60.0, ge=1, le=365 * 24 * 60, description="time a worker has to finish")
+    auto_approve_days: float = Field(3.0, ge=0, le=30, description="MTurk approves after this, reviewed or not")
+    frame_height: int = Field(900, ge=0, le=10_000, description="pixels; 0 is MTurk's full window")
+
+    @field_validator("reward")
+    @classmethod
+    def _reward_positive(cls, value: str | None) -> str | None:
+        return _positive_amount(value)
+
+
+class Review(StrictModel):
+    """What ``teamstudy mturk review`` and ``teamstudy prolific review`` decide: approve every
+    completed submission unless one of ``reject_for`` holds. Default none: rejecting for attention
+    checks is harsh (it harms a worker's standing), and many labs approve all and exclude in
+    analysis."""
+
+    reject_for: list[Literal[REVIEW_REASONS]] = []  # type: ignore[valid-type]
+    approve_feedback: str = Field("Thank you for taking part in our study.", max_length=1024)
+    reject_feedback: str = Field(
+        "We are sorry: your submission could not be approved because it did not meet the study's "
+        "stated requirements (a valid completion code and the attention checks).",
+        min_length=MIN_REJECT_MESSAGE, max_length=1024)
+
+
+class Bonus(StrictModel):
+    """A bonus per participant: ``base + per_unit x (the measure summed, or averaged, over the
+    test trials)``, held within ``[min, cap]`` and rounded down to the cent. A declarative rule,
+    not an expression: nothing in a study file is ever run as code. Paid only to participants
+    whom review approves (a wrong code or a rejection reason gets no bonus)."""
+
+    measure: str = Field(pattern=r"^[a-z][a-z0-9_]*$", max_length=MAX_NAME_LENGTH,
+                         description="a trial measure: reward, path_length, human_moves, ...")
+    aggregate: Literal["sum", "mean"] = "sum"
+    trials: Literal["test", "all"] = Field("test", description="test trials only, or practice too")
+    per_unit: str = Field(pattern=RATE, description="currency per unit of the measure")
+    base: str = Field("0", pattern=RATE)
+    min: str = Field("0", pattern=USD_AMOUNT)
+    cap: str = Field(pattern=USD_AMOUNT, description="the most one participant is paid")
+    reason: str = Field("A bonus for your score in the game. Thank you for taking part!",
+                        min_length=1, max_length=1024)
+
+    @field_validator("cap")
+    @classmethod
+    def _cap_positive(cls, value: str) -> str:
+        return _positive_amount(value) or value
+
+    @model_validator(mode="after")
+    def _min_under_cap(self) -> Bonus:
+        if float(self.min) > float(self.cap):
+            raise ValueError(f"bonus min ({self.min}) is more than its cap ({self.cap})")
+        return self
+
+
+class Recruitment(OmitsDefaults):
+    # Added after studies ran: a study without them keeps its configuration hash.
+    OMITTED_DEFAULTS: ClassVar[dict[str, Any]] = {"mturk": None, "review": None, "bonus": None}
+
     platform: Literal["mturk", "prolific", "link"] = "link"
     payment: str = ""
     prolific_completion_url: str | None = None
@@ -461,6 +552,21 @@ class Recruitment(StrictModel):
     # Studies sharing a group count a worker once (a pilot and its main run, an MTurk and a
     # Prolific run of one study); default: the study's own id.
     group: str | None = Field(None, max_length=MAX_NAME_LENGTH)
+    # The HIT's settings (unset: MTurkHit's defaults), what review rejects for (unset: nothing),
+    # and the bonus rule (unset: no bonus).
+    mturk: MTurkHit | None = None
+    review: Review | None = None
+    bonus: Bonus | None = None
+
+    @property
+    def hit(self) -> MTurkHit:
+        """The HIT settings, MTurkHit's defaults where the study sets none."""
+        return self.mturk or MTurkHit()
+
+    @property
+    def review_rules(self) -> Review:
+        """The review rules, Review's defaults (reject for nothing) where the study sets none."""
+        return self.review or Review()
 
     @field_validator("prolific_completion_url")
     @classmethod
