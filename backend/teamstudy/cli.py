@@ -206,27 +206,6 @@ def cmd_links(args: argparse.Namespace) -> int:
     return 0
 
 
-def cmd_mturk_create_hit(args: argparse.Namespace) -> int:
-    from teamstudy.recruitment.errors import RecruitmentError
-    from teamstudy.recruitment.links import direct_link
-    from teamstudy.recruitment.mturk import HitRequest, create_hit, hit_parameters, mturk_client
-
-    study = _load_named_study(args.study)
-    if study is None:
-        return 2
-    try:
-        url = args.url or direct_link(study, args.base_url)
-        request = HitRequest(url=url, reward=args.reward, assignments=args.assignments)
-        hit_parameters(study, request)  # a wrong request is refused before looking for credentials
-        result = create_hit(mturk_client(sandbox=args.sandbox), study, request)
-    except RecruitmentError as exc:
-        print(f"teamstudy: {exc}", file=sys.stderr)
-        return 2
-    where = "sandbox" if args.sandbox else "production"
-    print(f"teamstudy: created HIT {result['hit_id']} ({where}) for {study.id} -> {url}")
-    return 0
-
-
 def _load_named_study(value: str) -> StudyConfig | None:
     """The study given by file or by id (STUDIES_DIR/<id>.yaml); None once stderr says why not."""
     from teamstudy.study.loader import StudyError, load_study
@@ -305,16 +284,10 @@ def build_parser() -> argparse.ArgumentParser:
                         "localhost (a lab's direct link may be http)")
     p.set_defaults(func=cmd_links)
 
-    mturk = sub.add_parser("mturk", help="Mechanical Turk").add_subparsers(dest="mturk_command", required=True)
-    p = mturk.add_parser("create-hit", help="post the study as an ExternalQuestion HIT (boto3)")
-    p.add_argument("study", help="a study id or YAML file")
-    p.add_argument("--sandbox", action="store_true", help="the requester sandbox")
-    p.add_argument("--reward", required=True, help="USD per assignment, e.g. 1.50")
-    p.add_argument("--assignments", type=int, required=True)
-    p.add_argument("--base-url", default="http://127.0.0.1:8000",
-                   help="where workers reach the server, https (e.g. https://study.example.org)")
-    p.add_argument("--url", default=None, help="the study URL (https); default: BASE_URL/s/STUDY")
-    p.set_defaults(func=cmd_mturk_create_hit)
+    from teamstudy.payment_commands import add_mturk_commands, add_prolific_commands
+
+    add_mturk_commands(sub)
+    add_prolific_commands(sub)
 
     p = sub.add_parser("bench", help="time the solvers and the agent beside pymdptoolbox")
     p.add_argument("--quick", action="store_true", help="skip the large synthetic MDP")
