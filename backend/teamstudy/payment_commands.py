@@ -15,7 +15,7 @@ import re
 import sys
 from collections.abc import Callable, Sequence
 from decimal import Decimal
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, NoReturn
 
 from teamstudy.core.settings import get_settings
 
@@ -28,17 +28,27 @@ if TYPE_CHECKING:
 __all__ = ["add_mturk_commands", "add_prolific_commands"]
 
 
+class OneLineParser(argparse.ArgumentParser):
+    """A parser whose errors are one line on stderr (exit 2), as every other CLI error."""
+
+    def error(self, message: str) -> NoReturn:
+        # "argument --reward: --reward must be ..." says the option once.
+        message = re.sub(r"^argument [^:]+: (?=--)", "", message)
+        self.exit(2, f"teamstudy: {message}\n")
+
+
 def _usd(value: str) -> str:
     """argparse type of --reward: US dollars and cents above 0."""
     if not re.fullmatch(r"\d{1,4}(\.\d{1,2})?", value) or Decimal(value) <= 0:
-        raise argparse.ArgumentTypeError(f"must be US dollars per assignment, such as 1.50 (got {value!r})")
+        raise argparse.ArgumentTypeError(
+            f"--reward must be US dollars per assignment, such as 1.50 (got {value!r})")
     return value
 
 
 def _positive(value: str) -> int:
     """argparse type of --assignments: a whole number from 1."""
     if not re.fullmatch(r"\d{1,6}", value) or int(value) < 1:
-        raise argparse.ArgumentTypeError(f"must be a whole number from 1 (got {value!r})")
+        raise argparse.ArgumentTypeError(f"--assignments must be a whole number from 1 (got {value!r})")
     return int(value)
 
 
@@ -259,7 +269,8 @@ def cmd_mturk_bonus(args: argparse.Namespace) -> int:
 
 def add_mturk_commands(sub: Any) -> None:
     """``teamstudy mturk create-hit|list|review|bonus``."""
-    mturk = sub.add_parser("mturk", help="Mechanical Turk").add_subparsers(dest="mturk_command", required=True)
+    mturk = sub.add_parser("mturk", help="Mechanical Turk").add_subparsers(
+        dest="mturk_command", required=True, parser_class=OneLineParser)
 
     def common(p: argparse.ArgumentParser) -> None:
         p.add_argument("study", help="a study id or YAML file")
@@ -395,7 +406,8 @@ def cmd_prolific_bonus(args: argparse.Namespace) -> int:
 
 def add_prolific_commands(sub: Any) -> None:
     """``teamstudy prolific list|review|bonus``."""
-    prolific = sub.add_parser("prolific", help="Prolific").add_subparsers(dest="prolific_command", required=True)
+    prolific = sub.add_parser("prolific", help="Prolific").add_subparsers(
+        dest="prolific_command", required=True, parser_class=OneLineParser)
     for name, func, text in (
         ("list", cmd_prolific_list, "the Prolific study's submissions beside our sessions"),
         ("review", cmd_prolific_review, "approve or reject (recruitment.review) each awaiting submission"),
