@@ -6,7 +6,9 @@ between-subjects factor, only when a study in the export has one: see participan
 move; robot rows carry the decision's explanation), ``predictions.csv`` (nav 2's goal predictions),
 ``survey.csv`` (long format: raw and scored answers, then subscale scores per participant and
 condition, and per post-test section; a last ``section`` column, the post-test section of an
-answer, only when a study in the export has post-test sections: see survey_columns), ``configs/<hash>.json`` (each configuration snapshot, named by the hash every row cites).
+answer, only when a study in the export has post-test sections: see survey_columns), ``payments.csv`` (every
+approval, rejection and bonus sent to MTurk or Prolific, with its times), ``entries.csv`` (the entry
+log: entries with a known worker id, turned away or resumed), ``configs/<hash>.json`` (each configuration snapshot, named by the hash every row cites).
 Text that a spreadsheet would run as a formula is neutralized with a leading apostrophe.
 """
 
@@ -27,14 +29,14 @@ from sqlalchemy import select
 from sqlalchemy.orm import Session
 
 from teamstudy.core.worker_identity import worker_key
-from teamstudy.db.models import Prediction, Response, Step, StudySession
+from teamstudy.db.models import EntryLog, Payment, Prediction, Response, Step, StudySession
 from teamstudy.services.records import load_records
 from teamstudy.services.trial_play import measures_of
 from teamstudy.study.assignment import level_of
 from teamstudy.tasks.registry import PLUGINS
 
 __all__ = [
-    "ExportSummary", "LEVEL_COLUMN", "PARTICIPANT_COLUMNS", "SECTION_COLUMN", "STEP_COLUMNS", "SURVEY_COLUMNS",
+    "ENTRY_COLUMNS", "ExportSummary", "LEVEL_COLUMN", "PAYMENT_COLUMNS", "PARTICIPANT_COLUMNS", "SECTION_COLUMN", "STEP_COLUMNS", "SURVEY_COLUMNS",
     "TRIAL_COLUMNS", "export_all", "export_zip", "neutralize", "participant_columns", "pseudonym",
     "survey_columns",
 ]
@@ -43,6 +45,7 @@ PARTICIPANT_COLUMNS = [
     "participant_id", "session_id", "study", "study_group", "platform", "condition_order", "cell",
     "status", "simulated", "excluded", "exclusion_reasons", "worker_id", "assignment_id", "hit_id",
     "prolific_study_id", "prolific_session_id", "seed", "created_at", "finished_at", "config_hash",
+    "completion_code",
 ]
 #: participants.csv's last column when a study in the export has a between_factor.
 LEVEL_COLUMN = "level"
@@ -225,7 +228,7 @@ def export_all(
                 s.status, int(s.simulated), int(bool(reasons[s.id])), ";".join(reasons[s.id]),
                 ident(s.worker_id), ident(params.get("assignmentId")), ident(params.get("hitId")),
                 ident(params.get("STUDY_ID")), ident(params.get("SESSION_ID")), s.seed,
-                _iso(s.created_at), _iso(s.finished_at), s.config_hash, *level,
+                _iso(s.created_at), _iso(s.finished_at), s.config_hash, s.completion_code, *level,
             ])
     with open(out / "trials.csv", "w", newline="", encoding="utf-8") as fh:
         task_columns = trial_columns({configs[s.config_hash].task.type for s in sessions.values()})
@@ -299,6 +302,7 @@ def export_all(
                 w.row([who(s), s.id, s.study_id, "", "post_test", "subscale", subscale,
                        subscale, "", "", sum(values) / len(values), "", int(s.simulated),
                        int(bool(reasons[s.id])), section])
+    _payment_files(db, out, sessions, ident, who, study_id, include_simulated)
     for digest, snapshot in sorted(snapshots.items()):
         (out / "configs" / f"{digest}.json").write_text(
             json.dumps({"hash": digest, "config": snapshot.config}, indent=2, sort_keys=True),
@@ -336,6 +340,58 @@ def _task_files(db: Session, out: Path, records: Any, who: Any, trials: list[Any
                     trial = {"goal": t.goal, "started_ms": t.started_ms}
                     for row in spec.rows(trial, steps.get((t.session_id, t.trial_index), [])):
                         w.row([*lead, *(_blank(v) for v in row)])
+
+
+#: payments.csv: every approval, rejection and bonus sent to a platform (the ``payments`` table).
+PAYMENT_COLUMNS = [
+    "payment_id", "study", "participant_id", "session_id", "platform", "sandbox", "action",
+    "worker_id", "submission_id", "amount", "reason", "status", "external_id", "message",
+    "created_at", "updated_at",
+]
+#: entries.csv: the entry log, each entry with a known worker id (turned away or resumed).
+ENTRY_COLUMNS = [
+    "entry_id", "study", "created_at", "outcome", "session_id", "platform", "worker_id",
+    "assignment_id", "hit_id", "prolific_study_id", "prolific_session_id",
+]
+
+
+def _entry_platform(params: dict[str, Any]) -> str:
+    if "PROLIFIC_PID" in params:
+        return "prolific"
+    return "mturk" if "workerId" in params or "assignmentId" in params else "link"
+
+
+def _payment_files(db: Session, out: Path, sessions: dict[str, StudySession], ident: Any, who: Any,
+                   study_id: str | None, include_simulated: bool) -> None:
+    """payments.csv and entries.csv; a row naming a session left out of the export (a simulated
+    one, with --no-simulated) is left out too."""
+    simulated = set() if include_simulated else set(db.scalars(
+        select(StudySession.id).where(StudySession.simulated.is_(True))))
+    payments = select(Payment).order_by(Payment.created_at, Payment.id)
+    entries = select(EntryLog).order_by(EntryLog.created_at, EntryLog.id)
+    if study_id:
+        payments = payments.where(Payment.study_id == study_id)
+        entries = entries.where(EntryLog.study_id == study_id)
+    with open(out / "payments.csv", "w", newline="", encoding="utf-8") as fh:
+        w = _Writer(fh, PAYMENT_COLUMNS)
+        for p in db.scalars(payments):
+            if p.session_id in simulated:
+                continue
+            s = sessions.get(p.session_id or "")
+            w.row([p.id, p.study_id, who(s) if s else "", _blank(p.session_id), p.platform, int(p.sandbox),
+                   p.action, ident(p.worker_id), ident(p.assignment_id), _blank(p.amount), p.reason,
+                   p.status, _blank(p.external_id), _blank(p.message), _iso(p.created_at),
+                   _iso(p.updated_at)])
+    with open(out / "entries.csv", "w", newline="", encoding="utf-8") as fh:
+        w = _Writer(fh, ENTRY_COLUMNS)
+        for e in db.scalars(entries):
+            if e.session_id in simulated:
+                continue
+            params = e.params or {}
+            w.row([e.id, e.study_id, _iso(e.created_at), e.outcome, _blank(e.session_id),
+                   _entry_platform(params), ident(e.worker_id), ident(params.get("assignmentId")),
+                   ident(params.get("hitId")), ident(params.get("STUDY_ID")),
+                   ident(params.get("SESSION_ID"))])
 
 
 def _group(responses: list[Response]) -> dict[str, list[Response]]:
