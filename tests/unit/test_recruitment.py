@@ -125,3 +125,89 @@ def test_create_hit_says_in_one_line_what_mturk_refused() -> None:
             create_hit(client, STUDY, request)
     assert str(info.value) == ("MTurk refused the HIT: This Requester has insufficient funds in "
                                "their account.")
+
+
+def study_with(recruitment: dict, tmp_path: Path):  # type: ignore[no-untyped-def]
+    """tasc-nav1 with more recruitment keys, loaded as a study file is."""
+    import yaml
+
+    data = yaml.safe_load((REPO_ROOT / "studies" / "tasc-nav1.yaml").read_text())
+    data["recruitment"] = {**data["recruitment"], **recruitment}
+    path = tmp_path / "nav1.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return load_study(path)
+
+
+def test_the_hit_settings_come_from_the_study(tmp_path: Path) -> None:
+    study = study_with({"mturk": {
+        "title": "A robot game (10 minutes)", "keywords": ["robot", "game"], "reward": "2.25",
+        "assignments": 12, "countries": ["US", "CA", "GB"], "min_approval_percent": 95,
+        "lifetime_hours": 24, "duration_minutes": 45, "auto_approve_days": 1.5, "frame_height": 0,
+    }}, tmp_path)
+    params = hit_parameters(study, HitRequest(url="https://x.org/s/tasc-nav1"))
+    assert {k: params[k] for k in ("Title", "Keywords", "Reward", "MaxAssignments", "LifetimeInSeconds",
+                                   "AssignmentDurationInSeconds", "AutoApprovalDelayInSeconds")} == {
+        "Title": "A robot game (10 minutes)", "Keywords": "robot, game", "Reward": "2.25",
+        "MaxAssignments": 12, "LifetimeInSeconds": 86400, "AssignmentDurationInSeconds": 2700,
+        "AutoApprovalDelayInSeconds": 129600}
+    assert "<FrameHeight>0</FrameHeight>" in params["Question"]
+    assert params["QualificationRequirements"] == [
+        {"QualificationTypeId": "00000000000000000071", "Comparator": "In",
+         "LocaleValues": [{"Country": "US"}, {"Country": "CA"}, {"Country": "GB"}],
+         "ActionsGuarded": "DiscoverPreviewAndAccept"},
+        {"QualificationTypeId": "000000000000000000L0", "Comparator": "GreaterThanOrEqualTo",
+         "IntegerValues": [95], "ActionsGuarded": "DiscoverPreviewAndAccept"}]
+    # The command line's reward and assignments win over the study's.
+    assert hit_parameters(study, HitRequest(url="https://x.org/s/a", reward="3.00", assignments=2))[
+        "Reward"] == "3.00"
+    anyone = study_with({"mturk": {"countries": [], "min_approval_percent": 0}}, tmp_path)
+    assert hit_parameters(anyone, HitRequest(url="https://x.org/s/a", reward="1.00", assignments=1))[
+        "QualificationRequirements"] == []
+
+
+def test_the_defaults_are_the_paper_s_and_a_study_without_them_keeps_its_hash() -> None:
+    params = hit_parameters(STUDY, HitRequest(url="https://x.org/s/a", reward="1.50", assignments=9))
+    assert (params["LifetimeInSeconds"], params["AssignmentDurationInSeconds"],
+            params["AutoApprovalDelayInSeconds"], params["Keywords"]) == (
+        72 * 3600, 3600, 3 * 86400, "research, robot, game, study")
+    assert "mturk" not in STUDY.recruitment.model_dump() and "bonus" not in STUDY.recruitment.model_dump()
+    with pytest.raises(InvalidHitRequest, match="^no reward: give --reward"):
+        hit_parameters(STUDY, HitRequest(url="https://x.org/s/a", assignments=9))
+    with pytest.raises(InvalidHitRequest, match="^no assignments: give --assignments"):
+        hit_parameters(STUDY, HitRequest(url="https://x.org/s/a", reward="1.50"))
+
+
+@pytest.mark.parametrize(("key", "value", "message"), [
+    ("reward", "abc", "String should match pattern"),
+    ("reward", "0.00", "must be more than 0"),
+    ("countries", ["usa"], "String should match pattern"),
+    ("min_approval_percent", 101, "less than or equal to 100"),
+    ("lifetime_hours", 9000, "less than or equal to 8760"),
+    ("auto_approve_days", 31, "less than or equal to 30"),
+    ("title", "x" * 129, "at most 128 characters"),
+    ("assignments", 0, "greater than or equal to 1"),
+    ("lifetime", 3, "unknown key 'lifetime'; did you mean 'lifetime_hours'"),
+])
+def test_hit_settings_out_of_mturk_s_bounds_are_refused(key: str, value: object, message: str,
+                                                        tmp_path: Path) -> None:
+    from teamstudy.study.loader import StudyError
+
+    with pytest.raises(StudyError, match=message) as info:
+        study_with({"mturk": {key: value}}, tmp_path)
+    assert f"recruitment.mturk.{key}" in str(info.value)
+
+
+def test_review_and_bonus_keys_are_checked(tmp_path: Path) -> None:
+    from teamstudy.study.loader import StudyError
+
+    study = study_with({"review": {"reject_for": ["wrong_completion_code"]},
+                        "bonus": {"measure": "reward", "per_unit": "0.01", "cap": "1.00"}}, tmp_path)
+    assert study.recruitment.review_rules.reject_for == ["wrong_completion_code"]
+    assert study.recruitment.bonus is not None and study.recruitment.bonus.cap == "1.00"
+    assert STUDY.recruitment.review_rules.reject_for == []  # default: reject for nothing
+    with pytest.raises(StudyError, match="recruitment.review.reject_for"):
+        study_with({"review": {"reject_for": ["slow"]}}, tmp_path)
+    with pytest.raises(StudyError, match="at least 100 characters"):
+        study_with({"review": {"reject_feedback": "No."}}, tmp_path)
+    with pytest.raises(StudyError, match="recruitment.bonus.cap"):
+        study_with({"bonus": {"measure": "reward", "per_unit": "0.01"}}, tmp_path)
