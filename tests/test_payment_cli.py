@@ -1,0 +1,154 @@
+"""``teamstudy mturk`` and ``teamstudy prolific`` on the command line: dry runs that contact
+nothing, one-line errors (credentials, network, arguments, database), and a Prolific review and
+bonus end to end against httpx.MockTransport."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import httpx
+import pytest
+import yaml
+
+from teamstudy import payment_commands
+from teamstudy.cli import main
+from teamstudy.core.settings import REPO_ROOT, get_settings
+from tests.test_cli import AWS_VARIABLES, NO_AWS, one_line, run
+from tests.unit.test_prolific import API, PSTUDY, FakeProlific, submission
+
+
+@pytest.fixture
+def migrated(tmp_path: Path) -> dict[str, str]:
+    env = {"DATABASE_URL": f"sqlite:///{tmp_path / 'pay.db'}"}
+    assert run("migrate", env=env).returncode == 0
+    return env
+
+
+def test_create_hit_dry_run_prints_the_request_without_credentials() -> None:
+    out = run("mturk", "create-hit", "tasc-nav1", "--dry-run", "--reward", "1.50", "--assignments", "3",
+              "--base-url", "https://study.example.org", env=NO_AWS, unset=AWS_VARIABLES)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.startswith("teamstudy: dry run, MTurk not contacted; CreateHIT (production) would send:")
+    assert '"Reward": "1.50"' in out.stdout and '"IntegerValues": [\n        85\n      ]' in out.stdout
+
+
+@pytest.mark.parametrize("command", ["list", "review", "bonus"])
+def test_every_mturk_command_says_in_one_line_there_are_no_credentials(command: str, migrated) -> None:
+    out = run("mturk", command, "tasc-nav1", "--hit", "HIT1", env={**NO_AWS, **migrated}, unset=AWS_VARIABLES)
+    assert one_line(out).startswith("teamstudy: no AWS credentials: set AWS_ACCESS_KEY_ID and AWS_SECRET_ACCESS_KEY")
+
+
+def test_an_unreachable_mturk_is_one_line(migrated) -> None:
+    env = {**NO_AWS, **migrated, "AWS_ACCESS_KEY_ID": "x", "AWS_SECRET_ACCESS_KEY": "y",
+           "AWS_ENDPOINT_URL_MTURK": "http://127.0.0.1:9", "AWS_MAX_ATTEMPTS": "1"}
+    out = run("mturk", "list", "tasc-nav1", "--hit", "HIT1", env=env)
+    assert one_line(out) == ('teamstudy: the request to MTurk failed: Could not connect to the endpoint '
+                             'URL: "http://127.0.0.1:9/"')
+
+
+def test_prolific_without_a_token_or_network_is_one_line(migrated) -> None:
+    out = run("prolific", "list", "tasc-nav1", "--prolific-study", PSTUDY, env=migrated, unset=("PROLIFIC_TOKEN",))
+    assert one_line(out).startswith("teamstudy: no Prolific token: set PROLIFIC_TOKEN")
+    out = run("prolific", "review", "tasc-nav1", "--prolific-study", PSTUDY,
+              env={**migrated, "PROLIFIC_TOKEN": "t", "PROLIFIC_API_URL": "http://127.0.0.1:9"})
+    assert one_line(out).startswith("teamstudy: the request to Prolific failed (the submissions of "
+                                    f"{PSTUDY}): ")
+
+
+@pytest.mark.parametrize(("args", "line"), [
+    (["mturk", "create-hit", "tasc-nav1", "--reward", "1.50", "--assignments", "0"],
+     "teamstudy: --assignments must be a whole number from 1 (got '0')"),
+    (["mturk", "bonus", "tasc-nav1", "--hit"], "teamstudy: argument --hit: expected one argument"),
+    (["prolific", "bonus"], "teamstudy: the following arguments are required: study"),
+    (["mturk", "list", "nostudy"], "teamstudy: no study 'nostudy' (looked for studies/nostudy.yaml)"),
+])
+def test_bad_arguments_are_one_line(args: list[str], line: str) -> None:
+    assert one_line(run(*args, env=NO_AWS, unset=AWS_VARIABLES)) == line
+
+
+def test_an_unmigrated_database_is_one_line(tmp_path: Path) -> None:
+    out = run("mturk", "review", "tasc-nav1", "--dry-run", env={"DATABASE_URL": f"sqlite:///{tmp_path / 'new.db'}"})
+    assert one_line(out) == "teamstudy: the database is not at the newest schema: run `teamstudy migrate` first"
+
+
+# --- in process, beside a server's sessions ----------------------------------------------------
+
+
+@pytest.fixture
+def cli_env(db_url: str, monkeypatch: pytest.MonkeyPatch):  # type: ignore[no-untyped-def]
+    monkeypatch.setenv("DATABASE_URL", db_url)
+    monkeypatch.setenv("PROLIFIC_TOKEN", "secret-token")
+    monkeypatch.setenv("PROLIFIC_API_URL", API)
+    get_settings.cache_clear()
+    yield
+    get_settings.cache_clear()
+
+
+def bonus_study(tmp_path: Path, **recruitment: object) -> str:
+    data = yaml.safe_load((REPO_ROOT / "studies" / "tasc-nav1.yaml").read_text())
+    data["recruitment"].update(recruitment)
+    path = tmp_path / "tasc-nav1.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return str(path)
+
+
+def test_dry_runs_plan_from_our_sessions(client, cli_env, tmp_path, capsys) -> None:
+    for worker, assignment in (("W1", "A1"), ("W2", "A2")):
+        r = client.post("/api/studies/tasc-nav1/sessions", json={
+            "worker_id": worker, "platform": "mturk", "assignment_id": assignment, "hit_id": "HIT1"})
+        assert r.status_code == 201
+    study = bonus_study(tmp_path, review={"reject_for": ["not_completed"]},
+                        bonus={"measure": "reward", "per_unit": "0.01", "cap": "1"})
+    assert main(["mturk", "review", study, "--dry-run"]) == 0
+    assert capsys.readouterr().out.splitlines() == [
+        "teamstudy: dry run, MTurk not contacted; rejecting for: not_completed",
+        "reject   A1  W1  not_completed",
+        "reject   A2  W2  not_completed"]
+    assert main(["mturk", "bonus", study, "--dry-run"]) == 0
+    assert capsys.readouterr().out.splitlines()[-1] == "teamstudy: 0 bonuses, 0 in all"
+    assert main(["mturk", "list", "tasc-nav1", "--dry-run"]) == 0
+    listing = capsys.readouterr().out.splitlines()
+    assert listing[1].split() == ["submission", "worker", "status", "code", "session", "session_status", "reasons"]
+    assert [line.split()[:4] for line in listing[2:]] == [["A1", "W1", "(planned)", "WRONG"], ["A2", "W2", "(planned)", "WRONG"]]
+
+
+def test_prolific_review_and_bonus_end_to_end(client, cli_env, tmp_path, capsys, monkeypatch) -> None:
+    from fastapi.testclient import TestClient
+
+    ids = {}
+    for pid, sid in (("p1", "S1"), ("p2", "S2")):
+        browser = TestClient(client.app)
+        r = browser.post("/s/tasc-nav1/start", data={"PROLIFIC_PID": pid, "STUDY_ID": PSTUDY, "SESSION_ID": sid},
+                         follow_redirects=False)
+        assert r.status_code in (302, 303), r.text
+    from sqlalchemy import select
+
+    from teamstudy.db.engine import session_factory
+    from teamstudy.db.models import StudySession, Trial
+
+    with session_factory(get_settings().database_url)() as db:
+        for s in db.scalars(select(StudySession)):
+            ids[s.worker_id] = s.id
+            s.status = "completed"
+            for t in db.scalars(select(Trial).where(Trial.session_id == s.id)):
+                t.reward = 0.0 if t.practice else 30.0
+        db.commit()
+    fake = FakeProlific([submission("S1", "p1", "TEAMSTUDY"), submission("S2", "p2", "WRONG")])
+    monkeypatch.setattr(payment_commands, "_PROLIFIC_TRANSPORT", httpx.MockTransport(fake))
+    # nav 1 has four test trials (one goal each) after one practice: 4 x 30 points x 0.01 = 1.20.
+    study = bonus_study(tmp_path, review={"reject_for": ["wrong_completion_code"]},
+                        bonus={"measure": "reward", "per_unit": "0.01", "cap": "2"})
+    assert main(["prolific", "review", study]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert out == ["approve  S1  p1  done", "reject   S2  p2  done  wrong_completion_code",
+                   "teamstudy: 2 reviewed, 0 failed"]
+    fake.submissions = [submission("S1", "p1", "TEAMSTUDY", "APPROVED"), submission("S2", "p2", "WRONG", "REJECTED")]
+    fake.requests.clear()
+    assert main(["prolific", "bonus", study]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert [r for r in fake.requests if r[0] == "POST"] == [
+        ("POST", "/api/v1/submissions/bonus-payments/", {"study_id": PSTUDY, "csv_bonuses": "p1,1.20\n"}),
+        ("POST", "/api/v1/bulk-bonus-payments/bulk1/pay/", None)]
+    assert out == ["bonus    S1  p1  paid  1.20", "teamstudy: 1 bonuses paid, 0 already paid, 0 failed or unknown"]
+    assert main(["prolific", "bonus", study]) == 0  # paid once
+    assert capsys.readouterr().out.splitlines()[-1] == "teamstudy: 0 bonuses paid, 1 already paid, 0 failed or unknown"
