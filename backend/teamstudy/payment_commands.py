@@ -14,6 +14,7 @@ import json
 import re
 import sys
 from collections.abc import Callable, Sequence
+from dataclasses import dataclass
 from decimal import Decimal
 from typing import TYPE_CHECKING, Any, NoReturn
 
@@ -167,27 +168,58 @@ def _mturk_rows(args: argparse.Namespace, study: StudyConfig) -> tuple[list[Rost
     return roster(list_submissions(client, hits), sessions), client
 
 
-def cmd_mturk_list(args: argparse.Namespace) -> int:
+@dataclass(frozen=True)
+class _Platform:
+    """What differs between MTurk and Prolific for list, review and bonus."""
+
+    name: str  # as the messages say it
+    rows: Callable[[argparse.Namespace, StudyConfig], tuple[list[RosterRow], Any] | str]
+    review: Callable[..., list[Outcome]]
+    pay: Callable[..., list[Outcome]]
+    sandbox: bool  # whether the platform has a sandbox (--sandbox)
+
+
+def _mturk() -> _Platform:
+    from teamstudy.recruitment import mturk
+
+    return _Platform("MTurk", _mturk_rows, mturk.review, mturk.pay_bonuses, sandbox=True)
+
+
+def _prolific() -> _Platform:
+    from teamstudy.recruitment import prolific
+
+    return _Platform("Prolific", _prolific_rows, prolific.review, prolific.pay_bonuses, sandbox=False)
+
+
+def _suffix(args: argparse.Namespace, platform: _Platform) -> str:
+    return f" ({_where(args)})" if platform.sandbox else ""
+
+
+def _extra(args: argparse.Namespace, platform: _Platform) -> dict[str, Any]:
+    return {"sandbox": args.sandbox} if platform.sandbox else {}
+
+
+def _list(args: argparse.Namespace, platform: _Platform) -> int:
     from teamstudy.recruitment.errors import RecruitmentError
 
     study = _study(args.study)
     if study is None:
         return 2
     try:
-        found = _mturk_rows(args, study)
+        found = platform.rows(args, study)
     except RecruitmentError as exc:
         return _fail(str(exc))
     if isinstance(found, str):
         return _fail(found)
     if args.dry_run:
-        print("teamstudy: dry run, MTurk not contacted: our MTurk sessions as if each had submitted")
+        print(f"teamstudy: dry run, {platform.name} not contacted: our {platform.name} sessions as if "
+              "each had submitted")
     _print_roster(found[0])
     return 0
 
 
-def cmd_mturk_review(args: argparse.Namespace) -> int:
+def _review(args: argparse.Namespace, platform: _Platform) -> int:
     from teamstudy.recruitment.errors import RecruitmentError
-    from teamstudy.recruitment.mturk import review
     from teamstudy.recruitment.review import decisions
 
     study = _study(args.study)
@@ -195,76 +227,59 @@ def cmd_mturk_review(args: argparse.Namespace) -> int:
         return 2
     rules = study.recruitment.review_rules
     try:
-        found = _mturk_rows(args, study)
+        found = platform.rows(args, study)
         if isinstance(found, str):
             return _fail(found)
         rows, client = found
         plan = decisions(rows, rules)
         if args.dry_run:
-            print(f"teamstudy: dry run, MTurk not contacted; rejecting for: "
+            print(f"teamstudy: dry run, {platform.name} not contacted; rejecting for: "
                   f"{', '.join(rules.reject_for) or 'nothing (approve every submission)'}")
             for d in plan:
                 print(f"{d.action:8} {d.submission.id}  {d.submission.worker_id}  {';'.join(d.grounds)}".rstrip())
             return 0
-        outcomes = _ledger_run(lambda ledger: review(client, plan, rules, ledger, study_id=study.id,
-                                                     sandbox=args.sandbox))
+        outcomes = _ledger_run(lambda ledger: platform.review(
+            client, plan, rules, ledger, study_id=study.id, **_extra(args, platform)))
     except RecruitmentError as exc:
         return _fail(str(exc))
     _print_outcomes(outcomes)
-    print(f"teamstudy: {sum(o.status == 'done' for o in outcomes)} reviewed ({_where(args)}), "
+    print(f"teamstudy: {sum(o.status == 'done' for o in outcomes)} reviewed{_suffix(args, platform)}, "
           f"{sum(o.status == 'failed' for o in outcomes)} failed")
     return 1 if any(o.status == "failed" for o in outcomes) else 0
 
 
-def _bonus_plans(rows: Sequence[RosterRow], study: StudyConfig, dry_run: bool) -> Any:
-    from teamstudy.recruitment.payments import bonus_plans
-
-    rule = study.recruitment.bonus
-    if rule is None:
-        return f"study {study.id} has no bonus: set recruitment.bonus (measure, per_unit, cap)"
-    return bonus_plans(rows, rule, study.recruitment.review_rules, assume_reviewed=dry_run)
-
-
-def _print_bonus_plan(plans: Any, study: StudyConfig) -> None:
-    rule = study.recruitment.bonus
-    assert rule is not None
-    print(f"teamstudy: dry run, nothing paid; {rule.base} + {rule.per_unit} x {rule.aggregate} of "
-          f"{rule.measure} over {rule.trials} trials, within [{rule.min}, {rule.cap}]:")
-    for p in plans:
-        print(f"bonus    {p.submission.id}  {p.submission.worker_id}  {p.amount}  ({rule.measure} {p.total})")
-    print(f"teamstudy: {len(plans)} bonuses, {sum((p.amount for p in plans), Decimal(0))} in all")
-
-
-def cmd_mturk_bonus(args: argparse.Namespace) -> int:
+def _bonus(args: argparse.Namespace, platform: _Platform) -> int:
     from teamstudy.recruitment.errors import RecruitmentError
-    from teamstudy.recruitment.mturk import pay_bonuses
+    from teamstudy.recruitment.payments import bonus_plans
 
     study = _study(args.study)
     if study is None:
         return 2
+    rule = study.recruitment.bonus
+    if rule is None:
+        return _fail(f"study {study.id} has no bonus: set recruitment.bonus (measure, per_unit, cap)")
     try:
-        found = _mturk_rows(args, study)
+        found = platform.rows(args, study)
         if isinstance(found, str):
             return _fail(found)
         rows, client = found
-        plans = _bonus_plans(rows, study, args.dry_run)
-        if isinstance(plans, str):
-            return _fail(plans)
+        plans = bonus_plans(rows, rule, study.recruitment.review_rules, assume_reviewed=args.dry_run)
         if args.dry_run:
-            _print_bonus_plan(plans, study)
+            print(f"teamstudy: dry run, nothing paid; {rule.base} + {rule.per_unit} x {rule.aggregate} of "
+                  f"{rule.measure} over {rule.trials} trials, within [{rule.min}, {rule.cap}]:")
+            for p in plans:
+                print(f"bonus    {p.submission.id}  {p.submission.worker_id}  {p.amount}  ({rule.measure} {p.total})")
+            print(f"teamstudy: {len(plans)} bonuses, {sum((p.amount for p in plans), Decimal(0))} in all")
             return 0
-        rule = study.recruitment.bonus
-        assert rule is not None
-        outcomes = _ledger_run(lambda ledger: pay_bonuses(client, plans, rule, ledger, study_id=study.id,
-                                                          sandbox=args.sandbox))
+        outcomes = _ledger_run(lambda ledger: platform.pay(
+            client, plans, rule, ledger, study_id=study.id, **_extra(args, platform)))
     except RecruitmentError as exc:
         return _fail(str(exc))
     _print_outcomes(outcomes)
-    paid = [o for o in outcomes if o.status == "paid"]
-    print(f"teamstudy: {len(paid)} bonuses paid ({_where(args)}), "
+    print(f"teamstudy: {sum(o.status == 'paid' for o in outcomes)} bonuses paid{_suffix(args, platform)}, "
           f"{sum(o.status == 'already' for o in outcomes)} already paid, "
-          f"{sum(o.status == 'failed' for o in outcomes)} failed")
-    return 1 if any(o.status == "failed" for o in outcomes) else 0
+          f"{sum(o.status in ('failed', 'unknown') for o in outcomes)} failed or unknown")
+    return 1 if any(o.status in ("failed", "unknown") for o in outcomes) else 0
 
 
 def add_mturk_commands(sub: Any) -> None:
@@ -288,15 +303,15 @@ def add_mturk_commands(sub: Any) -> None:
     p.add_argument("--url", default=None, help="the study URL (https); default: BASE_URL/s/STUDY")
     p.set_defaults(func=cmd_mturk_create_hit)
     for name, func, text in (
-        ("list", cmd_mturk_list, "the HITs' assignments beside our sessions"),
-        ("review", cmd_mturk_review, "approve or reject (recruitment.review) each submitted assignment"),
-        ("bonus", cmd_mturk_bonus, "pay each approved worker the bonus of recruitment.bonus, once"),
+        ("list", _list, "the HITs' assignments beside our sessions"),
+        ("review", _review, "approve or reject (recruitment.review) each submitted assignment"),
+        ("bonus", _bonus, "pay each approved worker the bonus of recruitment.bonus, once"),
     ):
         p = mturk.add_parser(name, help=text)
         common(p)
         p.add_argument("--hit", action="append", default=None,
                        help="a HIT id (repeatable; default: the HITs our sessions came from)")
-        p.set_defaults(func=func)
+        p.set_defaults(func=lambda args, run=func: run(args, _mturk()))
 
 
 # --- Prolific ----------------------------------------------------------------------------------
@@ -326,96 +341,18 @@ def _prolific_rows(args: argparse.Namespace, study: StudyConfig) -> tuple[list[R
 _PROLIFIC_TRANSPORT: Any = None
 
 
-def cmd_prolific_list(args: argparse.Namespace) -> int:
-    from teamstudy.recruitment.errors import RecruitmentError
-
-    study = _study(args.study)
-    if study is None:
-        return 2
-    try:
-        found = _prolific_rows(args, study)
-    except RecruitmentError as exc:
-        return _fail(str(exc))
-    if isinstance(found, str):
-        return _fail(found)
-    if args.dry_run:
-        print("teamstudy: dry run, Prolific not contacted: our Prolific sessions as if each had submitted")
-    _print_roster(found[0])
-    return 0
-
-
-def cmd_prolific_review(args: argparse.Namespace) -> int:
-    from teamstudy.recruitment.errors import RecruitmentError
-    from teamstudy.recruitment.prolific import review
-    from teamstudy.recruitment.review import decisions
-
-    study = _study(args.study)
-    if study is None:
-        return 2
-    rules = study.recruitment.review_rules
-    try:
-        found = _prolific_rows(args, study)
-        if isinstance(found, str):
-            return _fail(found)
-        rows, client = found
-        plan = decisions(rows, rules)
-        if args.dry_run:
-            print(f"teamstudy: dry run, Prolific not contacted; rejecting for: "
-                  f"{', '.join(rules.reject_for) or 'nothing (approve every submission)'}")
-            for d in plan:
-                print(f"{d.action:8} {d.submission.id}  {d.submission.worker_id}  {';'.join(d.grounds)}".rstrip())
-            return 0
-        outcomes = _ledger_run(lambda ledger: review(client, plan, rules, ledger, study_id=study.id))
-    except RecruitmentError as exc:
-        return _fail(str(exc))
-    _print_outcomes(outcomes)
-    print(f"teamstudy: {sum(o.status == 'done' for o in outcomes)} reviewed, "
-          f"{sum(o.status == 'failed' for o in outcomes)} failed")
-    return 1 if any(o.status == "failed" for o in outcomes) else 0
-
-
-def cmd_prolific_bonus(args: argparse.Namespace) -> int:
-    from teamstudy.recruitment.errors import RecruitmentError
-    from teamstudy.recruitment.prolific import pay_bonuses
-
-    study = _study(args.study)
-    if study is None:
-        return 2
-    try:
-        found = _prolific_rows(args, study)
-        if isinstance(found, str):
-            return _fail(found)
-        rows, client = found
-        plans = _bonus_plans(rows, study, args.dry_run)
-        if isinstance(plans, str):
-            return _fail(plans)
-        if args.dry_run:
-            _print_bonus_plan(plans, study)
-            return 0
-        rule = study.recruitment.bonus
-        assert rule is not None
-        outcomes = _ledger_run(lambda ledger: pay_bonuses(client, plans, rule, ledger, study_id=study.id))
-    except RecruitmentError as exc:
-        return _fail(str(exc))
-    _print_outcomes(outcomes)
-    print(f"teamstudy: {sum(o.status == 'paid' for o in outcomes)} bonuses paid, "
-          f"{sum(o.status == 'already' for o in outcomes)} already paid, "
-          f"{sum(o.status in ('failed', 'unknown') for o in outcomes)} failed or unknown")
-    return 1 if any(o.status in ("failed", "unknown") for o in outcomes) else 0
-
-
 def add_prolific_commands(sub: Any) -> None:
     """``teamstudy prolific list|review|bonus``."""
     prolific = sub.add_parser("prolific", help="Prolific").add_subparsers(
         dest="prolific_command", required=True, parser_class=OneLineParser)
     for name, func, text in (
-        ("list", cmd_prolific_list, "the Prolific study's submissions beside our sessions"),
-        ("review", cmd_prolific_review, "approve or reject (recruitment.review) each awaiting submission"),
-        ("bonus", cmd_prolific_bonus, "pay each approved participant the bonus of recruitment.bonus, once"),
+        ("list", _list, "the Prolific study's submissions beside our sessions"),
+        ("review", _review, "approve or reject (recruitment.review) each awaiting submission"),
+        ("bonus", _bonus, "pay each approved participant the bonus of recruitment.bonus, once"),
     ):
         p = prolific.add_parser(name, help=text)
         p.add_argument("study", help="a study id or YAML file")
         p.add_argument("--dry-run", action="store_true", help="print the plan; contact nothing")
         p.add_argument("--prolific-study", action="append", default=None,
                        help="a Prolific study id (repeatable; default: the STUDY_IDs our sessions came with)")
-        p.set_defaults(func=func)
+        p.set_defaults(func=lambda args, run=func: run(args, _prolific()))

@@ -11,7 +11,7 @@ from xml.etree import ElementTree
 from xml.sax.saxutils import escape
 
 from teamstudy.recruitment.errors import InsecureURL, InvalidHitRequest, MTurkError
-from teamstudy.recruitment.payments import BonusPlan, Ledger, Outcome, payment_token
+from teamstudy.recruitment.payments import BonusPlan, Ledger, Outcome, open_action
 from teamstudy.recruitment.review import Decision
 from teamstudy.recruitment.roster import Submission
 from teamstudy.study.schema import Bonus, Review, StudyConfig
@@ -233,15 +233,12 @@ def review(client: Any, decisions: Sequence[Decision], rules: Review, ledger: Le
     out = []
     for d in decisions:
         sub = d.submission
-        token = payment_token(study_id, "mturk", sandbox, sub.id, "review")
-        state = ledger.status_of(token)
+        token, state = open_action(ledger, study_id=study_id, platform="mturk", sandbox=sandbox,
+                                   submission=sub, session_id=d.session_id, kind="review",
+                                   action=d.action, reason=";".join(d.grounds))
         if state is not None and state[0] == "done":
             out.append(Outcome(sub.id, sub.worker_id, d.action, "already"))
             continue
-        if state is None:
-            ledger.begin(token=token, study_id=study_id, session_id=d.session_id, platform="mturk",
-                         sandbox=sandbox, action=d.action, worker_id=sub.worker_id,
-                         assignment_id=sub.id, amount=None, reason=";".join(d.grounds))
         try:
             if d.action == "approve":
                 _call(client, "approve_assignment", "MTurk refused the approval",
@@ -274,16 +271,13 @@ def pay_bonuses(client: Any, plans: Sequence[BonusPlan], rule: Bonus, ledger: Le
     out = []
     for plan in plans:
         sub = plan.submission
-        token = payment_token(study_id, "mturk", sandbox, sub.id, "bonus")
-        state = ledger.status_of(token)
+        token, state = open_action(ledger, study_id=study_id, platform="mturk", sandbox=sandbox,
+                                   submission=sub, session_id=plan.session_id, kind="bonus",
+                                   action="bonus", amount=str(plan.amount), reason=rule.reason)
         if state is not None and state[0] == "paid":
             out.append(Outcome(sub.id, sub.worker_id, "bonus", "already", str(plan.amount)))
             continue
-        if state is None:
-            ledger.begin(token=token, study_id=study_id, session_id=plan.session_id, platform="mturk",
-                         sandbox=sandbox, action="bonus", worker_id=sub.worker_id,
-                         assignment_id=sub.id, amount=str(plan.amount), reason=rule.reason)
-        else:  # an earlier run stopped before it knew: ask MTurk
+        if state is not None:  # an earlier run stopped before it knew: ask MTurk
             listed = _call(client, "list_bonus_payments", "MTurk refused to list bonuses",
                            AssignmentId=sub.id)
             if listed.get("BonusPayments"):

@@ -22,7 +22,7 @@ from teamstudy.recruitment.review import decide
 from teamstudy.recruitment.roster import RosterRow, Submission
 from teamstudy.study.schema import Bonus, Review
 
-__all__ = ["BonusPlan", "Ledger", "Outcome", "bonus_plans", "payment_token"]
+__all__ = ["BonusPlan", "Ledger", "Outcome", "bonus_plans", "open_action", "payment_token"]
 
 
 class Ledger(Protocol):
@@ -49,6 +49,26 @@ def payment_token(study_id: str, platform: str, sandbox: bool, submission_id: st
     where = "sandbox" if sandbox else "production"
     digest = hashlib.sha256(f"{study_id}|{platform}|{where}|{submission_id}|{kind}".encode()).hexdigest()
     return f"ts-{digest[:40]}"
+
+
+def open_action(ledger: Ledger, *, study_id: str, platform: str, sandbox: bool, submission: Submission,
+                session_id: str | None, kind: str, action: str, amount: str | None = None,
+                reason: str = "") -> tuple[str, tuple[str, str | None] | None]:
+    """The action's token and what an earlier run left of it; a first action is recorded
+    ``pending`` here, before the platform is called.
+
+    Returns
+    -------
+    (token, earlier)
+        ``earlier`` is None for a first action, else (status, external id) as an earlier run left it.
+    """
+    token = payment_token(study_id, platform, sandbox, submission.id, kind)
+    earlier = ledger.status_of(token)
+    if earlier is None:
+        ledger.begin(token=token, study_id=study_id, session_id=session_id, platform=platform,
+                     sandbox=sandbox, action=action, worker_id=submission.worker_id,
+                     assignment_id=submission.id, amount=amount, reason=reason)
+    return token, earlier
 
 
 @dataclass(frozen=True)

@@ -17,7 +17,7 @@ from typing import Any
 import httpx
 
 from teamstudy.recruitment.errors import ProlificError
-from teamstudy.recruitment.payments import BonusPlan, Ledger, Outcome, payment_token
+from teamstudy.recruitment.payments import BonusPlan, Ledger, Outcome, open_action
 from teamstudy.recruitment.review import Decision
 from teamstudy.recruitment.roster import Submission
 from teamstudy.study.schema import Bonus, Review
@@ -124,15 +124,12 @@ def review(client: ProlificClient, decisions: Sequence[Decision], rules: Review,
     out: list[Outcome] = []
     todo = []
     for d in decisions:
-        token = payment_token(study_id, "prolific", False, d.submission.id, "review")
-        state = ledger.status_of(token)
+        token, state = open_action(ledger, study_id=study_id, platform="prolific", sandbox=False,
+                                   submission=d.submission, session_id=d.session_id, kind="review",
+                                   action=d.action, reason=";".join(d.grounds))
         if state is not None and state[0] == "done":
             out.append(Outcome(d.submission.id, d.submission.worker_id, d.action, "already"))
             continue
-        if state is None:
-            ledger.begin(token=token, study_id=study_id, session_id=d.session_id, platform="prolific",
-                         sandbox=False, action=d.action, worker_id=d.submission.worker_id,
-                         assignment_id=d.submission.id, amount=None, reason=";".join(d.grounds))
         todo.append((d, token))
     approvals = [(d, t) for d, t in todo if d.action == "approve"]
     if approvals:
@@ -174,14 +171,10 @@ def pay_bonuses(client: ProlificClient, plans: Sequence[BonusPlan], rule: Bonus,
     set_up: dict[str, list[tuple[BonusPlan, str]]] = defaultdict(list)  # by bulk bonus id
     for plan in plans:
         sub = plan.submission
-        token = payment_token(study_id, "prolific", False, sub.id, "bonus")
-        state = ledger.status_of(token)
-        if state is None:
-            ledger.begin(token=token, study_id=study_id, session_id=plan.session_id, platform="prolific",
-                         sandbox=False, action="bonus", worker_id=sub.worker_id, assignment_id=sub.id,
-                         amount=str(plan.amount), reason=rule.reason)
-            state = ("pending", None)
-        status, bulk = state
+        token, earlier = open_action(ledger, study_id=study_id, platform="prolific", sandbox=False,
+                                     submission=sub, session_id=plan.session_id, kind="bonus",
+                                     action="bonus", amount=str(plan.amount), reason=rule.reason)
+        status, bulk = earlier or ("pending", None)
         if status == "paid":
             out.append(Outcome(sub.id, sub.worker_id, "bonus", "already", str(plan.amount)))
         elif status == "paying":
