@@ -115,7 +115,6 @@ def test_dry_runs_plan_from_our_sessions(client, cli_env, tmp_path, capsys) -> N
 def test_prolific_review_and_bonus_end_to_end(client, cli_env, tmp_path, capsys, monkeypatch) -> None:
     from fastapi.testclient import TestClient
 
-    ids = {}
     for pid, sid in (("p1", "S1"), ("p2", "S2")):
         browser = TestClient(client.app)
         r = browser.post("/s/tasc-nav1/start", data={"PROLIFIC_PID": pid, "STUDY_ID": PSTUDY, "SESSION_ID": sid},
@@ -128,7 +127,6 @@ def test_prolific_review_and_bonus_end_to_end(client, cli_env, tmp_path, capsys,
 
     with session_factory(get_settings().database_url)() as db:
         for s in db.scalars(select(StudySession)):
-            ids[s.worker_id] = s.id
             s.status = "completed"
             for t in db.scalars(select(Trial).where(Trial.session_id == s.id)):
                 t.reward = 0.0 if t.practice else 30.0
@@ -152,3 +150,58 @@ def test_prolific_review_and_bonus_end_to_end(client, cli_env, tmp_path, capsys,
     assert out == ["bonus    S1  p1  paid  1.20", "teamstudy: 1 bonuses paid, 0 already paid, 0 failed or unknown"]
     assert main(["prolific", "bonus", study]) == 0  # paid once
     assert capsys.readouterr().out.splitlines()[-1] == "teamstudy: 0 bonuses paid, 1 already paid, 0 failed or unknown"
+
+
+def test_mturk_review_and_bonus_end_to_end(client, cli_env, tmp_path, capsys, monkeypatch) -> None:
+    import boto3
+    from botocore.stub import Stubber
+    from sqlalchemy import select
+
+    from teamstudy.db.engine import session_factory
+    from teamstudy.db.models import Payment, StudySession, Trial
+    from teamstudy.recruitment import mturk
+    from teamstudy.recruitment.payments import payment_token
+    from tests.unit.test_payments import answer
+
+    r = client.post("/api/studies/tasc-nav1/sessions", json={
+        "worker_id": "W1", "platform": "mturk", "assignment_id": "A1", "hit_id": "HIT1"})
+    sid = r.json()["session_id"]
+    with session_factory(get_settings().database_url)() as db:
+        s = db.get(StudySession, sid)
+        s.status, code = "completed", s.completion_code
+        for t in db.scalars(select(Trial).where(Trial.session_id == sid)):
+            t.reward = 5.0 if t.practice else 25.0
+        db.commit()
+    c = boto3.client("mturk", region_name="us-east-1", aws_access_key_id="x", aws_secret_access_key="y")
+    monkeypatch.setattr(mturk, "mturk_client", lambda sandbox: c)
+    study = bonus_study(tmp_path, bonus={"measure": "reward", "per_unit": "0.02", "cap": "1.50"})
+    listed = {"Assignments": [{"AssignmentId": "A1", "WorkerId": "W1", "HITId": "HIT1",
+                               "AssignmentStatus": "Submitted", "Answer": answer(code)}]}
+    query = {"HITId": "HIT1", "MaxResults": 100, "AssignmentStatuses": ["Submitted", "Approved", "Rejected"]}
+    with Stubber(c) as stub:
+        stub.add_response("list_assignments_for_hit", listed, query)
+        stub.add_response("approve_assignment", {}, {"AssignmentId": "A1",
+                                                     "RequesterFeedback": "Thank you for taking part in our study."})
+        assert main(["mturk", "review", study, "--sandbox"]) == 0
+        stub.assert_no_pending_responses()
+    assert capsys.readouterr().out.splitlines() == ["approve  A1  W1  done", "teamstudy: 1 reviewed (sandbox), 0 failed"]
+    listed["Assignments"][0]["AssignmentStatus"] = "Approved"
+    token = payment_token("tasc-nav1", "mturk", True, "A1", "bonus")
+    with Stubber(c) as stub:  # 4 test trials x 25 points x 0.02 = 2.00, capped at 1.50
+        stub.add_response("list_assignments_for_hit", listed, query)
+        stub.add_response("send_bonus", {}, {"WorkerId": "W1", "BonusAmount": "1.50", "AssignmentId": "A1",
+                                             "Reason": "A bonus for your score in the game. Thank you for taking part!",
+                                             "UniqueRequestToken": token})
+        stub.add_response("list_assignments_for_hit", listed, query)  # the rerun: listed, not paid
+        assert main(["mturk", "bonus", study, "--sandbox"]) == 0
+        assert main(["mturk", "bonus", study, "--sandbox"]) == 0
+        stub.assert_no_pending_responses()
+    assert capsys.readouterr().out.splitlines() == [
+        "bonus    A1  W1  paid  1.50", "teamstudy: 1 bonuses paid (sandbox), 0 already paid, 0 failed or unknown",
+        "bonus    A1  W1  already  1.50", "teamstudy: 0 bonuses paid (sandbox), 1 already paid, 0 failed or unknown"]
+    with session_factory(get_settings().database_url)() as db:
+        assert [(p.action, p.status, p.sandbox, p.amount) for p in db.scalars(select(Payment).order_by(Payment.id))] == [
+            ("approve", "done", True, None), ("bonus", "paid", True, "1.50")]
+    assert main(["mturk", "bonus", "tasc-nav1"]) == 2  # the shipped study has no bonus rule
+    assert capsys.readouterr().err.strip() == (
+        "teamstudy: study tasc-nav1 has no bonus: set recruitment.bonus (measure, per_unit, cap)")
