@@ -156,9 +156,12 @@ def _mturk_rows(args: argparse.Namespace, study: StudyConfig) -> tuple[list[Rost
     from teamstudy.recruitment.mturk import list_submissions, mturk_client
     from teamstudy.recruitment.roster import roster
 
-    sessions = _sessions(study, "mturk")
-    if isinstance(sessions, str):
-        return sessions
+    found = _sessions(study, "mturk")
+    if isinstance(found, str):
+        return found
+    # A sandbox HIT is unknown to production and the other way round: each run takes the sessions
+    # of its own side (and those whose entry did not say).
+    sessions = [s for s in found if s.sandbox in (None, args.sandbox)]
     if args.dry_run:
         return roster(_planned(sessions), sessions), None
     hits = args.hit or sorted({s.group_id for s in sessions if s.group_id})

@@ -106,3 +106,15 @@ def test_a_bonus_is_recorded_and_paid_once_across_runs(client, db_url, tmp_path)
     assert [(e["outcome"], e["session_id"], e["platform"], e["worker_id"], e["assignment_id"])
             for e in entries] == [("refused_without_resume_key", s1, "mturk", pseudonym(b"k", "W1"),
                                    pseudonym(b"k", "A9"))]
+
+
+def test_a_sandbox_entry_is_known_as_one(client, db_url) -> None:
+    from fastapi.testclient import TestClient
+
+    for worker, origin in (("WS", "https://workersandbox.mturk.com"), ("WP", "https://www.mturk.com")):
+        r = TestClient(client.app).post("/s/tasc-nav1/start", follow_redirects=False, data={
+            "workerId": worker, "assignmentId": f"A-{worker}", "hitId": "H", "turkSubmitTo": origin})
+        assert r.status_code in (302, 303), r.text
+    with session_factory(db_url)() as db:
+        assert {s.worker_id: s.sandbox for s in payable_sessions(db, "tasc-nav1", "mturk")} == {
+            "WS": True, "WP": False}

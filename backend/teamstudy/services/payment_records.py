@@ -39,6 +39,9 @@ class PayableSession:
     status: str
     reasons: tuple[str, ...]
     trials: tuple[tuple[bool, Mapping[str, float | None]], ...]
+    # MTurk: whether the session came from the worker sandbox (its turkSubmitTo); None when the
+    # entry did not say (and on Prolific).
+    sandbox: bool | None = None
 
 
 def _number(value: object) -> float | None:
@@ -62,7 +65,8 @@ def payable_sessions(db: Session, study_id: str, platform: str) -> list[PayableS
         out.append(PayableSession(
             session_id=s.id, worker_id=s.worker_id, submission_id=params.get(SUBMISSION_PARAM[platform]),
             group_id=params.get(GROUP_PARAM[platform]), completion_code=s.completion_code,
-            status=s.status, reasons=tuple(records.reasons[s.id]), trials=tuple(trials_of[s.id])))
+            status=s.status, reasons=tuple(records.reasons[s.id]), trials=tuple(trials_of[s.id]),
+            sandbox=("workersandbox" in params["turkSubmitTo"]) if params.get("turkSubmitTo") else None))
     return out
 
 
