@@ -33,8 +33,10 @@ def test_create_hit_dry_run_prints_the_request_without_credentials() -> None:
 
 
 @pytest.mark.parametrize("command", ["list", "review", "bonus"])
-def test_every_mturk_command_says_in_one_line_there_are_no_credentials(command: str, migrated) -> None:
-    out = run("mturk", command, "tasc-nav1", "--hit", "HIT1", env={**NO_AWS, **migrated}, unset=AWS_VARIABLES)
+def test_every_mturk_command_says_in_one_line_there_are_no_credentials(command: str, migrated, tmp_path) -> None:
+    # The shipped study has no bonus rule, which bonus says before it looks for credentials.
+    study = bonus_study(tmp_path, bonus={"measure": "reward", "per_unit": "0.01", "cap": "1"})
+    out = run("mturk", command, study, "--hit", "HIT1", env={**NO_AWS, **migrated}, unset=AWS_VARIABLES)
     assert one_line(out).startswith("teamstudy: no AWS credentials: set AWS_ACCESS_KEY_ID and AWS_SECRET_ACCESS_KEY")
 
 
