@@ -37,13 +37,9 @@ def span(x: np.ndarray) -> float:
 def sweep(mdp: TabularMDP, values: np.ndarray, gamma: float) -> tuple[np.ndarray, np.ndarray]:
     """One Bellman sweep: the greedy policy for ``values`` and the backed-up values.
 
-    Equals ``greedy(q_values(mdp, values, gamma))`` bit for bit; the deterministic form works in
-    place on one (S, A) buffer and reads each state's maximum at its argmax (one reduction, not two).
+    Equals ``greedy(q_values(mdp, values, gamma))`` bit for bit; the deterministic form works on
+    the pairs that action 0 does not dominate (``DeterministicMDP.candidates``), in place.
     """
     if isinstance(mdp, DeterministicMDP):
-        q = np.take(values, mdp.next_state)
-        q *= gamma
-        q += mdp.reward
-        policy = q.argmax(axis=1)
-        return policy, q[np.arange(q.shape[0]), policy]
+        return mdp.candidates.greedy(values, gamma)
     return greedy(q_values(mdp, values, gamma))

@@ -8,6 +8,7 @@ action (``P[a][s, s']``).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Union
 
 import numpy as np
@@ -15,7 +16,49 @@ import scipy.sparse as sp
 
 from teamstudy.mdp.errors import MDPError
 
-__all__ = ["DeterministicMDP", "StochasticMDP", "TabularMDP"]
+__all__ = ["Candidates", "DeterministicMDP", "StochasticMDP", "TabularMDP"]
+
+
+@dataclass(frozen=True, eq=False)
+class Candidates:
+    """The pairs of a deterministic MDP that are not dominated by action 0, in row-major order.
+
+    A pair ``(s, a)`` with the successor of ``(s, 0)`` and a lower reward has a lower Q than action
+    0 for every value function (Q differs only by the reward), so it is never a maximizer; the
+    Bellman maximum and its first maximizer over the others are those over the whole row, bit for
+    bit. Action 0 itself is always a candidate, so every state has one. (The tower's illegal moves
+    stay put at a reward far below idle's, which also stays put: 2 of 3 of its pairs go.)
+
+    Attributes
+    ----------
+    state, action, next_state : int arrays (K,)
+    reward : float array (K,)
+    starts : int array (S,)
+        Where each state's candidates begin.
+    """
+
+    state: np.ndarray
+    action: np.ndarray
+    next_state: np.ndarray
+    reward: np.ndarray
+    starts: np.ndarray
+
+    @classmethod
+    def of(cls, next_state: np.ndarray, reward: np.ndarray) -> Candidates:
+        keep = (next_state != next_state[:, :1]) | (reward >= reward[:, :1])
+        state, action = np.nonzero(keep)
+        starts = np.searchsorted(state, np.arange(next_state.shape[0]))
+        return cls(state, action, next_state[state, action], reward[state, action], starts)
+
+    def greedy(self, values: np.ndarray, gamma: float) -> tuple[np.ndarray, np.ndarray]:
+        """The first maximizing action of every state and the maximum of ``R + gamma V[s']``."""
+        q = np.take(values, self.next_state)
+        q *= gamma
+        q += self.reward
+        best = np.maximum.reduceat(q, self.starts)
+        at = np.flatnonzero(q == best[self.state])
+        first = at[np.concatenate(([True], self.state[at[1:]] != self.state[at[:-1]]))]
+        return self.action[first], q[first]
 
 
 @dataclass(frozen=True, eq=False)
@@ -55,6 +98,12 @@ class DeterministicMDP:
     @property
     def n_states(self) -> int:
         return int(self.next_state.shape[0])
+
+    @cached_property
+    def candidates(self) -> Candidates:
+        """The state-action pairs that can be a first maximizer of Q for some values (see
+        ``Candidates``), computed once."""
+        return Candidates.of(self.next_state, self.reward)
 
     @property
     def n_actions(self) -> int:

@@ -11,7 +11,7 @@ from teamstudy.mdp.errors import MDPError
 from teamstudy.mdp.model import DeterministicMDP, StochasticMDP, TabularMDP
 from teamstudy.mdp.solution import Solution
 
-__all__ = ["IMPROVEMENT_TOLERANCE", "evaluate_policy", "improve_policy", "policy_iteration"]
+__all__ = ["DOUBLING_TAIL", "IMPROVEMENT_TOLERANCE", "evaluate_policy", "improve_policy", "policy_iteration"]
 
 #: Relative margin by which another action must beat the current one to replace it. Exact
 #: evaluation leaves rounding noise (~1e-15) on tied actions; without a margin, policy iteration can
@@ -33,8 +33,39 @@ def _policy_matrix(mdp: TabularMDP, policy: np.ndarray) -> sp.csr_matrix:
     return sp.csr_matrix(p_pi)
 
 
+#: Pointer doubling stops once gamma ** (steps summed) is below this: the tail it leaves out,
+#: gamma ** 2^k * V(s_{2^k}), is then under 1e-18 of the largest value, far below a float's
+#: rounding (2.2e-16).
+DOUBLING_TAIL = 1e-18
+
+
+def _doubling_values(mdp: DeterministicMDP, policy: np.ndarray, gamma: float) -> np.ndarray:
+    """V of a policy on a deterministic MDP by pointer doubling on its successor array.
+
+    With ``succ`` the policy's successor of every state and ``acc = R_pi``, after k doublings
+    ``acc[s]`` is the discounted reward of the first 2^k steps from s and ``succ[s]`` the state
+    reached after them: ``acc <- acc + gamma^(2^k) acc[succ]``, ``succ <- succ[succ]``. Every path
+    of a deterministic policy ends in a cycle, so the sum converges as gamma^(2^k) -> 0; k is the
+    first with gamma^(2^k) < DOUBLING_TAIL (9 doublings at gamma 0.9).
+    """
+    rows = np.arange(mdp.n_states)
+    succ = mdp.next_state[rows, policy]
+    acc = mdp.reward[rows, policy].astype(np.float64)
+    factor = gamma
+    while True:
+        acc += factor * acc[succ]
+        factor *= factor
+        if factor < DOUBLING_TAIL:
+            return acc
+        succ = succ[succ]
+
+
 def evaluate_policy(mdp: TabularMDP, policy: np.ndarray, gamma: float) -> np.ndarray:
-    """Exact V of a deterministic policy: solves (I - gamma P_pi) V = R_pi (sparse LU)."""
+    """Exact V of a deterministic policy: on a deterministic MDP by pointer doubling (see
+    ``_doubling_values``: O(S log(1 / (1 - gamma))) gathers); on a stochastic one by solving
+    (I - gamma P_pi) V = R_pi (sparse LU)."""
+    if isinstance(mdp, DeterministicMDP):
+        return _doubling_values(mdp, policy, gamma)
     s_count = mdp.n_states
     r_pi = mdp.reward[np.arange(s_count), policy]
     system = sp.identity(s_count, format="csc") - gamma * _policy_matrix(mdp, policy).tocsc()
@@ -44,11 +75,15 @@ def evaluate_policy(mdp: TabularMDP, policy: np.ndarray, gamma: float) -> np.nda
 def improve_policy(mdp: TabularMDP, policy: np.ndarray, values: np.ndarray, gamma: float) -> np.ndarray:
     """The greedy policy for ``values`` (first maximizer), keeping the current action wherever it
     is within IMPROVEMENT_TOLERANCE of the best."""
-    q = q_values(mdp, values, gamma)
-    improved = q.argmax(axis=1)
-    rows = np.arange(q.shape[0])
-    best = q[rows, improved]
-    keep = q[rows, policy] >= best - IMPROVEMENT_TOLERANCE * np.maximum(1.0, np.abs(best))
+    rows = np.arange(mdp.n_states)
+    if isinstance(mdp, DeterministicMDP):  # over the undominated pairs only, as bellman.sweep
+        improved, best = mdp.candidates.greedy(values, gamma)
+        current = gamma * values[mdp.next_state[rows, policy]] + mdp.reward[rows, policy]
+    else:
+        q = q_values(mdp, values, gamma)
+        improved = q.argmax(axis=1)
+        best, current = q[rows, improved], q[rows, policy]
+    keep = current >= best - IMPROVEMENT_TOLERANCE * np.maximum(1.0, np.abs(best))
     return np.where(keep, policy, improved)
 
 
@@ -73,7 +108,8 @@ def policy_iteration(
 
     Notes
     -----
-    Each iteration is one sparse solve plus an O(S A) improvement step.
+    Each iteration is one evaluation (pointer doubling on a deterministic MDP, a sparse solve on
+    a stochastic one) plus an O(S A) improvement step.
     """
     if not 0.0 < gamma < 1.0:
         raise MDPError(f"policy iteration needs gamma in (0, 1), got {gamma}")

@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from teamstudy.mdp import DeterministicMDP, policy_iteration, value_iteration
+from teamstudy.mdp.policy_iteration import evaluate_policy
 from tests.unit.mdp.cases import navigation_mdps, random_deterministic, random_stochastic
 from tests.unit.mdp.test_value_iteration import assert_policy_tie_aware
 
@@ -54,3 +55,36 @@ def test_policy_and_value_iteration_agree_on_navigation() -> None:
         exact = policy_iteration(mdp).values
         approx = value_iteration(mdp).values
         assert np.abs(exact - approx).max() < 0.01  # value iteration is epsilon-optimal
+
+
+@pytest.mark.parametrize("next_state, reward, gamma, expected", [
+    # A chain into a self-loop: V2 = 3 / (1 - 0.5) = 6, V1 = 2 + 0.5 * 6 = 5, V0 = 1 + 0.5 * 5 = 3.5.
+    ([[1], [2], [2]], [[1.0], [2.0], [3.0]], 0.5, [3.5, 5.0, 6.0]),
+    # A 2-cycle: V0 = 1 + 0.5 V1, V1 = 0.5 V0, so V0 = 1 / 0.75 = 4/3 and V1 = 2/3.
+    ([[1], [0]], [[1.0], [0.0]], 0.5, [4 / 3, 2 / 3]),
+    # A 3-cycle at gamma 0.9 (V0 = (1 + 0.9 * 2 + 0.81 * 3) / (1 - 0.729) = 5.23 / 0.271).
+    ([[1], [2], [0]], [[1.0], [2.0], [3.0]], 0.9, [5.23 / 0.271, (2 + 0.9 * 3 + 0.81 * 1) / 0.271, (3 + 0.9 * 1 + 0.81 * 2) / 0.271]),
+])
+def test_pointer_doubling_evaluates_by_hand(next_state, reward, gamma, expected) -> None:
+    mdp = DeterministicMDP(np.array(next_state), np.array(reward))
+    values = evaluate_policy(mdp, np.zeros(mdp.n_states, dtype=np.int64), gamma)
+    assert np.allclose(values, expected, rtol=1e-13, atol=0)
+
+
+@pytest.mark.parametrize("seed", range(20))
+def test_undominated_pairs_give_the_dense_argmax_bit_for_bit(seed: int) -> None:
+    """Bellman's maximum and first maximizer over the pairs action 0 does not dominate equal the
+    whole row's, ties included (small integer rewards and successors make many)."""
+    rng = np.random.default_rng(seed)
+    s, a = int(rng.integers(2, 40)), int(rng.integers(1, 9))
+    next_state = rng.integers(0, min(s, 4), (s, a))
+    next_state[:, 1::2] = next_state[:, :1]  # many pairs share action 0's successor
+    reward = rng.integers(-3, 3, (s, a)).astype(float)
+    mdp = DeterministicMDP(next_state, reward)
+    values = rng.integers(-5, 5, s).astype(float)
+    q = reward + 0.9 * values[next_state]
+    policy, best = mdp.candidates.greedy(values, 0.9)
+    assert np.array_equal(policy, q.argmax(axis=1))
+    assert np.array_equal(best, q.max(axis=1))
+    dense = DeterministicMDP(next_state, reward).to_stochastic()
+    assert np.array_equal(policy_iteration(mdp, gamma=0.9).policy, policy_iteration(dense, gamma=0.9).policy)

@@ -42,17 +42,15 @@ def heuristics(space: StateSpace, spec: TowerSpec, goal: str) -> np.ndarray:
 
 
 def goal_mdp(space: StateSpace, spec: TowerSpec, goal: str) -> DeterministicMDP:
-    transitions = space.transitions
-    n_states, n_actions = transitions.shape
+    """Tower ``goal``'s MDP; the successors every goal shares (``StateSpace.successors``) are
+    copied, then the goal's own row is pointed at the terminal."""
     terminal = space.terminal
-    rows = np.arange(n_states)[:, None]
-    illegal = transitions < 0
-    next_state = np.where(illegal, rows, transitions)
-    rewards = state_rewards(space, spec, goal)
-    reward = np.where(illegal, ILLEGAL_MOVE_REWARD, rewards[:, None])
     at_goal = space.tower_index(spec.tower(goal))
+    next_state = space.successors.copy()
     next_state[at_goal, :] = terminal
+    reward = np.empty(next_state.shape)
+    reward[:terminal] = state_rewards(space, spec, goal)[:, None]
+    np.putmask(reward[:terminal], space.illegal, ILLEGAL_MOVE_REWARD)
+    reward[terminal] = 0.0
     reward[at_goal, :] = spec.goal_reward
-    next_state = np.vstack([next_state, np.full((1, n_actions), terminal)])
-    reward = np.vstack([reward, np.zeros((1, n_actions))])
     return DeterministicMDP(next_state, reward)

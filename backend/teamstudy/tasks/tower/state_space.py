@@ -141,5 +141,22 @@ class StateSpace:
                 out[rows, 1 + len(MOVES) * b + m] = np.searchsorted(codes, shifted)
         return out
 
+    @cached_property
+    def illegal(self) -> np.ndarray:
+        """(S, 1 + 4n) bool: where an action is illegal (``transitions`` is -1)."""
+        return self.transitions < 0
+
+    @cached_property
+    def successors(self) -> np.ndarray:
+        """(S + 1, 1 + 4n) the successor of every action with an illegal one staying put, and a
+        last row for the terminal state, whose every action stays there: what every goal's MDP
+        shares (goal_mdp points its goal's row at the terminal)."""
+        out = np.empty((self.n_states + 1, self.transitions.shape[1]), dtype=np.int64)
+        out[:-1] = self.transitions
+        rows = np.broadcast_to(np.arange(self.n_states)[:, None], self.transitions.shape)
+        np.copyto(out[:-1], rows, where=self.illegal)
+        out[-1] = self.terminal
+        return out
+
     def tower_index(self, order: tuple[int, ...]) -> int:
         return self.index(TowerState(tuple(order), frozenset()))
