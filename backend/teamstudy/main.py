@@ -22,7 +22,7 @@ from teamstudy.api.security_headers import SecurityHeadersMiddleware
 from teamstudy.api.templating import FRONTEND, templates
 from teamstudy.core.settings import Settings, get_settings
 from teamstudy.services.catalog import StudyCatalog
-from teamstudy.services.errors import NotFound, ServiceError, TurnedAway
+from teamstudy.services.errors import NotFound, ServiceError, StudyUnavailable, TurnedAway
 
 __all__ = ["create_app"]
 
@@ -138,6 +138,10 @@ def create_app(settings: Settings | None = None, catalog: StudyCatalog | None = 
         if isinstance(exc, TurnedAway):
             return _error(request, exc.status_code, exc.message, template="turned_away.html",
                           heading=exc.heading)
+        if isinstance(exc, StudyUnavailable):  # full or paused: a page that explains, not an error
+            headers = {"Retry-After": str(exc.retry_after)} if exc.retry_after else None
+            return _error(request, exc.status_code, exc.message, template="study_unavailable.html",
+                          heading=exc.heading, headers=headers)
         # A session not found is no place to go back to.
         return _error(request, exc.status_code, exc.message, state=exc.state,
                       session_known=not isinstance(exc, NotFound))

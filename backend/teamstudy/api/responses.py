@@ -29,12 +29,14 @@ WHY = {
     403: "not allowed: a field that belongs to the server, a worker who already took part, a "
          "closed researcher side, or a form posted from another website",
     404: "no such study or session",
+    410: "the study is full: every cell has its target of included participants; it takes nobody new",
     409: "the request does not fit the session's state (a retried or stale step); the reply holds "
          "the current state",
     413: "the body is larger than the server accepts",
     422: "invalid input: a field is missing, too long, holds a control character, or is not allowed",
     429: "too many failed logins from this address; try again later",
-    503: "the database was busy (a lock not granted in time); nothing was stored: try again",
+    503: "the database was busy (a lock not granted in time), or the study is paused or its places "
+         "are all held by participants under way (Retry-After says when to try); nothing was stored",
 }
 HTML = {"text/html": {"schema": {"type": "string"}}}
 

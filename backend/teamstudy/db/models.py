@@ -21,7 +21,8 @@ from sqlalchemy.orm import DeclarativeBase, Mapped, mapped_column
 from teamstudy.core.clock import utcnow
 
 __all__ = [
-    "Base", "ConfigSnapshot", "EntryLog", "Prediction", "Response", "Step", "StudySession", "Trial"]
+    "Base", "ConfigSnapshot", "EntryLog", "Prediction", "Response", "Step", "StudySession", "StudyState",
+    "Trial"]
 
 
 class Base(DeclarativeBase):
@@ -66,6 +67,11 @@ class StudySession(Base):
     entry_params: Mapped[dict[str, Any]]
     created_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow)
     finished_at: Mapped[datetime | None] = mapped_column(DateTime(timezone=True), nullable=True)
+    # The exclusion rules' verdict, stored when the session completes (services/exclusions.py,
+    # record_exclusions): assignment counts included completions against ``per_cell``. NULL while
+    # the session runs, and for sessions completed before the column existed.
+    exclusion_reasons: Mapped[list[Any] | None] = mapped_column(JSON, nullable=True)
+    included: Mapped[bool | None] = mapped_column(Boolean, nullable=True)
 
 
 class Trial(Base):
@@ -172,3 +178,17 @@ class EntryLog(Base):
     session_id: Mapped[str | None] = mapped_column(String(36), nullable=True)
     params: Mapped[dict[str, Any]]
     created_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow)
+
+
+class StudyState(Base):
+    """Whether the researcher paused a study (no new participants; those under way go on).
+
+    A study without a row is open. Full is not stored: it is computed from the sessions
+    (services/availability.py), so a lapsed lease or an excluded completion reopens a place.
+    """
+
+    __tablename__ = "study_states"
+
+    study_id: Mapped[str] = mapped_column(String(100), primary_key=True)
+    paused: Mapped[bool] = mapped_column(Boolean, default=False)
+    changed_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow)

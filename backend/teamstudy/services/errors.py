@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import Any
 
-__all__ = ["Conflict", "Forbidden", "InvalidRequest", "NotFound", "ServiceError", "TurnedAway"]
+__all__ = ["Conflict", "Forbidden", "InvalidRequest", "NotFound", "ServiceError", "StudyUnavailable", "TurnedAway"]
 
 
 class ServiceError(Exception):
@@ -47,3 +47,42 @@ class Forbidden(ServiceError):
     """The request sets something this client may not (a field that belongs to the server)."""
 
     status_code = 403
+
+
+class StudyUnavailable(ServiceError):
+    """A study that takes no new participant now: every cell has its target of included
+    participants (``full``, 410 Gone: for good), every place left is held by a participant under
+    way (``held``, 503 with Retry-After: a place may free up), or the researcher paused it
+    (``paused``, 503 with Retry-After). Participants already under way are never refused."""
+
+    status_code = 410
+
+    def __init__(self, reason: str, message: str, heading: str, status_code: int,
+                 retry_after: int | None = None) -> None:
+        super().__init__(message)
+        self.reason = reason
+        self.heading = heading
+        self.status_code = status_code
+        self.retry_after = retry_after
+
+    @classmethod
+    def full(cls, title: str) -> StudyUnavailable:
+        return cls("full", f"“{title}” has all the participants it needs, so it has closed. Thank "
+                   "you for your interest! Nothing was started and nothing is recorded about you. "
+                   "If you came from Mechanical Turk or Prolific, please return the task.",
+                   "This study is full", 410)
+
+    @classmethod
+    def held(cls, title: str) -> StudyUnavailable:
+        return cls("held", f"Every place in “{title}” is taken by a participant who is taking "
+                   "part right now. A place may free up if one of them stops: please try again "
+                   "later (in half an hour or so). Nothing was started and nothing is recorded "
+                   "about you.", "This study is full for now", 503, retry_after=1800)
+
+    @classmethod
+    def paused(cls, title: str) -> StudyUnavailable:
+        return cls("paused", f"The researcher has paused “{title}” for a while, so it cannot "
+                   "be started just now. Please try again later. Nothing was started and "
+                   "nothing is recorded about you. If you came from Mechanical Turk or Prolific "
+                   "and cannot wait, please return the task.",
+                   "This study is paused", 503, retry_after=3600)

@@ -11,6 +11,10 @@ Rules (each can be switched off in the study's ``exclusions``):
 - ``final_prediction_wrong`` (nav 2): the last goal prediction of a test trial was wrong;
 - ``too_many_moves`` (tower): more than the limit of participant moves on a test trial.
 
+The verdict is also computed, and stored on the session (``exclusion_reasons``, ``included``),
+the moment a session completes (``record_exclusions``): assignment fills ``per_cell`` with
+included completions only. The export recomputes it from the same records, so both agree.
+
 A post-test section's page counts as a questionnaire page for the three questionnaire rules (the
 same kind of statements on a scale, asked once after the conditions).
 """
@@ -20,14 +24,17 @@ from __future__ import annotations
 from collections import defaultdict
 from collections.abc import Iterable
 
+from sqlalchemy import select
+from sqlalchemy.orm import Session
+
 from teamstudy.core.worker_identity import worker_key
-from teamstudy.db.models import Prediction, Response, StudySession, Trial
+from teamstudy.db.models import ConfigSnapshot, Prediction, Response, StudySession, Trial
 from teamstudy.study.assignment import level_of
 from teamstudy.study.level_view import level_config
 from teamstudy.study.page_plan import likert_form
 from teamstudy.study.schema import StudyConfig
 
-__all__ = ["exclusion_reasons"]
+__all__ = ["exclusion_reasons", "record_exclusions"]
 
 
 def exclusion_reasons(
@@ -102,3 +109,44 @@ def exclusion_reasons(
             reasons.append("too_many_moves")
         out[s.id] = reasons
     return out
+
+
+def record_exclusions(db: Session, session: StudySession) -> list[str]:
+    """Compute a just-completed session's exclusion reasons and store them on it (not committed:
+    the caller commits with the move or page that completed it).
+
+    The worker's other sessions in the study's group are read too, for ``repeat_session``; nothing
+    else of theirs is needed.
+
+    Parameters
+    ----------
+    db
+        The caller's transaction, holding the session's row lock.
+    session
+        A session whose status is ``completed``.
+
+    Returns
+    -------
+    list[str]
+        The reasons (empty: the session is included).
+    """
+    db.flush()  # the completing page's answers and the last trial's measures are part of it
+    others: list[StudySession] = []
+    if session.worker_id:
+        others = [s for s in db.scalars(select(StudySession).where(
+            StudySession.study_group == session.study_group, StudySession.platform == session.platform,
+            StudySession.worker_id == session.worker_id, StudySession.id != session.id))]
+    sessions = [session, *others]
+    hashes = {s.config_hash for s in sessions}
+    configs = {c.hash: StudyConfig.from_snapshot(c.config)
+               for c in db.scalars(select(ConfigSnapshot).where(ConfigSnapshot.hash.in_(hashes)))}
+    mine = [Response.session_id == session.id]
+    reasons = exclusion_reasons(
+        sessions, configs,
+        db.scalars(select(Response).where(*mine).order_by(Response.page_index, Response.id)),
+        db.scalars(select(Trial).where(Trial.session_id == session.id).order_by(Trial.trial_index)),
+        db.scalars(select(Prediction).where(Prediction.session_id == session.id)),
+    )[session.id]
+    session.exclusion_reasons = reasons
+    session.included = not reasons
+    return reasons

@@ -1,14 +1,27 @@
-"""Live progress of each study for the researcher: cells, active sessions, exclusions."""
+"""Live progress of each study for the researcher: per cell, who is included, excluded (and
+why), active (holding a place with a live lease) or still running with a lapsed lease.
+
+A session under way is not excluded: it is counted as running, never under ``not_completed``
+(that reason is the export's, for sessions that never finished). A completed session's reasons
+are the verdict stored when it completed (services/exclusions.py), or recomputed for one stored
+before the verdict was.
+
+Simulated sessions are left out unless asked for; with them, the figures count both, and
+``simulated`` says how many of the sessions are simulated. The study's state (open, paused, full,
+held) always counts real participants only, as assignment does.
+"""
 
 from __future__ import annotations
 
-from datetime import timedelta
+from collections import Counter
+from datetime import datetime, timedelta
 from typing import Any
 
 from sqlalchemy.orm import Session
 
 from teamstudy.db.models import StudySession
 from teamstudy.core.clock import utcnow
+from teamstudy.services.availability import availability
 from teamstudy.services.catalog import StudyCatalog
 from teamstudy.services.records import load_records
 from teamstudy.study.assignment import design_cells
@@ -16,40 +29,72 @@ from teamstudy.study.assignment import design_cells
 __all__ = ["study_progress"]
 
 
+def _aware(moment: datetime, like: datetime) -> datetime:
+    """SQLite gives back naive datetimes (stored in UTC)."""
+    return moment if moment.tzinfo else moment.replace(tzinfo=like.tzinfo)
+
+
 def study_progress(db: Session, catalog: StudyCatalog, *, include_simulated: bool = False) -> list[dict[str, Any]]:
+    """Each study's progress, in the catalog's order.
+
+    Returns
+    -------
+    list[dict]
+        Per study: ``id``, ``title``, ``design``, ``state`` (open, paused, full or held),
+        ``paused``, ``target`` (per cell), ``lease_minutes``, ``sessions`` and ``simulated`` (how many are simulated),
+        ``cells`` (per cell: ``included``, ``excluded``, ``excluded_reasons``, ``completed``,
+        ``active``, ``away``, ``running``, ``target``), ``active`` (the sessions holding a lease,
+        with where they are), ``exclusions`` (reason: count over completed sessions) and
+        ``running`` (sessions under way, lease live or not).
+    """
     out = []
+    now = utcnow()
     for study in catalog.studies.values():
         records = load_records(db, study_id=study.id, simulated=None if include_simulated else False)
         sessions = list(records.sessions.values())
-        reasons = records.reasons
-        cutoff = utcnow() - timedelta(minutes=study.assignment.lease_minutes)
+        cutoff = now - timedelta(minutes=study.assignment.lease_minutes)
 
         def seen(s: StudySession) -> bool:
-            last = s.last_seen_at if s.last_seen_at.tzinfo else s.last_seen_at.replace(tzinfo=cutoff.tzinfo)
-            return last >= cutoff
+            return _aware(s.last_seen_at, cutoff) >= cutoff
+
+        def reasons_of(s: StudySession) -> list[str]:
+            stored = s.exclusion_reasons
+            return list(stored) if stored is not None else records.reasons.get(s.id, [])
 
         rows = []
+        all_reasons: Counter[str] = Counter()
         for cell in design_cells(study):
-            key = cell.key
-            mine = [s for s in sessions if s.cell == key]
+            mine = [s for s in sessions if s.cell == cell.key]
             completed = [s for s in mine if s.status == "completed"]
+            excluded = [s for s in completed if reasons_of(s)]
+            reasons: Counter[str] = Counter(r for s in excluded for r in reasons_of(s))
+            all_reasons.update(reasons)
+            running = [s for s in mine if s.status == "active"]
+            active = sum(1 for s in running if seen(s))
             rows.append({
-                "cell": key,
-                "completed": len(completed),
-                "active": sum(1 for s in mine if s.status == "active" and seen(s)),
-                "included": sum(1 for s in completed if not reasons.get(s.id)),
+                "cell": cell.key,
                 "target": study.assignment.per_cell,
+                "completed": len(completed),
+                "included": len(completed) - len(excluded),
+                "excluded": len(excluded),
+                "excluded_reasons": dict(sorted(reasons.items())),
+                "active": active,
+                "away": len(running) - active,
+                "running": len(running),
             })
-        active = [
+        active_now = [
             {"session_id": s.id, "cell": s.cell, "page": s.pages[s.page_index]["kind"],
-             "trial": s.current_trial, "last_seen_at": s.last_seen_at.isoformat()}
+             "trial": s.current_trial, "last_seen_at": _aware(s.last_seen_at, now).isoformat(),
+             "simulated": s.simulated}
             for s in sessions if s.status == "active" and seen(s)
         ]
-        excluded: dict[str, int] = {}
-        for r in reasons.values():
-            for reason in r:
-                excluded[reason] = excluded.get(reason, 0) + 1
-        out.append({"id": study.id, "title": study.title, "design": study.design, "sessions": len(sessions),
-                    "cells": rows, "active": active, "exclusions": excluded})
+        state = availability(db, study)
+        out.append({
+            "id": study.id, "title": study.title, "design": study.design, "state": state.state,
+            "paused": state.paused, "target": study.assignment.per_cell,
+            "lease_minutes": study.assignment.lease_minutes, "sessions": len(sessions),
+            "simulated": sum(1 for s in sessions if s.simulated), "cells": rows, "active": active_now,
+            "running": sum(r["running"] for r in rows), "exclusions": dict(sorted(all_reasons.items())),
+        })
     db.rollback()
     return out

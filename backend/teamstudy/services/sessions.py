@@ -22,8 +22,10 @@ from teamstudy.core.worker_identity import PLATFORMS
 from teamstudy.db.models import ConfigSnapshot, EntryLog, StudySession, Trial
 from teamstudy.services import flow
 from teamstudy.services.assignment import assign_cell, lock_study
+from teamstudy.services.availability import refuse_if_paused
 from teamstudy.services.catalog import StudyCatalog, snapshot_of
-from teamstudy.services.errors import Conflict, InvalidRequest, NotFound, TurnedAway
+from teamstudy.services.errors import Conflict, InvalidRequest, NotFound, StudyUnavailable, TurnedAway
+from teamstudy.services.exclusions import record_exclusions
 from teamstudy.services.session_view import session_view
 from teamstudy.services.trial_play import play_of, set_measures, store_play
 from teamstudy.study.assignment import cell_key
@@ -138,6 +140,24 @@ def _enter_as_known_worker(
     raise TurnedAway(ALREADY_STARTED, heading=ALREADY_STARTED_HEADING)
 
 
+def _choose_cell(db: Session, study: StudyConfig, names: list[str], rng: np.random.Generator, *,
+                 condition: str | None, simulated: bool) -> tuple[list[str], str | None]:
+    """The new session's condition order and level: the least-filled cell with room, or the
+    pilot's ``condition`` (its order; the least-filled level for it)."""
+    level: str | None = None
+    if condition is None:
+        cell = assign_cell(db, study, rng, simulated=simulated)
+        return list(cell.order), cell.level
+    if study.design == "between":
+        order = [condition]
+    else:
+        k = names.index(condition)
+        order = names[k:] + names[:k]
+    if study.between_factor is not None:
+        level = assign_cell(db, study, rng, simulated=simulated, order=tuple(order)).level
+    return order, level
+
+
 def create_session(
     db: Session,
     catalog: StudyCatalog,
@@ -164,6 +184,10 @@ def create_session(
     only with that session's ``resume_token`` (the cookie) or the platform ids of the entry that
     created it (``Platform.resume_key``); any other entry with that worker id is refused with TurnedAway
     and logged, and the existing session is left as it was.
+
+    A new real participant of a paused or full study is refused with StudyUnavailable (logged in
+    the entry log as ``study_paused``, ``study_full`` or ``study_held``); simulated sessions never
+    are (services/assignment.py).
     """
     study = catalog.studies.get(study_id)
     if study is None:
@@ -176,20 +200,18 @@ def create_session(
                                          params=entry_params or {}, resume_token=resume_token)
         if resumed is not None:
             return resumed
-    seed = new_seed(48) if seed is None else int(seed)
-    rng = np.random.default_rng(seed)
-    level: str | None = None
-    if condition is None:
-        cell = assign_cell(db, study, rng, simulated=simulated)
-        order, level = list(cell.order), cell.level
-    else:
-        if study.design == "between":
-            order = [condition]
-        else:
-            k = names.index(condition)
-            order = names[k:] + names[:k]
-        if study.between_factor is not None:
-            level = assign_cell(db, study, rng, simulated=simulated, order=tuple(order)).level
+    try:
+        if not simulated:  # a participant under way resumed above, whatever the study's state
+            refuse_if_paused(db, study)
+        seed = new_seed(48) if seed is None else int(seed)
+        rng = np.random.default_rng(seed)
+        order, level = _choose_cell(db, study, names, rng, condition=condition, simulated=simulated)
+    except StudyUnavailable as exc:
+        db.rollback()
+        db.add(EntryLog(study_id=study.id, worker_id=worker_id, outcome=f"study_{exc.reason}",
+                        session_id=None, params=entry_params or {}))
+        db.commit()
+        raise
     digest = catalog.hashes[study_id]
     runtime = catalog.runtime_for_loaded(study_id)
     if db.get(ConfigSnapshot, digest) is None:
@@ -310,6 +332,13 @@ def _finish_trial(db: Session, session: StudySession, runtime: StudyRuntime, tri
     page = session.pages[session.page_index]
     if page["kind"] == "trials" and trial.trial_index == page["trials"][-1]:
         flow.advance(session)
+    _record_if_completed(db, session)
+
+
+def _record_if_completed(db: Session, session: StudySession) -> None:
+    """A session that has just completed gets its exclusion verdict, in the same transaction."""
+    if session.status == "completed" and session.included is None:
+        record_exclusions(db, session)
 
 
 def _commit_or_conflict(db: Session, catalog: StudyCatalog, session_id: str, message: str) -> None:
@@ -421,5 +450,6 @@ def submit_page(
     """A consent, instructions, questionnaire, post-test, post-study or demographics page, submitted."""
     session, runtime, conflict = _open(db, catalog, session_id)
     flow.record_answers(db, session, runtime.config_for_cell(session.cell), page_index, answers, conflict)
+    _record_if_completed(db, session)
     _commit_or_conflict(db, catalog, session_id, f"page {page_index} was already submitted")
     return get_session_view(db, catalog, session_id)

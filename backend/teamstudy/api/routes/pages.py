@@ -23,7 +23,8 @@ from teamstudy.core.worker_identity import PLATFORMS, normalized_id
 from teamstudy.db.models import StudySession
 from teamstudy.core.clock import utcnow
 from teamstudy.services import flow, sessions
-from teamstudy.services.errors import Conflict, InvalidRequest, NotFound
+from teamstudy.services.availability import availability
+from teamstudy.services.errors import Conflict, InvalidRequest, NotFound, StudyUnavailable
 from teamstudy.study.page_plan import likert_form
 from teamstudy.study.teammates import preference_choices, teammates
 
@@ -102,7 +103,7 @@ def _resume_token(request: Request, study_id: str) -> str | None:
 
 @router.get("/s/{study_id}", response_class=HTMLResponse,
             responses={**html_page("the study's landing page (or an MTurk preview)"),
-                       **redirect("the resume cookie's session"), **page_errors(404)})
+                       **redirect("the resume cookie's session"), **page_errors(404, 410, 503)})
 def landing(request: Request, study_id: str, db: DbDep, catalog: CatalogDep,
             settings: SettingsDep) -> Response:
     study = catalog.studies.get(study_id)
@@ -111,7 +112,10 @@ def landing(request: Request, study_id: str, db: DbDep, catalog: CatalogDep,
     query = request.query_params
     wrong_device = device_of(request) not in study.devices
     if query.get("assignmentId") == PREVIEW:
-        return templates.TemplateResponse(request, "preview.html", {"study": study, "wrong_device": wrong_device})
+        state = availability(db, study)
+        db.rollback()
+        return templates.TemplateResponse(request, "preview.html", {"study": study, "wrong_device": wrong_device,
+                                                                    "unavailable": state.state if not state.takes_participants else ""})
     params = _entry_params(query, settings)
     token = _resume_token(request, study_id)
     if token:
@@ -125,9 +129,25 @@ def landing(request: Request, study_id: str, db: DbDep, catalog: CatalogDep,
         db.rollback()  # end the read transaction now (on SQLite it holds the write lock)
         if resume:
             return RedirectResponse(f"/play/{resume}", status_code=303)
+    state = availability(db, study)
+    db.rollback()
+    if not state.takes_participants:  # after the cookie: a participant under way goes on
+        return _unavailable(request, study, state.refusal(study))
     if wrong_device:  # before consent, and before any session exists
         return _use_a_computer(request, study)
     return templates.TemplateResponse(request, "landing.html", {"study": study, "params": params})
+
+
+def _unavailable(request: Request, study: Any, refusal: StudyUnavailable) -> Response:
+    """The page of a study that takes nobody now (full, or paused): it says why, what to do, and
+    links on; a paused study's link can be tried again later."""
+    links = [{"href": f"/s/{study.id}", "label": "Try again"}] if refusal.retry_after else []
+    links.append({"href": "/", "label": "The studies on this server"})
+    headers = {"Retry-After": str(refusal.retry_after)} if refusal.retry_after else None
+    return templates.TemplateResponse(
+        request, "study_unavailable.html",
+        {"heading": refusal.heading, "message": refusal.message, "links": links},
+        status_code=refusal.status_code, headers=headers)
 
 
 def _use_a_computer(request: Request, study: Any, status_code: int = 200) -> Response:
@@ -147,7 +167,7 @@ def start_opened(request: Request, study_id: str) -> Response:
 
 
 @router.post("/s/{study_id}/start", response_class=RedirectResponse, status_code=303,
-             responses={**redirect("the new (or resumed) session's page"), **page_errors(400, 403, 404)})
+             responses={**redirect("the new (or resumed) session's page"), **page_errors(400, 403, 404, 410, 503)})
 async def start(request: Request, study_id: str, db: DbDep, catalog: CatalogDep,
                 settings: SettingsDep) -> Response:
     # Only reading the form is asynchronous: the database work runs in the thread pool, so that a

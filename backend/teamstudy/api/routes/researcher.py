@@ -8,6 +8,11 @@ within the window and the address is locked out with 429.
 The cookie is ``<issued_at>.<HMAC-SHA256 keyed by the token over issued_at>``: it expires after
 ``login_cookie_hours`` even if the browser keeps it, and changing the token revokes every cookie.
 It is ``HttpOnly``, ``SameSite=Strict``, and ``Secure`` when the site is served over https.
+
+The dashboard pauses and reopens a study (a POST, refused from another site's page like every
+POST); its figures refresh in place from ``/researcher/progress``; a toggle shows or hides the
+simulated participants, and its downloads follow the toggle (real participants only by default,
+the API's download too).
 """
 
 from __future__ import annotations
@@ -23,6 +28,7 @@ from pathlib import Path
 from typing import Annotated, Any
 
 from fastapi import APIRouter, Depends, Form, HTTPException, Query, Request
+from fastapi import Path as PathParam
 from fastapi.responses import HTMLResponse, RedirectResponse, Response
 
 from teamstudy.api.deps import CatalogDep, DbDep, SettingsDep
@@ -30,6 +36,8 @@ from teamstudy.api.login_throttle import LoginThrottle
 from teamstudy.api.responses import api_errors, html_page, page_errors, redirect, zip_file
 from teamstudy.api.templating import templates
 from teamstudy.core.settings import Settings
+from teamstudy.services.availability import availability, set_paused
+from teamstudy.services.errors import NotFound
 from teamstudy.services.export import export_zip
 from teamstudy.services.progress import study_progress
 
@@ -187,25 +195,64 @@ def logout(request: Request) -> Response:
     return response
 
 
+Simulated = Annotated[bool, Query(description="include simulated participants (the dashboard's toggle)")]
+
+
 @router.get("/researcher/", response_class=HTMLResponse,
             responses={**html_page("each study's progress"), **redirect("not logged in: the login form"), **PAGE})
-def dashboard(request: Request, _: PageAuth, db: DbDep, catalog: CatalogDep) -> Response:
-    return templates.TemplateResponse(request, "researcher.html", {"studies": study_progress(db, catalog)})
+def dashboard(request: Request, _: PageAuth, db: DbDep, catalog: CatalogDep, simulated: Simulated = False) -> Response:
+    """The dashboard: each study's progress, its pause or reopen button, the downloads; simulated
+    participants shown or not (``?simulated=1``), and the downloads follow."""
+    return templates.TemplateResponse(request, "researcher.html", {
+        "studies": study_progress(db, catalog, include_simulated=simulated), "simulated": simulated})
 
 
-def _zip(db: Any, settings: Settings, study: str | None) -> Response:
+@router.get("/researcher/progress", response_class=HTMLResponse,
+            responses={**html_page("the dashboard's figures, as an HTML fragment (its auto-refresh)"),
+                       **redirect("not logged in: the login form"), **PAGE})
+def progress_fragment(request: Request, _: PageAuth, db: DbDep, catalog: CatalogDep,
+                      simulated: Simulated = False) -> Response:
+    """What the dashboard's script fetches every few seconds to replace its figures."""
+    return templates.TemplateResponse(request, "_researcher_progress.html", {
+        "studies": study_progress(db, catalog, include_simulated=simulated), "simulated": simulated},
+        headers={"Cache-Control": "no-store"})
+
+
+def _known_study(catalog: Any, study_id: str) -> str:
+    if study_id not in catalog.studies:
+        raise NotFound(f"There is no study called “{study_id}” on this server.")
+    return study_id
+
+
+@router.post("/researcher/studies/{study_id}/{action}", response_class=RedirectResponse, status_code=303,
+             responses={**redirect("done: back to the dashboard"), **page_errors(404), **PAGE})
+def pause_or_reopen(request: Request, _: PageAuth, db: DbDep, catalog: CatalogDep,
+                    study_id: Annotated[str, PathParam(pattern=r"^[a-z0-9][a-z0-9_-]*$", max_length=100)],
+                    action: Annotated[str, PathParam(pattern=r"^(pause|reopen)$")],
+                    simulated: Annotated[str, Form()] = "") -> Response:
+    """Pause a study (new arrivals get a "paused, try later" page; those under way carry on), or
+    reopen it. POST only, from this site's own pages (api/same_origin.py)."""
+    set_paused(db, _known_study(catalog, study_id), action == "pause")
+    back = "/researcher/?simulated=1" if simulated == "1" else "/researcher/"
+    return RedirectResponse(f"{back}#study-{study_id}", status_code=303)
+
+
+def _zip(db: Any, settings: Settings, study: str | None, simulated: bool = False) -> Response:
     with tempfile.TemporaryDirectory() as tmp:
-        data = export_zip(db, Path(tmp) / "export", study_id=study, key=settings.pseudonym_key_bytes())
+        data = export_zip(db, Path(tmp) / "export", study_id=study, key=settings.pseudonym_key_bytes(),
+                          include_simulated=simulated)
     db.rollback()
-    name = f"teamstudy-{study or 'all'}.zip"
+    name = f"teamstudy-{study or 'all'}{'-with-simulated' if simulated else ''}.zip"
     return Response(data, media_type="application/zip",
                     headers={"Content-Disposition": f'attachment; filename="{name}"'})
 
 
 @router.get("/researcher/export.zip", response_class=Response,
             responses={**zip_file("the export (docs/data-dictionary.md)"), **redirect("not logged in: the login form"), **PAGE})
-def download(_: PageAuth, db: DbDep, settings: SettingsDep, study: StudyFilter = None) -> Response:
-    return _zip(db, settings, study)
+def download(_: PageAuth, db: DbDep, settings: SettingsDep, study: StudyFilter = None,
+             simulated: Simulated = False) -> Response:
+    """The export, as the dashboard shows it: real participants only unless ``?simulated=1``."""
+    return _zip(db, settings, study, simulated)
 
 
 @router.get("/api/researcher/studies", responses=API)
@@ -213,7 +260,19 @@ def api_studies(_: ApiAuth, db: DbDep, catalog: CatalogDep, simulated: bool = Fa
     return study_progress(db, catalog, include_simulated=simulated)
 
 
+@router.post("/api/researcher/studies/{study_id}/{action}", responses={**API, **api_errors(404)})
+def api_pause_or_reopen(_: ApiAuth, db: DbDep, catalog: CatalogDep,
+                        study_id: Annotated[str, PathParam(pattern=r"^[a-z0-9][a-z0-9_-]*$", max_length=100)],
+                        action: Annotated[str, PathParam(pattern=r"^(pause|reopen)$")]) -> dict[str, Any]:
+    """Pause or reopen a study; the reply is its state now."""
+    set_paused(db, _known_study(catalog, study_id), action == "pause")
+    state = availability(db, catalog.studies[study_id])
+    db.rollback()
+    return {"id": study_id, "state": state.state, "paused": state.paused}
+
+
 @router.get("/api/researcher/export.zip", response_class=Response,
             responses={**zip_file("the export (docs/data-dictionary.md)"), **API})
-def api_download(_: ApiAuth, db: DbDep, settings: SettingsDep, study: StudyFilter = None) -> Response:
-    return _zip(db, settings, study)
+def api_download(_: ApiAuth, db: DbDep, settings: SettingsDep, study: StudyFilter = None,
+                 simulated: Simulated = False) -> Response:
+    return _zip(db, settings, study, simulated)

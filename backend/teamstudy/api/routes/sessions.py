@@ -17,7 +17,7 @@ router = APIRouter(prefix="/api", tags=["participant"])
 
 
 @router.post("/studies/{study_id}/sessions", status_code=status.HTTP_201_CREATED,
-             responses=api_errors(403, 404))
+             responses=api_errors(403, 404, 410))
 def create_session(
     study_id: str, body: NewSession, db: DbDep, catalog: CatalogDep, settings: SettingsDep,
     simulation_client: SimulationClientDep,
