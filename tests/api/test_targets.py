@@ -129,6 +129,7 @@ def test_a_participant_under_way_goes_on_when_the_study_fills_or_pauses(small, d
 
 
 def test_completion_stores_the_exclusion_verdict(client, db_url) -> None:
+    client.headers.update(SIM)
     rng = np.random.default_rng(3)
     good = play_session(client, STUDY, rng, 0.0, condition="value")
     bad = play_session(client, STUDY, rng, 0.0, condition="value", behaviour="straight_line")
