@@ -54,7 +54,7 @@ def test_the_document_names_errors_and_choices(client) -> None:
     error = doc["components"]["schemas"]["ErrorBody"]["properties"]["detail"]
     assert error["type"] == "string"
     create = doc["paths"]["/api/studies/{study_id}/sessions"]["post"]["responses"]
-    assert sorted(create) == ["201", "403", "404", "413", "422", "503"]
+    assert sorted(create) == ["201", "403", "404", "410", "413", "422", "503"]  # 410: the study is full
     assert create["422"]["content"]["application/json"]["schema"]["$ref"].endswith("/ErrorBody")
     move = doc["paths"]["/api/sessions/{session_id}/events"]["post"]["responses"]
     assert "409" in move and "HTTPValidationError" not in str(doc)
