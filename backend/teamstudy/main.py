@@ -139,7 +139,9 @@ def create_app(settings: Settings | None = None, catalog: StudyCatalog | None = 
             return _error(request, exc.status_code, exc.message, template="turned_away.html",
                           heading=exc.heading)
         if isinstance(exc, StudyUnavailable):  # full or paused: a page that explains, not an error
-            headers = {"Retry-After": str(exc.retry_after)} if exc.retry_after else None
+            headers = {"Cache-Control": "no-store"}  # a 410 is cacheable by default; the study may reopen
+            if exc.retry_after:
+                headers["Retry-After"] = str(exc.retry_after)
             return _error(request, exc.status_code, exc.message, template="study_unavailable.html",
                           heading=exc.heading, headers=headers)
         # A session not found is no place to go back to.

@@ -92,6 +92,7 @@ def test_the_target_counts_included_participants_and_the_study_closes(small, db_
     # A browser gets a page that explains itself and links on; an MTurk preview says so too.
     page = client.get(f"/s/{STUDY}")
     assert page.status_code == 410 and "This study is full" in page.text
+    assert page.headers["cache-control"] == "no-store"  # it may reopen
     assert 'href="/"' in page.text and "{" not in page.text.split("<body>")[1]
     preview = client.get(f"/s/{STUDY}?assignmentId=ASSIGNMENT_ID_NOT_AVAILABLE&hitId=H")
     assert preview.status_code == 200 and "This study is full" in preview.text

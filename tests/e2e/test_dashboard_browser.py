@@ -106,3 +106,59 @@ def test_the_dashboard_fits_a_phone(page: Page, dash_server: str) -> None:
     page.screenshot(path=str(SHOTS / "dashboard-390x844-nav1.png"))
     page.goto(f"{dash_server}/researcher/progress")  # the fragment opened by hand is still HTML
     expect(page.locator(f"#study-{NAV1}")).to_be_visible()
+
+
+@pytest.fixture(scope="module")
+def full_server(app_server: AppServer, tmp_path_factory: pytest.TempPathFactory) -> Iterator[tuple[str, str]]:
+    """Nav 1 with a target of one included participant per cell, on a server of its own."""
+    from teamstudy.core.settings import REPO_ROOT
+
+    folder = tmp_path_factory.mktemp("full-studies")
+    text = (REPO_ROOT / "studies" / f"{NAV1}.yaml").read_text()
+    assert "per_cell: 51" in text
+    (folder / f"{NAV1}.yaml").write_text(text.replace("per_cell: 51", "per_cell: 1"))
+    with app_server("full", RESEARCHER_TOKEN=TOKEN, STUDIES_DIR=str(folder), SIMULATION_KEY=SIM_KEY) as served:
+        yield served
+
+
+def test_the_full_and_paused_pages_pass_the_page_audit(page: Page, full_server: tuple[str, str],
+                                                       tmp_path: Path) -> None:
+    """What a new arrival sees of a full study (its link, an MTurk preview) and of a paused one,
+    and the dashboard itself: no WCAG A/AA violation, no sideways scroll, no tiny text, at every
+    size of the audit."""
+    from teamstudy.db.engine import session_factory
+    from teamstudy.db.models import StudySession
+    from tests.e2e.page_audit import PageAudit, settle
+
+    base, db_url = full_server
+    with httpx.Client(base_url=base) as api:
+        ids = [api.post(f"/api/studies/{NAV1}/sessions", json={}).json()["session_id"] for _ in range(3)]
+    with session_factory(db_url)() as db:
+        for sid in ids:
+            row = db.get(StudySession, sid)
+            assert row is not None
+            row.status, row.included, row.exclusion_reasons = "completed", True, []
+        db.commit()
+    audit = PageAudit(SHOTS)
+    SHOTS.mkdir(parents=True, exist_ok=True)
+    page.set_viewport_size({"width": 390, "height": 844})
+    response = page.goto(f"{base}/s/{NAV1}")
+    assert response is not None and response.status == 410
+    expect(page.get_by_role("heading", name="This study is full")).to_be_visible()
+    expect(page.get_by_role("link", name="The studies on this server")).to_be_visible()
+    settle(page)
+    audit.check(page, "closing", "full")
+    page.goto(f"{base}/s/{NAV1}?assignmentId=ASSIGNMENT_ID_NOT_AVAILABLE&hitId=H1")
+    expect(page.locator("#study-full")).to_contain_text("Please do not accept this HIT")
+    audit.check(page, "closing", "preview-full")
+    _log_in(page, base)
+    expect(page.locator(f"#state-{NAV1}")).to_contain_text("Full: every cell has its target")
+    audit.check(page, "closing", "dashboard")
+    page.click(f"#pause-{NAV1}")
+    expect(page.locator(f"#state-{NAV1}")).to_contain_text("Paused")
+    page.context.clear_cookies()
+    response = page.goto(f"{base}/s/{NAV1}")
+    assert response is not None and response.status == 503
+    expect(page.get_by_role("heading", name="This study is paused")).to_be_visible()
+    audit.check(page, "closing", "paused")
+    assert audit.findings == []

@@ -143,7 +143,10 @@ def _unavailable(request: Request, study: Any, refusal: StudyUnavailable) -> Res
     links on; a paused study's link can be tried again later."""
     links = [{"href": f"/s/{study.id}", "label": "Try again"}] if refusal.retry_after else []
     links.append({"href": "/", "label": "The studies on this server"})
-    headers = {"Retry-After": str(refusal.retry_after)} if refusal.retry_after else None
+    # Never cached (a 410 is cacheable by default): the study may reopen, or be paused instead.
+    headers = {"Cache-Control": "no-store"}
+    if refusal.retry_after:
+        headers["Retry-After"] = str(refusal.retry_after)
     return templates.TemplateResponse(
         request, "study_unavailable.html",
         {"heading": refusal.heading, "message": refusal.message, "links": links},
