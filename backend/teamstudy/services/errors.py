@@ -68,21 +68,21 @@ class StudyUnavailable(ServiceError):
     @classmethod
     def full(cls, title: str) -> StudyUnavailable:
         return cls("full", f"“{title}” has all the participants it needs, so it has closed. Thank "
-                   "you for your interest! Nothing was started and nothing is recorded about you. "
-                   "If you came from Mechanical Turk or Prolific, please return the task.",
+                   "you for your interest! No session was started for you. If you came from "
+                   "Mechanical Turk or Prolific, please return the task.",
                    "This study is full", 410)
 
     @classmethod
     def held(cls, title: str) -> StudyUnavailable:
         return cls("held", f"Every place in “{title}” is taken by a participant who is taking "
                    "part right now. A place may free up if one of them stops: please try again "
-                   "later (in half an hour or so). Nothing was started and nothing is recorded "
-                   "about you.", "This study is full for now", 503, retry_after=1800)
+                   "later (in half an hour or so). No session was started for you.",
+                   "This study is full for now", 503, retry_after=1800)
 
     @classmethod
     def paused(cls, title: str) -> StudyUnavailable:
         return cls("paused", f"The researcher has paused “{title}” for a while, so it cannot "
-                   "be started just now. Please try again later. Nothing was started and "
-                   "nothing is recorded about you. If you came from Mechanical Turk or Prolific "
-                   "and cannot wait, please return the task.",
+                   "be started just now. Please try again later. No session was started for you. "
+                   "If you came from Mechanical Turk or Prolific and cannot wait, please return "
+                   "the task.",
                    "This study is paused", 503, retry_after=3600)

@@ -445,7 +445,8 @@ class Consent(StrictModel):
 
 
 class Assignment(StrictModel):
-    per_cell: int = Field(50, ge=1, description="target sample per cell")
+    per_cell: int = Field(50, ge=1, description="target of included participants per cell (completed, no "
+                          "exclusion rule applied); the study closes when every cell has it")
     lease_minutes: float = Field(30, gt=0, le=MAX_LEASE_MINUTES,
                                  description="an unfinished session holds its cell this long")
     counterbalance: Literal["permutations", "latin_square"] = "permutations"
