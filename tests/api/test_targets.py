@@ -124,6 +124,19 @@ def test_a_participant_under_way_goes_on_when_the_study_fills_or_pauses(small, d
     assert paused.status_code == 503 and "This study is paused" in paused.text
     assert f'href="/s/{STUDY}"' in paused.text  # "Try again"
     assert arrive(client, "P1").status_code == 503
+    # An MTurk worker under way, in another browser (no cookie), resumes with the platform's ids.
+    with session_factory(db_url)() as db:
+        set_paused(db, STUDY, False)
+    ids = {"workerId": "AMT1", "assignmentId": "ASG1", "hitId": "HIT1"}
+    first = client.post(f"/s/{STUDY}/start", data=ids, follow_redirects=False).headers["location"]
+    with session_factory(db_url)() as db:
+        set_paused(db, STUDY, True)
+    client.cookies.clear()
+    assert client.get(f"/s/{STUDY}", params=ids).status_code == 200  # the landing page, to press Start
+    again = client.post(f"/s/{STUDY}/start", data=ids, follow_redirects=False)
+    assert again.status_code == 303 and again.headers["location"] == first
+    client.cookies.clear()
+    assert client.get(f"/s/{STUDY}", params={**ids, "workerId": "AMT2"}).status_code == 503
     with session_factory(db_url)() as db:
         set_paused(db, STUDY, False)
     assert arrive(client, "P1").status_code == 201

@@ -130,8 +130,13 @@ def landing(request: Request, study_id: str, db: DbDep, catalog: CatalogDep,
         if resume:
             return RedirectResponse(f"/play/{resume}", status_code=303)
     state = availability(db, study)
+    platform, worker = _worker(params)
+    # A participant under way goes on: by the cookie (above), or by the platform's ids on Start.
+    under_way = worker is not None and db.scalar(select(StudySession.id).where(
+        StudySession.study_id == study_id, StudySession.platform == platform,
+        StudySession.worker_id == worker, StudySession.status == "active").limit(1)) is not None
     db.rollback()
-    if not state.takes_participants:  # after the cookie: a participant under way goes on
+    if not state.takes_participants and not under_way:
         return _unavailable(request, study, state.refusal(study))
     if wrong_device:  # before consent, and before any session exists
         return _use_a_computer(request, study)
