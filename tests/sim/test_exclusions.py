@@ -59,7 +59,8 @@ def test_balanced_cells_and_exact_exclusions(db_url, tmp_path) -> None:
         assert row["excluded"] == ("1" if EXPECTED[p.behaviour] else "0")
         assert row["status"] == "completed" and row["simulated"] == "1"
         assert row["worker_id"] == pseudonym(key, p.worker_id) != p.worker_id
-    cells = Counter(r["cell"] for r in rows.values())
+    # Assignment balances included participants (an excluded completion frees its place).
+    cells = Counter(r["cell"] for r in rows.values() if r["excluded"] == "0")
     assert set(cells) == {"value", "equal", "legibility"}
     assert max(cells.values()) - min(cells.values()) <= 1
     with open(tmp_path / "out" / "survey.csv", newline="") as fh:
