@@ -84,6 +84,9 @@ def test_progress_per_cell(dash, four) -> None:
     with_sim = _nav1(dash, simulated=True)
     assert (with_sim["sessions"], with_sim["simulated"]) == (5, 1)
     assert _cells(with_sim)["value"]["active"] == 1 and _cells(with_sim)["value"]["included"] == 1
+    # Where an active participant is: nav 1 starts on consent, page 1 of its plan.
+    (active,) = nav1["active"]
+    assert active["session_id"] == four["active"] and active["where"].startswith("consent (page 1 of ")
 
 
 def _participants(client: TestClient, url: str) -> list[dict[str, str]]:

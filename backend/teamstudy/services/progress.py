@@ -34,6 +34,15 @@ def _aware(moment: datetime, like: datetime) -> datetime:
     return moment if moment.tzinfo else moment.replace(tzinfo=like.tzinfo)
 
 
+def _where(s: StudySession, trials: int) -> str:
+    """Where a session is, in words: ``trials, trial 2 of 6 (page 3 of 9)``."""
+    kind = s.pages[s.page_index]["kind"]
+    what = kind.replace("_", " ")
+    if kind == "trials" and trials:
+        what += f", trial {min(s.current_trial + 1, trials)} of {trials}"
+    return f"{what} (page {s.page_index + 1} of {len(s.pages)})"
+
+
 def study_progress(db: Session, catalog: StudyCatalog, *, include_simulated: bool = False) -> list[dict[str, Any]]:
     """Each study's progress, in the catalog's order.
 
@@ -44,7 +53,7 @@ def study_progress(db: Session, catalog: StudyCatalog, *, include_simulated: boo
         ``paused``, ``target`` (per cell), ``lease_minutes``, ``sessions`` and ``simulated`` (how many are simulated),
         ``cells`` (per cell: ``included``, ``excluded``, ``excluded_reasons``, ``completed``,
         ``active``, ``away``, ``running``, ``target``), ``active`` (the sessions holding a lease,
-        with where they are), ``exclusions`` (reason: count over completed sessions) and
+        with where they are: ``where``), ``exclusions`` (reason: count over completed sessions) and
         ``running`` (sessions under way, lease live or not).
     """
     out = []
@@ -82,9 +91,10 @@ def study_progress(db: Session, catalog: StudyCatalog, *, include_simulated: boo
                 "away": len(running) - active,
                 "running": len(running),
             })
+        trials_of = Counter(t.session_id for t in records.trials)
         active_now = [
             {"session_id": s.id, "cell": s.cell, "page": s.pages[s.page_index]["kind"],
-             "trial": s.current_trial, "last_seen_at": _aware(s.last_seen_at, now).isoformat(),
+             "trial": s.current_trial, "where": _where(s, trials_of[s.id]), "last_seen_at": _aware(s.last_seen_at, now).isoformat(),
              "simulated": s.simulated}
             for s in sessions if s.status == "active" and seen(s)
         ]
