@@ -1,4 +1,4 @@
-"""The ``teamstudy`` command: serve, migrate, validate, simulate, export, bench."""
+"""The ``teamstudy`` command: serve, migrate, validate, simulate, export, schema, bench."""
 
 from __future__ import annotations
 
@@ -227,6 +227,32 @@ def cmd_mturk_create_hit(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_schema(args: argparse.Namespace) -> int:
+    """The study reference (Markdown) or the JSON Schema of a study file, to --out or stdout."""
+    import json
+
+    from teamstudy.study.reference import study_json_schema, study_reference_markdown
+
+    if args.markdown:
+        text = study_reference_markdown()
+    else:
+        text = json.dumps(study_json_schema(), indent=2, ensure_ascii=False) + "\n"
+    if args.out is None:
+        sys.stdout.write(text)
+        return 0
+    out = Path(args.out)
+    if not out.parent.is_dir():
+        print(f"teamstudy: cannot write {out}: no folder {out.parent}", file=sys.stderr)
+        return 2
+    try:
+        out.write_text(text, encoding="utf-8")
+    except OSError as exc:
+        print(f"teamstudy: cannot write {out}: {exc.strerror or exc}", file=sys.stderr)
+        return 2
+    print(f"teamstudy: wrote {'the study reference' if args.markdown else 'the JSON Schema'} to {out}")
+    return 0
+
+
 def _load_named_study(value: str) -> StudyConfig | None:
     """The study given by file or by id (STUDIES_DIR/<id>.yaml); None once stderr says why not."""
     from teamstudy.study.loader import StudyError, load_study
@@ -315,6 +341,15 @@ def build_parser() -> argparse.ArgumentParser:
                    help="where workers reach the server, https (e.g. https://study.example.org)")
     p.add_argument("--url", default=None, help="the study URL (https); default: BASE_URL/s/STUDY")
     p.set_defaults(func=cmd_mturk_create_hit)
+
+    p = sub.add_parser("schema", help="write the study reference (Markdown) or the JSON Schema of a study file")
+    form = p.add_mutually_exclusive_group(required=True)
+    form.add_argument("--markdown", action="store_true",
+                      help="every key with its type, default, bounds and an example (docs/study-reference.md)")
+    form.add_argument("--json", action="store_true",
+                      help="the JSON Schema, for an editor's YAML language server (docs/study-schema.json)")
+    p.add_argument("--out", default=None, help="the file to write (default: standard output)")
+    p.set_defaults(func=cmd_schema)
 
     p = sub.add_parser("bench", help="time the solvers and the agent beside pymdptoolbox")
     p.add_argument("--quick", action="store_true", help="skip the large synthetic MDP")
