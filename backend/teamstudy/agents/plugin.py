@@ -24,6 +24,7 @@ class AgentParams(TaskParams):
     ``robot_knows_goal``: the robot is told the trial's goal (nav 2) rather than inferring it.
     """
 
+    #: The robot is told the trial's goal (nav 2) rather than inferring it.
     robot_knows_goal: bool = False
 
 

@@ -22,8 +22,10 @@ from __future__ import annotations
 import ast
 import copy
 import inspect
+import io
 import json
 import textwrap
+import tokenize
 from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import dataclass
 from functools import cache
@@ -102,9 +104,22 @@ def field_comments(cls: type[BaseModel]) -> dict[str, str]:
             while j >= 0 and lines[j].strip().startswith("#"):
                 block.insert(0, lines[j].strip().lstrip("#").lstrip(":").strip())
                 j -= 1
-            if block:
-                found[stmt.target.id] = " ".join(" ".join(block).split())
+            if not block and stmt.end_lineno is not None:  # a comment at the end of the line
+                block = [_trailing_comment(lines[stmt.end_lineno - 1])]
+            text = " ".join(" ".join(block).split())
+            if text:
+                found[stmt.target.id] = text
     return found
+
+
+def _trailing_comment(line: str) -> str:
+    """The comment ending a line of code (``name: str  # as the page says it``), or ""."""
+    try:
+        tokens = list(tokenize.generate_tokens(io.StringIO(line).readline))
+    except (tokenize.TokenError, SyntaxError):
+        return ""
+    comment = next((t.string.lstrip("#").strip() for t in tokens if t.type == tokenize.COMMENT), "")
+    return "" if comment.startswith(("type:", "noqa", "pragma")) else comment  # tools' comments
 
 
 class _Described(GenerateJsonSchema):

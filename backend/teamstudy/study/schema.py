@@ -108,8 +108,11 @@ Levels = Annotated[list[Annotated[str, Field(pattern=SLUG, max_length=MAX_NAME_L
 
 
 class WeightsConfig(StrictModel):
+    #: w_V, the weight of the action's value (progress to the goal).
     value: float = Field(ge=0, le=1)
+    #: w_F, the weight of the effort the action saves the participant.
     effort: float = Field(ge=0, le=1)
+    #: w_L, the weight of how clearly the action shows the robot's goal.
     legibility: float = Field(ge=0, le=1)
 
     @model_validator(mode="after")
@@ -132,6 +135,7 @@ PROLIFIC_COMPLETE = "https://app.prolific.com/submissions/complete"
 class Robot(StrictModel):
     """How a condition's robot is introduced to the participant: a name and a colour."""
 
+    #: The robot's name, shown in the title bar and in the preference question.
     name: str = Field(min_length=1, max_length=MAX_ROBOT_NAME, pattern=r"^[^\x00-\x1f\x7f-\x9f]+$")
     color: str = Field(pattern=r"^#[0-9a-fA-F]{6}$", description="#rrggbb")
 
@@ -224,7 +228,9 @@ AgentSection = Annotated[SerializeAsAny[AgentParams], BeforeValidator(_agent_sec
 class Condition(OmitsDefaults):
     OMITTED_DEFAULTS: ClassVar[dict[str, Any]] = {"agent": None}
 
+    #: The condition's id: stored with every session and trial, and exported.
     name: Slug
+    #: A description for the researcher (never shown to participants).
     label: str = ""
     # TASC's weights (w_V, w_F, w_L); a condition whose teammate has none leaves them out.
     weights: WeightsConfig | None = None
@@ -247,6 +253,8 @@ class TaskConfig(StrictModel):
     type: Literal[tuple(PLUGINS)]  # type: ignore[valid-type]
     # Kept as the YAML gives it (the snapshot holds exactly this); checked by the task's model.
     params: dict[str, Any]
+    #: The participant is shown the trial's goal (nav 2 and the tower: the robot's goal is hidden
+    #: from them otherwise).
     participant_knows_goal: bool = True
 
     @model_validator(mode="after")
@@ -264,15 +272,21 @@ class TaskConfig(StrictModel):
 
 
 class TrialsConfig(StrictModel):
+    #: The order of a condition's goals: shuffled per participant and condition (``random``) or as
+    #: the task lists them (``yaml``).
     goal_order: Literal["random", "yaml"] = "random"
     # Practice trials with random goals; their data are kept and marked ``practice``. By default
     # once, before the first condition (with its robot); ``each``: before every condition.
     practice_trials: int = Field(0, ge=0, le=10)
+    #: ``first``: the practice trials come once, before the first condition; ``each``: before every
+    #: condition.
     practice_before: Literal["first", "each"] = "first"
 
 
 class LikertScale(StrictModel):
+    #: The number of points of the scale (answers are 1..points).
     points: int = Field(5, ge=2, le=11)
+    #: The label of each point, from 1 up; as many as ``points``.
     labels: list[str] = ["Strongly disagree", "Disagree", "Neither agree nor disagree", "Agree",
                          "Strongly agree"]
 
@@ -286,9 +300,14 @@ class LikertScale(StrictModel):
 class LikertItem(OmitsDefaults):
     OMITTED_DEFAULTS: ClassVar[dict[str, Any]] = {"levels": None}
 
+    #: The statement's id: survey.csv's ``item_id`` (unique in the questionnaire).
     id: Slug
+    #: The statement the participant rates.
     text: str
+    #: The subscale the item scores (e.g. MR, CJA, CMS); survey.csv has one mean per participant,
+    #: condition and subscale. Unset: no subscale.
     subscale: str | None = None
+    #: A reverse-worded item: scored as points + 1 - raw.
     reverse: bool = False
     # An attention check: the one acceptable answer (1-based scale point); it scores no subscale.
     attention_answer: int | None = Field(None, ge=1)
@@ -313,9 +332,11 @@ class OpenQuestion(OmitsDefaults):
 
     OMITTED_DEFAULTS: ClassVar[dict[str, Any]] = {"levels": None}
 
+    #: The question's id: survey.csv's ``item_id``; shares the items' namespace.
     id: Slug
     # The textarea's label: required, and not blank (a field without a label cannot be named).
     text: str
+    #: The answer must be given before the page is accepted (default: optional).
     required: bool = False
     # Asked only of these levels of the study's between_factor (unset: of every level).
     levels: Levels = None
@@ -334,9 +355,13 @@ class Questionnaire(OmitsDefaults):
 
     OMITTED_DEFAULTS: ClassVar[dict[str, Any]] = {"open_questions": [], "levels": None}
 
+    #: The page's heading.
     title: str = "About the robot teammate"
+    #: A paragraph above the statements.
     intro: str = ""
+    #: The answer scale of every statement.
     scale: LikertScale = LikertScale()
+    #: The Likert statements, in the order shown.
     items: list[LikertItem] = Field(min_length=1)
     # Every item must be answered before the page is accepted (the server checks, the page names
     # the unanswered ones); ``false`` lets the participant skip any item that does not say
@@ -388,8 +413,11 @@ class PostTestSection(Questionnaire):
     study's post-test sections, so that an id names one question in the export.
     """
 
+    #: The section's id: names the section in the page plan and in survey.csv's ``section`` column.
     id: Slug
+    #: The page's heading.
     title: str = "About the study as a whole"
+    #: The Likert statements (may be empty when the section has open questions).
     items: list[LikertItem] = []
 
     @model_validator(mode="after")
@@ -409,6 +437,7 @@ class PostStudy(OmitsDefaults):
 
     OMITTED_DEFAULTS: ClassVar[dict[str, Any]] = {"levels": None}
 
+    #: The preference question, asked once after the last condition (within-subjects studies).
     question: str = "Out of the two robot teammate programs, which one do you prefer? Why?"
     # Unset: the robots by the names the participant met them under, in that order, then "No
     # preference" (see study.teammates.preference_choices); the answer is then the position of
@@ -430,7 +459,10 @@ class PostStudy(OmitsDefaults):
 
 
 class Demographics(StrictModel):
+    #: Ask the participant's age (a whole number of years).
     ask_age: bool = True
+    #: The answers of the gender question; survey.csv's ``raw`` is the 1-based position in this list
+    #: and ``answer_label`` the text.
     genders: list[str] = ["Female", "Male", "Non-binary", "Prefer to self-describe",
                           "Prefer not to answer"]
     # Off by default: a participant may skip a question about themselves (the gender list has
@@ -439,8 +471,11 @@ class Demographics(StrictModel):
 
 
 class Consent(StrictModel):
+    #: The consent page's heading.
     title: str = "Consent to take part"
+    #: The consent text, one paragraph each.
     paragraphs: list[str] = Field(min_length=1)
+    #: The label of the box the participant ticks to agree.
     agree_label: str = "I agree to take part"
 
 
@@ -448,12 +483,19 @@ class Assignment(StrictModel):
     per_cell: int = Field(50, ge=1, description="target sample per cell")
     lease_minutes: float = Field(30, gt=0, le=MAX_LEASE_MINUTES,
                                  description="an unfinished session holds its cell this long")
+    #: Within subjects: every order of the conditions (``permutations``, up to 3 conditions) or a
+    #: balanced Latin square (``latin_square``).
     counterbalance: Literal["permutations", "latin_square"] = "permutations"
 
 
 class Recruitment(StrictModel):
+    #: Where participants come from: ``mturk``, ``prolific`` or a plain ``link`` (the entry
+    #: parameters each one sends are read in any case).
     platform: Literal["mturk", "prolific", "link"] = "link"
+    #: The payment, as the consent and recruitment texts state it (free text, e.g. "$1.50").
     payment: str = ""
+    #: Where a Prolific participant is sent at the end: https on app.prolific.com, with the
+    #: completion code as ``cc``.
     prolific_completion_url: str | None = None
     # The one code a Prolific participant sees and Prolific expects. Unset: the ``cc`` of the
     # completion URL. Set alone: the URL is Prolific's own with this code.
@@ -507,11 +549,20 @@ class Recruitment(StrictModel):
 
 
 class Exclusions(StrictModel):
+    #: Exclude every session of a worker but their first in the study group (repeat_session).
     first_session_only: bool = True
+    #: Exclude a participant who left a scored statement unanswered.
     incomplete_questionnaire: bool = True
+    #: Exclude a participant who gave the same answer to every statement of a questionnaire that has
+    #: reverse items.
     straight_lining: bool = True
+    #: Exclude a participant who failed an attention check (an item's ``attention_answer``).
     attention_check: bool = True
+    #: Nav 2: exclude a participant whose last goal prediction of a test trial was wrong (the
+    #: paper's rule).
     final_prediction_wrong: bool = False
+    #: Exclude a participant who made more moves than this in a test trial (the tower: 14, one agent
+    #: building alone). Unset: no limit.
     max_human_moves_per_trial: int | None = None
 
 
@@ -520,8 +571,11 @@ class Level(StrictModel):
     exported), a label for the researcher, and the values of the text placeholders
     (study/wording.py) its participants read."""
 
+    #: The level's id: stored in each session's cell and exported (participants.csv ``level``).
     name: Slug
+    #: A description for the researcher.
     label: str = ""
+    #: The values of the text placeholders (``{name}``) for this level's participants.
     wording: dict[str, str] = {}
 
     @field_validator("wording")
@@ -545,7 +599,9 @@ class BetweenFactor(StrictModel):
     design" (section 4.4).
     """
 
+    #: The factor's name (e.g. ``co_leader``).
     name: Slug
+    #: The factor's levels; every participant gets one.
     levels: list[Level] = Field(min_length=2)
 
     @field_validator("levels")
@@ -566,22 +622,36 @@ class BetweenFactor(StrictModel):
 class StudyConfig(OmitsDefaults):
     OMITTED_DEFAULTS: ClassVar[dict[str, Any]] = {"between_factor": None, "post_test": []}
 
+    #: The study's id: its URL (``/s/<id>``) and the ``study`` column of every file.
     id: Slug
+    #: The title participants see.
     title: str
+    #: A description for the researcher.
     description: str = ""
+    #: The instructions page, one paragraph each.
     instructions: list[str] = []
+    #: ``between``: each participant plays one condition; ``within``: every condition, in a
+    #: counterbalanced order.
     design: Literal["between", "within"]
+    #: The task played (``type``) and its parameters (``params``: see the task's section below).
     task: TaskConfig
+    #: The robot teammate (``type``, default ``tasc``) and its settings: see the teammate's section
+    #: below.
     agent: AgentSection
+    #: The conditions compared.
     conditions: list[Condition] = Field(min_length=1)
+    #: How the trials are ordered and the practice.
     trials: TrialsConfig = TrialsConfig()
+    #: The consent page (unset: none).
     consent: Consent | None = None
     questionnaire: Questionnaire | None = None
     # Questionnaires asked once each, in this order, after the conditions (PostTestSection). Left
     # out of the snapshot when empty, so that a study without them keeps its hash.
     post_test: list[PostTestSection] = Field([], max_length=MAX_POST_TEST_SECTIONS)
     post_study: PostStudy | None = None
+    #: The demographics page (unset: none).
     demographics: Demographics | None = None
+    #: The text of the completion page.
     debrief: str = "Thank you for taking part."
     # Nav 2: after every robot move the participant predicts its goal and rates confidence.
     predict_robot_goal: bool = False
@@ -596,9 +666,13 @@ class StudyConfig(OmitsDefaults):
     pages: list[Literal["consent", "instructions", "conditions", "post_test", "post_study", "demographics"]] = [
         "consent", "instructions", "conditions", "post_study", "demographics",
     ]
+    #: How participants are assigned to cells.
     assignment: Assignment = Assignment()
+    #: The recruitment platform and its settings.
     recruitment: Recruitment = Recruitment()
+    #: Which exclusion rules flag a participant in the export (nothing is deleted).
     exclusions: Exclusions = Exclusions()
+    #: The researcher's notes: the choices made where the paper is silent, and measured figures.
     notes: list[str] = []
     # A between-subjects factor crossed with the conditions (BetweenFactor). Left out of the
     # snapshot when unset, so that a study without one keeps its configuration hash.

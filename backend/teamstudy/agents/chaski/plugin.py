@@ -17,7 +17,9 @@ __all__ = ["PLUGIN", "ChaskiConfig"]
 class ChaskiConfig(AgentParams):
     """``agent: {type: chaski}``; ``search_budget``: completion-search nodes per candidate."""
 
+    #: ``chaski``: Chaski chooses the robot's activities to minimize the participant's idle time.
     type: Literal["chaski"] = "chaski"
+    #: Completion-search nodes per candidate activity.
     search_budget: int = Field(300, ge=10, le=100_000)
 
 

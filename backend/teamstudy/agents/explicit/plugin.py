@@ -15,6 +15,7 @@ __all__ = ["PLUGIN", "ExplicitConfig"]
 class ExplicitConfig(AgentParams):
     """``agent: {type: explicit}``: nothing to set."""
 
+    #: ``explicit``: the robot only serves the participant's commands.
     type: Literal["explicit"] = "explicit"
 
 

@@ -19,8 +19,12 @@ class TercioConfig(AgentParams):
     """``agent: {type: tercio, authority: manual | semi | autonomous, iterations: 25,
     node_limit: 100}``."""
 
+    #: ``tercio``: Tercio allocates and sequences the team's work.
     type: Literal["tercio"] = "tercio"
+    #: Who allocates: the participant (``manual``), the participant their own share (``semi``) or
+    #: Tercio (``autonomous``).
     authority: Literal["manual", "semi", "autonomous"] = "autonomous"
+    #: Tercio's allocation iterations per schedule.
     iterations: int = Field(25, ge=1, le=100)
     #: HiGHS's node limit per allocation MILP; co_leader.py says why there is one, and why it is
     #: not a time limit.

@@ -28,7 +28,9 @@ Seconds = Annotated[FiniteFloat, Field(ge=0, le=3600)]
 class BoundsParams(TaskParams):
     """A duration's bounds [lo, hi] in seconds, before ``time_scale``."""
 
+    #: The shortest duration (plan seconds).
     lo: Seconds
+    #: The longest duration (plan seconds).
     hi: Seconds
 
     @model_validator(mode="after")
@@ -41,19 +43,27 @@ class BoundsParams(TaskParams):
 class BagParams(TaskParams):
     """One bag of building material on the floor; either teammate may retrieve it."""
 
+    #: The bag's id (activity names: ``fetch:<name>``).
     name: Ident
     label: Name                       # as the page and the commands say it: "Blue Squares"
+    #: Its colour on the page, ``#rrggbb``.
     color: str = Field(pattern=r"^#[0-9a-fA-F]{6}$")
+    #: The shape of its pieces on the page.
     shape: str = Field(pattern=r"^(square|rectangle|triangle|open_square)$")
+    #: The participant's retrieval bounds.
     human: BoundsParams = BoundsParams(lo=15, hi=30)
+    #: The robot's retrieval bounds.
     robot: BoundsParams = BoundsParams(lo=65, hi=120)
 
 
 class PartParams(TaskParams):
     """One part of a structure (built by the human, bottom up), its bounds and the bags it needs."""
 
+    #: The part's id (activity names: ``build:<structure>:<part>``).
     name: Ident
+    #: The participant's build bounds (Table 1).
     human: BoundsParams
+    #: The bags whose material the part needs (they must be retrieved before it begins).
     bags: list[Ident] = []
     pieces: int = Field(3, ge=1, le=8)  # how many pieces the page asks the participant to place
 
@@ -61,18 +71,27 @@ class PartParams(TaskParams):
 class StructureParams(TaskParams):
     """One structure: its parts bottom up, and the structures that must be finished before it begins."""
 
+    #: The structure's id.
     name: Ident
+    #: Its name on the page.
     label: Name
+    #: Its parts, bottom up.
     parts: list[PartParams] = Field(min_length=1, max_length=6)
+    #: Structures that must be finished before this one begins.
     after: list[Ident] = []
 
 
 class AssemblyParams(TaskParams):
     """``task.params`` of an assembly study."""
 
+    #: The structures to build (the test trial's goal ``all``).
     structures: list[StructureParams] = Field(min_length=1, max_length=6)
+    #: The bags of material on the floor.
     bags: list[BagParams] = Field(min_length=0, max_length=12)
+    #: Every duration is multiplied by this when a trial runs (0.4: the paper's 15-30 s retrieval
+    #: takes 6-12 s).
     time_scale: Annotated[FiniteFloat, Field(gt=0, le=10)] = 0.4
+    #: The structure built alone in the practice trial.
     practice_structure: Ident
     #: "Best time so far" in plan seconds (Table 1's seconds, i.e. at ``time_scale`` 1): the page
     #: shows ``best_time_plan_s * time_scale``, so it follows a change of ``time_scale``.

@@ -35,24 +35,34 @@ CellParam = Annotated[tuple[StrictInt, StrictInt], Field(strict=False)]
 class GoalParams(TaskParams):
     """One goal: its name (shown to the participant, recorded per trial) and its cell."""
 
+    #: The goal's name: shown to the participant, and the trial's ``goal`` in the export.
     name: Name
+    #: The goal's cell, ``[x, y]`` (x the column from the left, y the row from the top, from 0).
     cell: CellParam
 
 
 class GridworldParams(TaskParams):
     """``task.params`` of a navigation study (see GridSpec for what each one means)."""
 
+    #: Columns of the grid.
     width: int = Field(ge=1)
+    #: Rows of the grid.
     height: int = Field(ge=1)
+    #: Where both agents start, ``[x, y]``.
     start: CellParam
+    #: The possible goals; each test trial has one (every goal once per condition).
     goals: list[GoalParams] = Field(min_length=1)
+    #: Blocked cells, ``[x, y]`` each.
     obstacles: list[CellParam] = []
     #: Reward of each action away from a goal, per action name or per kind (idle/cardinal/diagonal).
     costs: dict[str, FiniteFloat]
     #: The action set; idle is always in it. Default: all of ACTIONS.
     actions: list[ActionName] | None = None
+    #: The reward of the move that reaches the trial's goal.
     goal_reward: FiniteFloat = 100.0
+    #: Who moves first in each trial (turns alternate).
     first_mover: Actor = "robot"
+    #: A trial fails after this many moves (both agents') without reaching its goal.
     step_cap: int = Field(60, ge=1)
 
     @property

@@ -31,8 +31,11 @@ Shape = Annotated[str, Field(pattern=r"^(brick|plate|round|slope|square)$")]
 class DurationParams(TaskParams):
     """An agent's duration of one kind of subtask: expected, lower and upper bounds (plan s)."""
 
+    #: The expected duration (plan seconds).
     expected: Seconds
+    #: The lower bound (plan seconds).
     lower: Seconds
+    #: The upper bound (plan seconds).
     upper: Seconds
 
     @model_validator(mode="after")
@@ -45,42 +48,59 @@ class DurationParams(TaskParams):
 class PartParams(TaskParams):
     """A part of a kit, checked against the kit's list at the inspection station."""
 
+    #: The part's id.
     name: Ident
+    #: Its name on the page.
     label: Name
+    #: Its colour, ``#rrggbb``.
     color: Color
+    #: Its shape on the page.
     shape: Shape
 
 
 class PieceParams(PartParams):
     """A piece the builder places into the kit's outline (``x``, ``y``: its place, 0..1)."""
 
+    #: Its place in the kit's outline, from the left (0..1).
     x: Unit
+    #: Its place in the kit's outline, from the top (0..1).
     y: Unit
 
 
 class KitParams(TaskParams):
     """A part kit: a task of Tercio's (its fetch and its build)."""
 
+    #: The kit's id (subtask names: ``<kit>.fetch``, ``<kit>.build``).
     name: Ident
+    #: Its name on the page.
     label: Name
+    #: The inspection station it is fetched at (a station's ``name``).
     station: Ident
+    #: The parts checked at the inspection station.
     parts: list[PartParams] = Field(min_length=1, max_length=6)
+    #: The pieces the builder places.
     pieces: list[PieceParams] = Field(min_length=1, max_length=6)
 
 
 class StationParams(TaskParams):
     """An inspection (fetch) station: its kits are fetched there, one agent at a time (eq. 10)."""
 
+    #: The station's id.
     name: Ident
+    #: Its name on the page.
     label: Name
+    #: Its place on the floor, from the left (0..1).
     x: Unit
+    #: Its place on the floor, from the top (0..1).
     y: Unit
 
 
 class PrecedenceParams(TaskParams):
     """``start(after) >= finish(before)``, subtask names ``k3.build`` / ``k4.fetch`` (eq. 11)."""
 
+    #: The subtask that must finish first (``k3.build``).
     before: str = Field(pattern=r"^[a-z][a-z0-9_]{0,19}\.(fetch|build)$")
+    #: The fetch that may start only then (``k4.fetch``).
     after: str = Field(pattern=r"^[a-z][a-z0-9_]{0,19}\.fetch$")
 
 
@@ -113,22 +133,38 @@ class KittingParams(TaskParams):
     placeholders (``{Co_leader}``), which the session view fills with the level's wording.
     """
 
+    #: Every plan duration is multiplied by this when a trial runs (0.15: the co-leader's 120 s
+    #: fetch takes 18 s).
     time_scale: FiniteFloat = Field(0.15, gt=0, le=1)
+    #: D, every kit's deadline from the schedule's start (plan seconds; eq. 12).
     deadline_s: Seconds = 600.0
+    #: Tercio's allocation iterations per schedule.
     iterations: int = Field(25, ge=1, le=100)
+    #: The co-leader's fetch durations.
     co_leader_fetch: DurationParams = DurationParams(expected=120, lower=110, upper=135)
+    #: The assistant's fetch durations.
     assistant_fetch: DurationParams = DurationParams(expected=60, lower=54, upper=66)
+    #: The assistant's build durations.
     assistant_build: DurationParams = DurationParams(expected=85, lower=76.5, upper=93.5)
+    #: The participant's fetch durations before a training trial has measured them.
     subject_fetch: DurationParams = DurationParams(expected=70, lower=52.5, upper=105)
+    #: The participant's build durations before a training trial has measured them.
     subject_build: DurationParams = DurationParams(expected=95, lower=71.25, upper=142.5)
+    #: The participant's lower bounds: the training's durations times this (the paper: 25% faster).
     subject_lower_factor: FiniteFloat = Field(0.75, gt=0, le=1)
+    #: The participant's upper bounds: the training's durations times this (ours).
     subject_upper_factor: FiniteFloat = Field(1.5, ge=1, le=5)
+    #: The co-leader's name on the page (may use the between_factor's placeholders).
     co_leader_label: Name = "Co-leader"
+    #: The assistant's name on the page.
     assistant_label: Name = "Assistant"
+    #: The inspection stations.
     stations: list[StationParams] = Field(default_factory=lambda: [
         StationParams(name="inspect_1", label="Inspection station 1", x=0.15, y=0.2),
         StationParams(name="inspect_2", label="Inspection station 2", x=0.85, y=0.2)], min_length=1, max_length=4)
+    #: The kits (Tercio's tasks).
     kits: list[KitParams] = Field(default_factory=default_kits, min_length=1, max_length=12)
+    #: Ordering constraints between subtasks (eq. 11).
     precedences: list[PrecedenceParams] = Field(
         default_factory=lambda: [PrecedenceParams(before="k3.build", after="k4.fetch")], max_length=20)
 

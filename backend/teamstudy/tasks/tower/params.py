@@ -35,21 +35,27 @@ Positive = Annotated[FiniteFloat, Field(gt=0)]
 class BlockParams(TaskParams):
     """One block: its colour on the page (any CSS colour) and its size."""
 
+    #: The block's colour on the page (any CSS colour).
     color: str = Field(min_length=1)
+    #: small, medium or large (1, 2, 3 units): a larger block drags slower and costs more effort.
     size: Literal["small", "medium", "large"]
 
 
 class TowerOrderParams(TaskParams):
     """One goal tower: its name and its stacking order of block indices, bottom to top."""
 
+    #: The tower's name: the trial's ``goal`` in the export.
     name: Name
+    #: Block indices (0-based, into ``blocks``) bottom to top; every block once.
     order: list[StrictInt]
 
 
 class DistanceParams(TaskParams):
     """The two distances that price a move's effort."""
 
+    #: The distance from storage to prep (prices a move's effort).
     storage_prep: Positive = TowerSpec.distance_storage_prep
+    #: The distance from prep to the table (prices a move's effort).
     prep_table: Positive = TowerSpec.distance_prep_table
 
 
@@ -59,13 +65,19 @@ MAX_BLOCKS = 16
 class TowerPacingParams(TaskParams):
     """The clock-driven parameters (see TowerPacing for what each one means)."""
 
+    #: Percent added to the meter per second the participant spends dragging.
     exhaustion_rate: Annotated[FiniteFloat, Field(ge=0)] = TowerPacing.exhaustion_rate
+    #: At this level the tower starts over from the beginning (the paper: 100%).
     exhaustion_limit: Positive = TowerPacing.exhaustion_limit
+    #: A time step starts by itself after this many seconds without a press.
     idle_timeout_s: Annotated[FiniteFloat, Field(gt=0, le=MAX_IDLE_TIMEOUT_S)] = (
         TowerPacing.idle_timeout_s
     )
+    #: A block of size z moves at most speed_cap / z pixels per second.
     speed_cap: Positive = TowerPacing.speed_cap
+    #: A trial that has not built its tower after this many time steps fails.
     step_cap: int = Field(TowerPacing.step_cap, ge=1)
+    #: No time step charges the meter for more than this many seconds.
     drag_cap_s: Annotated[FiniteFloat, Field(ge=0.1, le=MAX_DRAG_CAP_S)] = TowerPacing.drag_cap_s
 
     def pacing(self) -> TowerPacing:
@@ -82,9 +94,13 @@ class TowerParams(TowerPacingParams):
     # Far more blocks than any size limit lets through (9 blocks need 6.7 GiB): the bound only
     # keeps the state count's arithmetic itself quick for an absurd file.
     blocks: list[BlockParams] = Field(min_length=1, max_length=MAX_BLOCKS)
+    #: The possible goal towers; each test trial builds one.
     towers: list[TowerOrderParams] = Field(min_length=1)
+    #: The distances between the areas.
     distances: DistanceParams = DistanceParams()
+    #: R_i of the built tower.
     goal_reward: FiniteFloat = TowerSpec.goal_reward
+    #: Elsewhere R_i = correctly placed blocks from the bottom - this (the paper: 8).
     reward_offset: FiniteFloat = TowerSpec.reward_offset
 
     @model_validator(mode="after")
