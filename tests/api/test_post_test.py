@@ -20,7 +20,7 @@ from teamstudy.core.text_fields import FREE_TEXT_MAX
 from teamstudy.db.engine import session_factory
 from teamstudy.db.models import Response, StudySession
 from teamstudy.services.catalog import StudyCatalog
-from teamstudy.services.export import SURVEY_COLUMNS, export_all
+from teamstudy.services.export import DECODED_COLUMNS, SURVEY_COLUMNS, export_all
 from tests.api.test_mixed_design import _play_to_page
 from tests.unit.study.test_post_test import TABLE_2_HUMAN, TABLE_2_OPEN, TABLE_2_ROBOT, TABLE_3_FIRST_LAST
 from tests.utils import example_catalog, pilot_client, to_trials
@@ -197,7 +197,7 @@ def test_the_export_says_which_section_each_answer_belongs_to(client, db_url, tm
         export_all(db, tmp_path / "all", key=b"k")
         export_all(db, tmp_path / "nav1", study_id="tasc-nav1", key=b"k")
     with open(tmp_path / "all" / "survey.csv", newline="", encoding="utf-8") as fh:
-        assert next(csv.reader(fh)) == [*SURVEY_COLUMNS, "section"]
+        assert next(csv.reader(fh)) == [*SURVEY_COLUMNS, "section", *DECODED_COLUMNS]
     with open(tmp_path / "all" / "survey.csv", newline="", encoding="utf-8") as fh:
         rows = [r for r in csv.DictReader(fh) if r["session_id"] == sid]
     post = [(r["row_type"], r["item_id"], r["raw"], r["scored"], r["text"], r["section"], r["condition"])
@@ -217,9 +217,9 @@ def test_the_export_says_which_section_each_answer_belongs_to(client, db_url, tm
     q = [(r["row_type"], r["item_id"], r["condition"], r["section"]) for r in rows if r["page"] == "questionnaire"]
     assert sorted(q) == sorted([("item", "q14", c, "") for c in ("manual", "semi", "autonomous")]
                                + [("subscale", "fluency", c, "") for c in ("manual", "semi", "autonomous")])
-    # An export without a study that has post-test sections keeps its columns.
+    # An export without a study that has post-test sections has no section column.
     with open(tmp_path / "nav1" / "survey.csv", newline="", encoding="utf-8") as fh:
-        assert next(csv.reader(fh)) == SURVEY_COLUMNS
+        assert next(csv.reader(fh)) == [*SURVEY_COLUMNS, *DECODED_COLUMNS]
     with open(tmp_path / "all" / "participants.csv", newline="", encoding="utf-8") as fh:
         me = next(r for r in csv.DictReader(fh) if r["session_id"] == sid)
     assert (me["status"], me["excluded"], me["level"]) == ("completed", "0", "human")

@@ -20,6 +20,7 @@ import json
 import zipfile
 from collections import defaultdict
 from dataclasses import dataclass
+from datetime import datetime, timezone
 from pathlib import Path
 from typing import Any
 
@@ -30,13 +31,16 @@ from teamstudy.core.worker_identity import worker_key
 from teamstudy.db.models import Prediction, Response, Step, StudySession
 from teamstudy.services.records import load_records
 from teamstudy.services.trial_play import measures_of
+from teamstudy.services.wide_table import WideSession, wide_columns, wide_rows
+from teamstudy.study.answer_labels import decode_answer
 from teamstudy.study.assignment import level_of
+from teamstudy.study.level_view import level_config
 from teamstudy.tasks.registry import PLUGINS
 
 __all__ = [
-    "ExportSummary", "LEVEL_COLUMN", "PARTICIPANT_COLUMNS", "SECTION_COLUMN", "STEP_COLUMNS", "SURVEY_COLUMNS",
-    "TRIAL_COLUMNS", "export_all", "export_zip", "neutralize", "participant_columns", "pseudonym",
-    "survey_columns",
+    "DECODED_COLUMNS", "ExportSummary", "LEVEL_COLUMN", "PARTICIPANT_COLUMNS", "SECTION_COLUMN", "STEP_COLUMNS",
+    "SURVEY_COLUMNS", "TRIAL_COLUMNS", "TRIAL_MEASURES", "export_all", "export_zip", "neutralize",
+    "participant_columns", "pseudonym", "survey_columns",
 ]
 
 PARTICIPANT_COLUMNS = [
@@ -67,9 +71,12 @@ TRIAL_COLUMNS_TAIL = ["started_at", "ended_at", "config_hash", "simulated", "exc
 
 def trial_columns(task_ids: set[str]) -> list[str]:
     """The task columns of a trials.csv that holds trials of ``task_ids``: those tasks' own, and
-    always the TASC tasks' (every export has had them since the first, and scripts expect them)."""
-    return [c for task_id, p in PLUGINS.items() if p.always_exported or task_id in task_ids
-            for c in p.trial_columns]
+    always the TASC tasks' (every export has had them since the first, and scripts expect them).
+    A column two tasks share (``idle_s``: the participant's idle time, in the assembly and the
+    kitting task) is one column, where the first task lists it: a header names a column once."""
+    columns = [c for task_id, p in PLUGINS.items() if p.always_exported or task_id in task_ids
+               for c in p.trial_columns]
+    return list(dict.fromkeys(columns))
 
 
 #: trials.csv's columns when it holds only TASC trials.
@@ -89,13 +96,21 @@ SURVEY_COLUMNS = [
 ]
 #: survey.csv's last column when a study in the export has post-test sections.
 SECTION_COLUMN = "section"
+#: survey.csv's decoded answers, after every other column (study/answer_labels.py):
+#: ``answer_label`` the text of the answer chosen (a scale point's label, the gender, the
+#: preference as its choice reads), ``preferred_condition`` the condition a preference names.
+DECODED_COLUMNS = ["answer_label", "preferred_condition"]
+#: The trial measures every task has (trials.csv's shared ones); wide.csv averages them, and each
+#: task's own columns, over a condition's test trials.
+TRIAL_MEASURES = ["reward", "task_time_s", "path_length", "human_moves", "robot_moves"]
 
 
 def survey_columns(has_sections: bool) -> list[str]:
     """survey.csv's columns: SURVEY_COLUMNS, then ``section`` (the post-test section of a
     ``post_test`` row, blank in every other row) when a study in the export has post-test
-    sections; an export without one keeps its columns, byte for byte (as participant_columns)."""
-    return [*SURVEY_COLUMNS, SECTION_COLUMN] if has_sections else list(SURVEY_COLUMNS)
+    sections (an export without one keeps the columns before it, as participant_columns), then
+    the decoded answers (DECODED_COLUMNS)."""
+    return [*SURVEY_COLUMNS, *([SECTION_COLUMN] if has_sections else []), *DECODED_COLUMNS]
 
 
 def _asked(config: Any, s: StudySession, r: Response, q: Any, items: dict[str, Any]) -> tuple[Any, Any, str | None]:
@@ -172,8 +187,14 @@ def _blank(value: Any) -> Any:
     return "" if value is None else value
 
 
-def _iso(value: Any) -> str:
-    return value.isoformat() if value is not None else ""
+def _iso(value: datetime | None) -> str:
+    """A UTC timestamp with its offset, to the millisecond: ``2026-12-17T01:02:03.456+00:00``.
+    SQLite gives back the UTC time it stored without its zone, PostgreSQL with it: both are UTC."""
+    if value is None:
+        return ""
+    if value.tzinfo is None:
+        value = value.replace(tzinfo=timezone.utc)
+    return value.astimezone(timezone.utc).isoformat(timespec="milliseconds")
 
 
 class _Writer:
@@ -230,15 +251,23 @@ def export_all(
     with open(out / "trials.csv", "w", newline="", encoding="utf-8") as fh:
         task_columns = trial_columns({configs[s.config_hash].task.type for s in sessions.values()})
         w = _Writer(fh, [*TRIAL_COLUMNS_HEAD, *task_columns, *TRIAL_COLUMNS_TAIL])
+        wide = {sid: WideSession(
+            {"participant_id": who(s), "session_id": s.id, "study": s.study_id, "cell": s.cell,
+             "level": _blank(level_of(s.cell)), "simulated": int(s.simulated), "excluded": int(bool(reasons[sid]))},
+            list(s.condition_order or [])) for sid, s in sessions.items()}
         for t in trials:
             s = sessions[t.session_id]
             task = PLUGINS.get(configs[s.config_hash].task.type)
             own = task.trial_values(measures_of(t), preds_of.get((t.session_id, t.trial_index), [])) if task else {}
+            measured = [_blank(t.reward), "" if t.task_time_ms is None else t.task_time_ms / 1000.0,
+                        _blank(t.path_length), _blank(t.human_moves), _blank(t.robot_moves),
+                        *(_blank(own.get(c)) for c in task_columns)]
+            if not t.practice:
+                wide[s.id].trials.setdefault(t.condition, []).append(
+                    dict(zip([*TRIAL_MEASURES, *task_columns], measured)))
             w.row([
                 who(s), s.id, s.study_id, t.condition, t.trial_index, int(t.practice), t.goal, t.status,
-                _blank(t.reward), "" if t.task_time_ms is None else t.task_time_ms / 1000.0,
-                _blank(t.path_length), _blank(t.human_moves), _blank(t.robot_moves),
-                *(_blank(own.get(c)) for c in task_columns),
+                *measured,
                 _iso(t.started_at), _iso(t.ended_at), s.config_hash, int(s.simulated),
                 int(bool(reasons[s.id])),
             ])
@@ -273,6 +302,9 @@ def export_all(
             config = configs[s.config_hash]
             q = config.questionnaire
             items = {i.id: i for i in q.items} if q else {}
+            # The texts the participant read: their level's, in a study with a between_factor.
+            read = level_config(config, level_of(s.cell)) if config.between_factor is not None else config
+            order = list(s.condition_order or [])
             sums: dict[tuple[str, str], list[int]] = defaultdict(list)
             section_sums: dict[tuple[str, str], list[int]] = defaultdict(list)
             for r in rows:
@@ -286,19 +318,26 @@ def export_all(
                     else:
                         section_sums[(section, item.subscale)].append(scored)
                 tail = [_blank(section)] if has_sections else []
+                shown_form = (read.questionnaire if section is None else read.post_test_section(section)) \
+                    if item is not None else None
+                decoded = decode_answer(read, order, r.page, r.item_id, r.value, shown_form)
+                _own_answer(wide[s.id], r, decoded)
                 w.row([who(s), s.id, s.study_id, _blank(r.condition), r.page, "item", r.item_id,
                        _blank(item.subscale if item else None), int(bool(item and item.reverse)),
                        _blank(r.value), _blank(scored), _blank(r.text), int(s.simulated),
-                       int(bool(reasons[s.id])), *tail])
+                       int(bool(reasons[s.id])), *tail, _blank(decoded.label), _blank(decoded.condition)])
             for (condition, subscale), values in sorted(sums.items()):
                 tail = [""] if has_sections else []
+                wide[s.id].subscales[(condition, subscale)] = sum(values) / len(values)
                 w.row([who(s), s.id, s.study_id, condition, "questionnaire", "subscale", subscale,
                        subscale, "", "", sum(values) / len(values), "", int(s.simulated),
-                       int(bool(reasons[s.id])), *tail])
+                       int(bool(reasons[s.id])), *tail, "", ""])
             for (section, subscale), values in sorted(section_sums.items()):
+                wide[s.id].post_test[(section, subscale)] = sum(values) / len(values)
                 w.row([who(s), s.id, s.study_id, "", "post_test", "subscale", subscale,
                        subscale, "", "", sum(values) / len(values), "", int(s.simulated),
-                       int(bool(reasons[s.id])), section])
+                       int(bool(reasons[s.id])), section, "", ""])
+    _write_wide(out, wide, configs, [*TRIAL_MEASURES, *task_columns])
     for digest, snapshot in sorted(snapshots.items()):
         (out / "configs" / f"{digest}.json").write_text(
             json.dumps({"hash": digest, "config": snapshot.config}, indent=2, sort_keys=True),
@@ -306,6 +345,29 @@ def export_all(
         )
     return ExportSummary(len(sessions), len(trials), n_steps, len(snapshots),
                          sum(1 for r in reasons.values() if r))
+
+
+def _own_answer(session: WideSession, r: Response, decoded: Any) -> None:
+    """Keep a participant's answers about themselves and their preference for wide.csv."""
+    if r.page == "demographics" and r.item_id in ("age", "gender"):
+        session.answers[r.item_id] = _blank(r.value)
+        if r.item_id == "gender":
+            session.answers["gender_label"] = _blank(decoded.label)
+    elif r.page == "post_study" and r.item_id == "choice":
+        session.answers["preferred_condition"] = _blank(decoded.condition)
+
+
+def _write_wide(out: Path, wide: dict[str, WideSession], configs: dict[str, Any], measures: list[str]) -> None:
+    """wide.csv (services/wide_table.py): its subscale columns are those of the studies in the
+    export (every configuration's questionnaire and post-test sections), in order of name."""
+    subscales = sorted({i.subscale for c in configs.values() if c.questionnaire
+                        for i in c.questionnaire.items if i.subscale})
+    post_test = sorted({(sec.id, i.subscale) for c in configs.values() for sec in c.post_test
+                        for i in sec.items if i.subscale})
+    with open(out / "wide.csv", "w", newline="", encoding="utf-8") as fh:
+        w = _Writer(fh, wide_columns(measures, subscales, post_test))
+        for row in wide_rows(list(wide.values()), measures, subscales, post_test):
+            w.row(row)
 
 
 #: The leading columns of a task's own export file (tasks/plugin.py, ExportFile).
