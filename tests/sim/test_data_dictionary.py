@@ -9,6 +9,7 @@ dictionary both ways: no column is undocumented, no documented column is missing
 from __future__ import annotations
 
 import csv
+import json
 import re
 from pathlib import Path
 
@@ -138,3 +139,38 @@ def test_timestamps_carry_their_offset(export: Path) -> None:
             rows = list(csv.DictReader(fh))
         values = [r[c] for r in rows for c in columns if r[c]]
         assert values and all(stamp.match(v) for v in values), values[:3]
+
+
+def _rows(export: Path, name: str) -> list[dict[str, str]]:
+    with open(export / name, newline="", encoding="utf-8") as fh:
+        return list(csv.DictReader(fh))
+
+
+def test_wide_agrees_with_the_long_files(export: Path) -> None:
+    """Each wide row's measures are the mean of its test trials in trials.csv, its subscales the
+    survey's subscale rows, its preference the survey's choice read through the condition order."""
+    trials, survey, wide = _rows(export, "trials.csv"), _rows(export, "survey.csv"), _rows(export, "wide.csv")
+    orders = {r["session_id"]: r["condition_order"] for r in _rows(export, "participants.csv")}
+    assert {r["study"] for r in wide} == set(SHIPPED)
+    for row in wide:
+        mine = [t for t in trials if t["session_id"] == row["session_id"] and t["condition"] == row["condition"]
+                and t["practice"] == "0"]
+        assert int(row["test_trials"]) == len(mine) > 0
+        for measure in ("reward", "path_length", "human_moves", "idle_s", "exhaustion_pct"):
+            values = [float(t[measure]) for t in mine if t[measure] != ""]
+            expected = sum(values) / len(values) if values else None
+            assert (float(row[measure]) if row[measure] else None) == pytest.approx(expected), measure
+        scores = {s["item_id"]: float(s["scored"]) for s in survey if s["session_id"] == row["session_id"]
+                  and s["row_type"] == "subscale" and s["condition"] == row["condition"]}
+        assert scores and all(float(row[f"subscale_{k}"]) == v for k, v in scores.items())
+        choice = [s for s in survey if s["session_id"] == row["session_id"] and s["item_id"] == "choice"]
+        if choice and row["study"] in ("tasc-nav2", "tasc-tower"):  # the robots' names, in the order met
+            order = json.loads(orders[row["session_id"]])
+            k = int(choice[0]["raw"])
+            assert row["preferred_condition"] == (order[k - 1] if k <= len(order) else "")
+            assert row["prefers_this"] == str(int(row["preferred_condition"] == row["condition"]))
+            assert choice[0]["answer_label"] == (["Robot Blue", "Robot Orange", "No preference"][k - 1])
+    genders = ["Female", "Male", "Non-binary", "Prefer to self-describe", "Prefer not to answer"]
+    for s in survey:
+        if s["item_id"] == "gender" and s["raw"]:
+            assert s["answer_label"] == genders[int(s["raw"]) - 1]

@@ -5,8 +5,12 @@ timestamps, exclusion flags; a last ``level`` column, the session's level of the
 between-subjects factor, only when a study in the export has one: see participant_columns), ``trials.csv`` (the paper's measures per trial), ``steps.csv`` (every
 move; robot rows carry the decision's explanation), ``predictions.csv`` (nav 2's goal predictions),
 ``survey.csv`` (long format: raw and scored answers, then subscale scores per participant and
-condition, and per post-test section; a last ``section`` column, the post-test section of an
-answer, only when a study in the export has post-test sections: see survey_columns), ``configs/<hash>.json`` (each configuration snapshot, named by the hash every row cites).
+condition, and per post-test section; a ``section`` column, the post-test section of an
+answer, only when a study in the export has post-test sections: see survey_columns; then the
+decoded answers, DECODED_COLUMNS), ``wide.csv`` (one row per participant and condition: each
+measure the mean over the condition's test trials, each subscale a column: services/wide_table.py),
+``configs/<hash>.json`` (each configuration snapshot, named by the hash every row cites).
+Timestamps are UTC with their offset, to the millisecond (``2026-12-17T01:02:03.456+00:00``).
 Text that a spreadsheet would run as a formula is neutralized with a leading apostrophe.
 """
 
