@@ -488,8 +488,9 @@ def study_reference_markdown() -> str:
         parts.append("| key | type | default | bounds | description | example |")
         parts.append("| --- | --- | --- | --- | --- | --- |")
         for r in rows:
-            parts.append(f"| `{r.path}` | {_cell(r.type)} | {_cell(_code(r.default) if r.default != 'required' else 'required')} "
-                         f"| {_cell(r.bounds)} | {_cell(r.description)} | {_cell(_code(r.example))} |")
+            default = r.default if r.default == "required" else _code(r.default)
+            parts.append(f"| `{r.path}` | {_cell(r.type)} | {_cell(default)} | {_cell(r.bounds)} "
+                         f"| {_cell(r.description)} | {_cell(_code(r.example))} |")
         parts.append("")
     return "\n".join(parts).rstrip("\n") + "\n"
 

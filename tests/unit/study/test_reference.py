@@ -139,5 +139,6 @@ def test_the_command_writes_both_forms(tmp_path: Path) -> None:
 def test_the_command_refuses_a_folder_that_is_not_there(tmp_path: Path) -> None:
     out = _cli("--json", "--out", str(tmp_path / "nowhere" / "schema.json"))
     assert out.returncode == 2
-    assert out.stderr.strip() == f"teamstudy: cannot write {tmp_path / 'nowhere' / 'schema.json'}: no folder {tmp_path / 'nowhere'}"
+    target, folder = tmp_path / "nowhere" / "schema.json", tmp_path / "nowhere"
+    assert out.stderr.strip() == f"teamstudy: cannot write {target}: no folder {folder}"
     assert _cli().returncode == 2  # --markdown or --json is required (argparse's one-line usage)
