@@ -41,7 +41,7 @@ def _rows() -> dict[str, KeyRow]:
 
 @pytest.mark.parametrize(("key", "type_", "default", "bounds", "description", "example"), [
     # Read off schema.py by hand; the examples are the first shipped study (by file name) to use the key.
-    ("study/assignment.per_cell", "integer", "50", "≥ 1", "target sample per cell", "20"),
+    ("study/assignment.per_cell", "integer", "50", "≥ 1", "target of included participants per cell (completed, no exclusion rule applied); the study closes when every cell has it", "20"),
     ("study/assignment.lease_minutes", "number", "30", "> 0; ≤ 10080",
      "an unfinished session holds its cell this long", "30"),
     ("study/trials.practice_trials", "integer", "0", "≥ 0; ≤ 10", None, "1"),
