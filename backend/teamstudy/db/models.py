@@ -21,7 +21,8 @@ from sqlalchemy.orm import DeclarativeBase, Mapped, mapped_column
 from teamstudy.core.clock import utcnow
 
 __all__ = [
-    "Base", "ConfigSnapshot", "EntryLog", "Prediction", "Response", "Step", "StudySession", "Trial"]
+    "Base", "ConfigSnapshot", "EntryLog", "Prediction", "QuizAttempt", "Response", "Step", "StudySession",
+    "Trial"]
 
 
 class Base(DeclarativeBase):
@@ -171,4 +172,21 @@ class EntryLog(Base):
     outcome: Mapped[str] = mapped_column(String(50))
     session_id: Mapped[str | None] = mapped_column(String(36), nullable=True)
     params: Mapped[dict[str, Any]]
+    created_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow)
+
+
+class QuizAttempt(Base):
+    """One submitted attempt at a study's comprehension quiz (study/schema.py, Quiz): the answers
+    as stored (a choice's value, a multiple choice's values joined by commas, a number), the ids
+    of the questions answered wrong, and whether it passed (no wrong answer)."""
+
+    __tablename__ = "quiz_attempts"
+    __table_args__ = (UniqueConstraint("session_id", "attempt"),)
+
+    id: Mapped[int] = mapped_column(Integer, primary_key=True, autoincrement=True)
+    session_id: Mapped[str] = mapped_column(ForeignKey("sessions.id"), index=True)
+    attempt: Mapped[int] = mapped_column(Integer)  # 1, 2, ...
+    answers: Mapped[dict[str, Any]]
+    wrong: Mapped[list[Any]]
+    passed: Mapped[bool] = mapped_column(Boolean)
     created_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow)

@@ -28,6 +28,7 @@ from sqlalchemy.orm import Session
 
 from teamstudy.core.worker_identity import worker_key
 from teamstudy.db.models import Prediction, Response, Step, StudySession
+from teamstudy.services.quiz import write_quiz_csv
 from teamstudy.services.records import load_records
 from teamstudy.services.trial_play import measures_of
 from teamstudy.study.assignment import level_of
@@ -299,6 +300,7 @@ def export_all(
                 w.row([who(s), s.id, s.study_id, "", "post_test", "subscale", subscale,
                        subscale, "", "", sum(values) / len(values), "", int(s.simulated),
                        int(bool(reasons[s.id])), section])
+    write_quiz_csv(db, out, sessions, configs, who, _Writer)  # only when someone took a quiz
     for digest, snapshot in sorted(snapshots.items()):
         (out / "configs" / f"{digest}.json").write_text(
             json.dumps({"hash": digest, "config": snapshot.config}, indent=2, sort_keys=True),

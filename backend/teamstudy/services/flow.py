@@ -15,11 +15,13 @@ from teamstudy.core.text_fields import ANSWERS_MAX, FREE_TEXT_MAX, ITEM_ID_MAX, 
 from teamstudy.db.models import Response, StudySession
 from teamstudy.core.clock import utcnow
 from teamstudy.services.errors import InvalidRequest
+from teamstudy.services.quiz import record_attempt
 from teamstudy.study.page_plan import likert_form
+from teamstudy.study.question_answers import AnswerRefused, read_answer
 from teamstudy.study.schema import OpenQuestion, StudyConfig
 from teamstudy.study.teammates import preference_choices
 
-__all__ = ["AGE_MESSAGE", "advance", "current_page", "record_answers", "unanswered"]
+__all__ = ["AGE_MESSAGE", "advance", "current_page", "record_answers", "typed_rows", "unanswered"]
 
 Row = tuple[str, int | None, str | None]
 
@@ -83,11 +85,16 @@ def _check_sizes(answers: dict[str, str], names: dict[str, str]) -> None:
         raise InvalidRequest(str(exc)) from None
 
 
-def _open_questions(config: StudyConfig, page: dict[str, Any]) -> list[OpenQuestion]:
-    """The open questions a page asks (a questionnaire's or a post-test section's; none on any
-    other page)."""
+def _open_questions(config: StudyConfig, page: dict[str, Any]) -> list[Any]:
+    """The questions other than statements a page asks (a questionnaire's or a post-test
+    section's typed questions and open questions; the quiz's; none on any other page): their
+    answers are blank when nothing but white space."""
     q = likert_form(config, page)
-    return list(q.open_questions) if q is not None else []
+    if q is not None:
+        return [*q.questions, *q.open_questions]
+    if page["kind"] == "quiz" and config.quiz is not None:
+        return list(config.quiz.questions)
+    return []
 
 
 def _given(answers: dict[str, str], open_ids: Collection[str] = ()) -> dict[str, str]:
@@ -105,9 +112,13 @@ def unanswered(config: StudyConfig, page: dict[str, Any], answers: dict[str, str
     kind = page["kind"]
     q = likert_form(config, page)
     if q is not None:
-        given = _given(answers, {o.id for o in q.open_questions})
+        given = _given(answers, {o.id for o in _open_questions(config, page)})
         return ([i.id for i in q.items if q.is_required(i) and i.id not in given]
+                + [x.id for x in q.questions if x.required and x.id not in given]
                 + [o.id for o in q.open_questions if o.required and o.id not in given])
+    if kind == "quiz" and config.quiz is not None:  # every quiz question is answered
+        given = _given(answers, {x.id for x in config.quiz.questions})
+        return [x.id for x in config.quiz.questions if x.id not in given]
     given = _given(answers)
     if kind == "post_study" and config.post_study is not None and config.post_study.required:
         return [] if "choice" in given else ["choice"]
@@ -127,10 +138,10 @@ def _questionnaire_rows(config: StudyConfig, page: dict[str, Any], given: dict[s
     q = likert_form(config, page)
     if q is None:  # a stored post-test page whose section the configuration lacks: nothing to store
         raise InvalidRequest("This page asks no questions.")
-    known = {i.id for i in q.items} | {o.id for o in q.open_questions}
+    known = {i.id for i in q.items} | {o.id for o in q.open_questions} | {x.id for x in q.questions}
     unknown = sorted(set(given) - known)
     if unknown:
-        what = "statements or questions" if q.open_questions else "statements"
+        what = "statements or questions" if q.open_questions or q.questions else "statements"
         raise InvalidRequest(f"This page has no {what} called {', '.join(unknown)}.")
     rows: list[Row] = []
     off_scale: list[str] = []
@@ -140,22 +151,41 @@ def _questionnaire_rows(config: StudyConfig, page: dict[str, Any], given: dict[s
                 rows.append((item.id, _int_in(given[item.id], 1, q.scale.points), None))
             except _NotAWholeNumber:
                 off_scale.append(item.text)
-    if off_scale:
-        raise InvalidRequest(f"Please choose one of the {q.scale.points} points of the scale for "
-                             f"{_quoted(off_scale)}.")
+    problems = [f"Please choose one of the {q.scale.points} points of the scale for "
+                f"{_quoted(off_scale)}."] if off_scale else []
+    typed, refused = typed_rows([*q.questions, *q.open_questions], given)
+    if problems or refused:
+        raise InvalidRequest(" ".join(problems + refused))
     missing = unanswered(config, page, given)
     if missing:
         texts = [i.text for i in q.items if i.id in missing]
-        questions = [o.text for o in q.open_questions if o.id in missing]
+        questions = [x.text for x in [*q.questions, *q.open_questions] if x.id in missing]
         if len(texts) + len(questions) == 1:
             what = "statement" if texts else "question"
             raise InvalidRequest(f"Please answer this {what} before you continue: {_quoted(texts + questions)}")
         what = ("statement and question" if texts and questions else "statement" if texts else "question")
         raise InvalidRequest(f"Please answer every {what} before you continue. Not answered yet "
                              f"({len(texts) + len(questions)}): {_quoted(texts + questions)}")
-    # Free text, stored as the participant sent it (CR LF as LF: see record_answers).
-    rows += [(o.id, None, given[o.id]) for o in q.open_questions if o.id in given]
-    return rows
+    # Free text, stored as the participant sent it (CR LF as LF: see record_answers); typed
+    # answers as read_answer stores them, in the page's order.
+    return rows + typed
+
+
+def typed_rows(questions: list[Any], given: dict[str, str]) -> tuple[list[Row], list[str]]:
+    """(rows, problems) of the answers in ``given`` to ``questions`` (typed or open questions):
+    each non-blank answer read by study.question_answers.read_answer, in the questions' order;
+    a refused answer's message in ``problems`` (the page is then refused whole)."""
+    rows: list[Row] = []
+    problems: list[str] = []
+    for question in questions:
+        if question.id in given:
+            try:
+                stored = read_answer(question, given[question.id])
+            except AnswerRefused as exc:
+                problems.append(str(exc))
+                continue
+            rows.append((question.id, stored.value, stored.text))
+    return rows, problems
 
 
 def _post_study_rows(config: StudyConfig, page: dict[str, Any], given: dict[str, str],
@@ -230,7 +260,29 @@ def _answers_for(config: StudyConfig, page: dict[str, Any], answers: dict[str, s
         return _post_study_rows(config, page, given, order)
     if kind == "demographics":
         return _demographics_rows(config, page, given)
+    if kind == "quiz":
+        return _quiz_rows(config, page, given)
     return []
+
+
+def _quiz_rows(config: StudyConfig, page: dict[str, Any], given: dict[str, str]) -> list[Row]:
+    """The rows of a quiz attempt: every question answered with one of its options (or a number
+    in its bounds); an unknown id, an answer the question cannot take or a blank is refused (422)
+    and is not an attempt."""
+    quiz = config.quiz
+    if quiz is None:  # a stored quiz page whose configuration has none: nothing to mark
+        raise InvalidRequest("This page asks no questions.")
+    unknown = sorted(set(given) - {x.id for x in quiz.questions})
+    if unknown:
+        raise InvalidRequest(f"This page has no questions called {', '.join(unknown)}.")
+    rows, refused = typed_rows(list(quiz.questions), given)
+    if refused:
+        raise InvalidRequest(" ".join(refused))
+    missing = [x.text for x in quiz.questions if x.id in unanswered(config, page, given)]
+    if missing:
+        raise InvalidRequest(f"Please answer every question before you continue. Not answered yet "
+                             f"({len(missing)}): {_quoted(missing)}")
+    return rows
 
 
 def record_answers(
@@ -249,7 +301,17 @@ def record_answers(
     # A browser sends a textarea's line breaks as CR LF but counts them (for maxlength) as one
     # character: store and count them as LF, so that what the page allowed is allowed.
     answers = {k: v.replace("\r\n", "\n") for k, v in answers.items()}
-    for item_id, value, text in _answers_for(config, page, answers, list(session.condition_order)):
+    rows = _answers_for(config, page, answers, list(session.condition_order))
+    if page["kind"] == "quiz":
+        assert config.quiz is not None  # _quiz_rows refused the page otherwise
+        outcome = record_attempt(db, session, config.quiz, {k: v if v is not None else t for k, v, t in rows})
+        if outcome == "passed":
+            advance(session)
+        elif outcome == "screened_out":
+            session.status = "screened_out"
+            session.finished_at = utcnow()
+        return
+    for item_id, value, text in rows:
         db.add(Response(session_id=session.id, page_index=page_index, page=page["kind"],
                         condition=page.get("condition"), item_id=item_id, value=value, text=text))
     advance(session)

@@ -14,6 +14,7 @@ from sqlalchemy import select
 from sqlalchemy.orm import Session
 
 from teamstudy.db.models import StudySession, Trial
+from teamstudy.services.quiz import quiz_progress
 from teamstudy.services.trial_play import measures_of, play_of
 from teamstudy.study.assignment import level_of
 from teamstudy.study.page_plan import likert_form
@@ -22,7 +23,7 @@ from teamstudy.study.schema import Robot, StudyConfig
 from teamstudy.study.teammates import preference_choices, teammates
 from teamstudy.study.wording import fill_texts
 
-__all__ = ["session_view"]
+__all__ = ["question_view", "session_view"]
 
 
 def _outcome(runtime: StudyRuntime, trial: Trial) -> dict[str, Any]:
@@ -43,6 +44,18 @@ def _robot(robot: Robot) -> dict[str, str]:
     return {"name": robot.name, "color": robot.color}
 
 
+def question_view(question: Any) -> dict[str, Any]:
+    """A typed question as an API client reads it: its ``type``, id, text and required, and its
+    options (value, label), bounds (min, max, integer, unit) or ``max_length``. Never a quiz
+    question's right answer."""
+    view = question.model_dump(mode="json", exclude={"levels", "correct"})
+    if question.type == "text":
+        view["max_length"] = question.limit
+    if question.type in ("single_choice", "multiple_choice", "number"):
+        view.setdefault("required", question.required)
+    return view  # type: ignore[no-any-return]
+
+
 def _form(config: StudyConfig, page: dict[str, Any], order: list[str]) -> dict[str, Any]:
     """What a form page asks, as its HTML shows it (for API clients such as simulated
     participants): ``required`` says which questions must be answered before the page is accepted."""
@@ -57,7 +70,12 @@ def _form(config: StudyConfig, page: dict[str, Any], order: list[str]) -> dict[s
         return {"kind": kind, "points": q.scale.points, "labels": q.scale.labels, **about,
                 "items": [{"id": i.id, "text": i.text, "required": q.is_required(i)} for i in q.items],
                 "open_questions": [{"id": o.id, "text": o.text, "required": o.required}
-                                   for o in q.open_questions]}
+                                   for o in q.open_questions],
+                **({"questions": [question_view(x) for x in q.questions]} if q.questions else {})}
+    if kind == "quiz" and config.quiz is not None:
+        z = config.quiz
+        return {"kind": kind, "title": z.title, "intro": z.intro, "instructions": config.instructions,
+                "max_attempts": z.max_attempts, "questions": [question_view(x) for x in z.questions]}
     if kind == "post_study" and config.post_study is not None:
         return {"kind": kind, "question": config.post_study.question,
                 "choices": preference_choices(config, order), "required": config.post_study.required}
@@ -107,9 +125,20 @@ def session_view(db: Session, session: StudySession, runtime: StudyRuntime) -> d
         view["status"] = "completed"
         view["completion_code"] = session.completion_code
         return view
+    if session.status == "screened_out" and config.quiz is not None:
+        # Ended by the quiz: no completion code (it is for those who took part); a Prolific
+        # study's screen-out code, if it gives one.
+        view["status"] = "screened_out"
+        view["message"] = config.quiz.screened_out_message
+        view["screened_out_code"] = config.quiz.screened_out_code
+        return view
     if page["kind"] != "trials":
         view["status"] = "page"  # a form page: the browser reloads to show it
         view["form"] = _form(config, page, order)
+        if page["kind"] == "quiz" and config.quiz is not None:
+            progress = quiz_progress(db, session.id, config.quiz)
+            view["form"].update(attempts=progress.attempts, attempts_left=progress.left,
+                                wrong_last=progress.wrong_last)
         return view
     trial = trials[current]
     # The robot of this part, and the trial's place among this page's trials.

@@ -14,7 +14,9 @@ study with optional items ends up with an incomplete questionnaire and its exclu
 A questionnaire's open questions (the view's ``form["open_questions"]``: ``[{"id", "text",
 "required"}]``) are answered after the statements with one of OPEN_TEXT each, drawn from the
 same generator; an ``incomplete`` participant leaves them blank (prompted, it answers the required
-ones). A post-test section's page is answered the same way. A form without open questions draws exactly what it drew before they existed, so that
+ones). A post-test section's page is answered the same way. Typed questions (``form["questions"]``:
+choices, numbers, texts) are answered after the open questions (typed_answer), and the quiz from
+the study's answer key (quiz_answers: a misbehaving participant fails its first attempt). A form without open questions draws exactly what it drew before they existed, so that
 simulated TASC studies export the same data.
 """
 
@@ -25,7 +27,8 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["BEHAVIOURS", "OPEN_TEXT", "answer_form", "fill_required"]
+__all__ = ["BEHAVIOURS", "OPEN_TEXT", "answer_form", "fill_required", "quiz_answer_key", "quiz_answers",
+           "typed_answer"]
 
 #: The pages of Likert statements and open questions, answered alike: a condition's questionnaire
 #: and a post-test section (its ``form`` has the same points, labels, items and open questions).
@@ -59,7 +62,11 @@ def _asked_point(text: str, labels: list[str]) -> int | None:
     return None
 
 
-def answer_form(form: dict[str, Any], rng: np.random.Generator, behaviour: str | None) -> dict[str, str]:
+def answer_form(form: dict[str, Any], rng: np.random.Generator, behaviour: str | None,
+                quiz_key: dict[str, str] | None = None) -> dict[str, str]:
+    """A simulated participant's answers to a form page (``form``, as the session view gives it).
+    ``quiz_key`` holds the quiz's right answers (quiz_answer_key), read by the simulation from the
+    study file as a participant reads the instructions."""
     kind = form["kind"]
     if kind == "consent":
         return {"agree": "yes"}
@@ -83,7 +90,12 @@ def answer_form(form: dict[str, Any], rng: np.random.Generator, behaviour: str |
         else:
             for question in form.get("open_questions", []):
                 answers[question["id"]] = _open_answer(rng)
+            # Typed questions after everything a form drew before they existed (same draws).
+            for question in form.get("questions", []):
+                answers[question["id"]] = typed_answer(question, rng)
         return answers
+    if kind == "quiz":
+        return quiz_answers(form, behaviour, quiz_key)
     if kind == "post_study":
         if behaviour == "incomplete":
             return {}  # skips the preference question too (prompted where it is required)
@@ -96,6 +108,69 @@ def answer_form(form: dict[str, Any], rng: np.random.Generator, behaviour: str |
 
 def _open_answer(rng: np.random.Generator) -> str:
     return OPEN_TEXT[int(rng.integers(len(OPEN_TEXT)))]
+
+
+def typed_answer(question: dict[str, Any], rng: np.random.Generator) -> str:
+    """An answer to a typed question (the view's ``form["questions"]``) that the server takes: an
+    option's value; a non-empty set of values joined by commas; a number within the bounds (a
+    whole one, or one decimal); a text cut to ``max_length``."""
+    kind = question["type"]
+    if kind == "single_choice":
+        return str(question["options"][int(rng.integers(len(question["options"])))]["value"])
+    if kind == "multiple_choice":
+        values = [o["value"] for o in question["options"]]
+        picked = rng.permutation(len(values))[: int(rng.integers(1, len(values) + 1))]
+        return ",".join(str(values[i]) for i in sorted(picked.tolist()))
+    if kind == "number":
+        low = question.get("min") if question.get("min") is not None else 0
+        high = question.get("max") if question.get("max") is not None else low + 100
+        if question.get("integer"):
+            return str(int(rng.integers(int(low), int(high) + 1)))
+        tenths = int(rng.integers(int(np.ceil(low * 10)), int(np.floor(high * 10)) + 1))
+        return f"{tenths / 10:.1f}"
+    return _open_answer(rng)[: question.get("max_length", len(OPEN_TEXT[1]))]
+
+
+def quiz_answer_key(config: Any) -> dict[str, str]:
+    """The right answers of a study's quiz, as a form sends them ({} without a quiz)."""
+    if getattr(config, "quiz", None) is None:
+        return {}
+    key: dict[str, str] = {}
+    for q in config.quiz.questions:
+        if q.type == "multiple_choice":
+            key[q.id] = ",".join(str(v) for v in q.correct)
+        elif q.type == "number" and float(q.correct) == int(q.correct):
+            key[q.id] = str(int(q.correct))
+        else:
+            key[q.id] = str(q.correct)
+    return key
+
+
+def quiz_answers(form: dict[str, Any], behaviour: str | None, key: dict[str, str] | None) -> dict[str, str]:
+    """A quiz attempt. A careful participant answers right (from ``key``); a misbehaving one gets
+    the first question wrong on its first attempt and then answers right, so that a simulation
+    exercises a failed attempt and its record. No random draws: a study's other answers are drawn
+    as without a quiz. Without a key, the first option (or the lowest number) of each question."""
+    answers: dict[str, str] = {}
+    for k, q in enumerate(form["questions"]):
+        right = (key or {}).get(q["id"])
+        if right is None or (behaviour is not None and form.get("attempts", 0) == 0 and k == 0):
+            right = _some_other_answer(q, right)
+        answers[q["id"]] = right
+    return answers
+
+
+def _some_other_answer(question: dict[str, Any], avoid: str | None) -> str:
+    """An answer the question takes that is not ``avoid``."""
+    if question["type"] == "number":
+        low = question.get("min") if question.get("min") is not None else 0
+        candidates = [str(int(low)) if float(low) == int(low) else str(low), str(int(low) + 1), str(int(low) + 2)]
+    elif question["type"] == "multiple_choice":
+        values = [str(o["value"]) for o in question["options"]]
+        candidates = [values[0], ",".join(values), values[-1]]
+    else:
+        candidates = [str(o["value"]) for o in question["options"]]
+    return next(c for c in candidates if c != avoid)
 
 
 def fill_required(form: dict[str, Any], answers: dict[str, str], rng: np.random.Generator) -> dict[str, str]:
@@ -112,6 +187,9 @@ def fill_required(form: dict[str, Any], answers: dict[str, str], rng: np.random.
         for question in form.get("open_questions", []):
             if question.get("required") and not filled.get(question["id"], "").strip():
                 filled[question["id"]] = _open_answer(rng)
+        for question in form.get("questions", []):
+            if question.get("required") and not filled.get(question["id"], "").strip():
+                filled[question["id"]] = typed_answer(question, rng)
     elif kind == "post_study" and form.get("required", True) and not filled.get("choice"):
         filled["choice"] = str(int(rng.integers(1, len(form["choices"]) + 1)))
     elif kind == "demographics" and form.get("required"):

@@ -17,7 +17,7 @@ import numpy as np
 
 from tqdm import tqdm
 
-from teamstudy.sim.form_answers import BEHAVIOURS, answer_form, fill_required
+from teamstudy.sim.form_answers import BEHAVIOURS, answer_form, fill_required, quiz_answer_key
 from teamstudy.core.clock import VirtualClock, use_clock
 from teamstudy.services.participants import is_timed, participant_for
 from teamstudy.study.loader import load_study
@@ -117,7 +117,7 @@ def play_session(
     client: httpx.Client, study_id: str, rng: np.random.Generator, noise: float,
     *, condition: str | None = None, outcomes: list[dict[str, Any]] | None = None,
     behaviour: str | None = None, worker_id: str | None = None, prompts: list[str] | None = None,
-    pass_time: Callable[[int], None] | None = None,
+    pass_time: Callable[[int], None] | None = None, quiz_key: dict[str, str] | None = None,
 ) -> dict[str, Any]:
     """Play one simulated participant from consent to the completion code; returns the final view.
 
@@ -148,10 +148,10 @@ def play_session(
 
     for _ in range(50_000):
         status = view["status"]
-        if status == "completed":
+        if status in ("completed", "screened_out"):
             return view
         if status == "page":
-            view = _submit_page(client, sid, view, rng, behaviour, prompts)
+            view = _submit_page(client, sid, view, rng, behaviour, prompts, quiz_key)
         elif status == "ready":
             participant.new_trial()
             view = _post(client, f"/api/sessions/{sid}/trials/{view['trial']['index']}/start")
@@ -168,11 +168,11 @@ def _sleep(ms: int) -> None:
     time.sleep(ms / 1000)
 
 
-def _submit_page(client, sid, view, rng, behaviour, prompts):  # type: ignore[no-untyped-def]
+def _submit_page(client, sid, view, rng, behaviour, prompts, quiz_key=None):  # type: ignore[no-untyped-def]
     """Send a form page; when the server refuses it for blank required questions (422), answer
     them as prompted and send it again."""
     url = f"/api/sessions/{sid}/pages/{view['page']['index']}"
-    answers = answer_form(view["form"], rng, behaviour)
+    answers = answer_form(view["form"], rng, behaviour, quiz_key)
     response = client.post(url, json={"answers": answers})
     if response.status_code == 422:
         if prompts is not None:
@@ -227,7 +227,7 @@ def simulate(
             who = SimulatedParticipant(i, f"SIM{seed}-{i:05d}", next(order) if i in bad else None)
             final = play_session(client, study.id, rng, noise, outcomes=summary.outcomes,
                                  behaviour=who.behaviour, worker_id=who.worker_id, prompts=who.prompts,
-                                 pass_time=pass_time)
+                                 pass_time=pass_time, quiz_key=quiz_answer_key(study))
             who.session_id = final["session_id"]
             if who.behaviour == "repeat_worker":
                 again = client.post(f"/api/studies/{study.id}/sessions",

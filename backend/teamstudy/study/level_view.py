@@ -78,13 +78,15 @@ def level_config(config: StudyConfig, level: str | None) -> StudyConfig:
         else:
             update["questionnaire"] = q.model_copy(update={
                 "items": [i for i in q.items if _given(i.levels, level)],
-                "open_questions": [o for o in q.open_questions if _given(o.levels, level)]})
+                "open_questions": [o for o in q.open_questions if _given(o.levels, level)],
+                "questions": [x for x in q.questions if _given(x.levels, level)]})
     # A post-test section given to other levels only is left out (validation ensures a section
     # given to a level keeps a statement or a question for it).
     update["post_test"] = [
         section.model_copy(update={
             "items": [i for i in section.items if _given(i.levels, level)],
-            "open_questions": [o for o in section.open_questions if _given(o.levels, level)]})
+            "open_questions": [o for o in section.open_questions if _given(o.levels, level)],
+            "questions": [x for x in section.questions if _given(x.levels, level)]})
         for section in config.post_test if _given(section.levels, level)]
     if config.post_study is not None and not _given(config.post_study.levels, level):
         update["post_study"] = None

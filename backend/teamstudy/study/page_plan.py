@@ -10,6 +10,8 @@ conditions when it does not: after the last condition's questionnaire, before th
 question, demographics and the completion page (Tercio, section 4: "the experiment concluded
 with a final post-test questionnaire").
 
+A study with a ``quiz`` has its comprehension quiz page (``quiz``) right after the instructions.
+
 Two short pages say what changes: ``practice_over`` after every practice block ("the practice is
 over, the real trials begin"), and ``new_teammate`` before every condition after the first ("from
 now on you work with a new robot"), so that a part never opens with another part's result.
@@ -57,6 +59,8 @@ def plan_session(config: StudyConfig, order: list[str], goals: list[str], seed: 
             pages.append({"kind": "consent"})
         elif section == "instructions":
             pages.append({"kind": "instructions"})
+            if config.quiz is not None:  # the comprehension quiz, right after what it checks
+                pages.append({"kind": "quiz"})
         elif section == "conditions":
             for k, condition in enumerate(order):
                 if k > 0:

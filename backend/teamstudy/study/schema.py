@@ -33,7 +33,7 @@ from teamstudy.agents.plugin import AgentParams
 from teamstudy.agents.registry import AGENTS
 from teamstudy.core.allowed_urls import completion_url_problem
 from teamstudy.core.settings import get_settings
-from teamstudy.core.text_fields import ANSWERS_MAX
+from teamstudy.core.text_fields import ANSWERS_MAX, FREE_TEXT_MAX
 
 from teamstudy.study.validation_messages import located_messages
 from teamstudy.study.wording import PLACEHOLDER_NAME, WordingError, placeholders
@@ -42,7 +42,9 @@ from teamstudy.tasks.registry import PLUGINS, params_model, plugin
 
 __all__ = [
     "COMPILED", "AgentSection", "Assignment", "BetweenFactor", "Condition", "Consent", "DEFAULT_ROBOTS", "Demographics", "Exclusions",
-    "Level", "LikertItem", "OpenQuestion", "PostStudy", "PostTestSection", "Questionnaire", "Recruitment", "Robot", "StudyConfig",
+    "Level", "LikertItem", "OpenQuestion", "PostStudy",
+    "ChoiceOption", "ChoiceQuestion", "MultipleChoiceQuestion", "NumberQuestion", "Question", "Quiz", "QuizQuestion",
+    "SingleChoiceQuestion", "TextQuestion", "PostTestSection", "Questionnaire", "Recruitment", "Robot", "StudyConfig",
     "TaskConfig", "WeightsConfig",
 ]
 
@@ -311,7 +313,7 @@ class OpenQuestion(OmitsDefaults):
     which is about the scored statements.
     """
 
-    OMITTED_DEFAULTS: ClassVar[dict[str, Any]] = {"levels": None}
+    OMITTED_DEFAULTS: ClassVar[dict[str, Any]] = {"levels": None, "max_length": None}
 
     id: Slug
     # The textarea's label: required, and not blank (a field without a label cannot be named).
@@ -319,6 +321,14 @@ class OpenQuestion(OmitsDefaults):
     required: bool = False
     # Asked only of these levels of the study's between_factor (unset: of every level).
     levels: Levels = None
+    # The longest answer, in characters (a line break counts one); a longer one is refused whole
+    # (422), never cut. Unset: the server's limit for free text, FREE_TEXT_MAX.
+    max_length: int | None = Field(None, ge=1, le=FREE_TEXT_MAX)
+
+    @property
+    def limit(self) -> int:
+        """The longest answer the server accepts."""
+        return self.max_length if self.max_length is not None else FREE_TEXT_MAX
 
     @field_validator("text")
     @classmethod
@@ -328,11 +338,207 @@ class OpenQuestion(OmitsDefaults):
         return text
 
 
+#: The most options a choice question may list (each is a labelled radio or checkbox).
+MAX_OPTIONS = 50
+#: The largest magnitude of a number question's bounds and answers: beyond it a number is a typo.
+NUMBER_LIMIT = 1e12
+
+
+def _a_question_text(text: str) -> str:
+    if not text.strip():
+        raise ValueError("a question needs a text (the label of its answer)")
+    return text
+
+
+class TextQuestion(OpenQuestion):
+    """A free-text question in a page's ``questions`` list: an OpenQuestion (``max_length``,
+    ``required``, ``levels``) with its ``type``."""
+
+    type: Literal["text"]
+
+
+class ChoiceOption(StrictModel):
+    """One answer of a choice question: the ``value`` stored (survey.csv ``raw``, a code such as
+    a Likert point or a gender's number) and the ``label`` the participant reads."""
+
+    value: int = Field(ge=-1_000_000, le=1_000_000)
+    label: str = Field(min_length=1, max_length=500)
+
+    @field_validator("label")
+    @classmethod
+    def _a_label(cls, label: str) -> str:
+        if not label.strip():
+            raise ValueError("an option needs a label (what the participant reads)")
+        return label
+
+
+class ChoiceQuestion(OmitsDefaults):
+    """A question answered by choosing among ``options`` (single or multiple choice): the fields
+    both share. The server refuses an answer that is not one of the options' values."""
+
+    OMITTED_DEFAULTS: ClassVar[dict[str, Any]] = {"levels": None, "correct": None}
+
+    id: Slug
+    text: str
+    options: list[ChoiceOption] = Field(min_length=2, max_length=MAX_OPTIONS)
+    # Optional unless ``required: true`` (as an open question): a blank answer is simply absent.
+    required: bool = False
+    levels: Levels = None
+
+    _text = field_validator("text")(_a_question_text)
+
+    @field_validator("options")
+    @classmethod
+    def _options_a_participant_can_tell_apart(cls, options: list[ChoiceOption]) -> list[ChoiceOption]:
+        problems = _repeats("option value", [str(o.value) for o in options], "options", suffix=("value",))
+        problems += _repeats("option label", [robot_name_key(o.label) for o in options], "options",
+                             suffix=("label",))
+        if problems:
+            raise located_problems(problems)
+        return options
+
+    def values(self) -> list[int]:
+        """The options' values, in the page's order."""
+        return [o.value for o in self.options]
+
+    def label_of(self, value: int) -> str:
+        """The label of the option whose value is ``value``; KeyError when there is none."""
+        for option in self.options:
+            if option.value == value:
+                return option.label
+        raise KeyError(value)
+
+
+class SingleChoiceQuestion(ChoiceQuestion):
+    """One option (radio buttons); stored as the option's ``value``. In the quiz, ``correct`` is
+    the value of the right answer."""
+
+    type: Literal["single_choice"]
+    correct: int | None = None
+
+    @model_validator(mode="after")
+    def _correct_is_an_option(self) -> SingleChoiceQuestion:
+        if self.correct is not None and self.correct not in self.values():
+            raise located_problems([(("correct",), f"correct: {self.correct} is not one of the options' "
+                                                   f"values ({', '.join(map(str, self.values()))})")])
+        return self
+
+
+class MultipleChoiceQuestion(ChoiceQuestion):
+    """Any number of options (checkboxes), at least one when required; stored as the chosen
+    values in the options' order joined by commas (``"1,3"``, survey.csv ``text``). In the quiz,
+    ``correct`` is the exact set of options to tick."""
+
+    type: Literal["multiple_choice"]
+    correct: list[int] | None = None
+
+    @model_validator(mode="after")
+    def _correct_are_options(self) -> MultipleChoiceQuestion:
+        if self.correct is not None:
+            unknown = [v for v in self.correct if v not in self.values()]
+            problems: list[tuple[Location, str]] = [
+                (("correct",), f"correct: {', '.join(map(str, unknown))} not among the options' values "
+                               f"({', '.join(map(str, self.values()))})")] if unknown else []
+            problems += _repeats("correct value", [str(v) for v in self.correct], "correct", prefix=("correct",))
+            if problems:
+                raise located_problems(problems)
+        return self
+
+
+class NumberQuestion(OmitsDefaults):
+    """A number typed in a text field (``inputmode`` numeric/decimal): ``min`` and ``max``
+    inclusive, whole numbers only when ``integer``. A whole-number question stores the number as
+    survey.csv's ``raw``; any other stores it as written in its plain decimal form (``text``,
+    e.g. ``"2.5"``), so that nothing is rounded. In the quiz, ``correct`` is the right number."""
+
+    OMITTED_DEFAULTS: ClassVar[dict[str, Any]] = {"levels": None, "correct": None, "unit": ""}
+
+    type: Literal["number"]
+    id: Slug
+    text: str
+    min: float | None = Field(None, ge=-NUMBER_LIMIT, le=NUMBER_LIMIT)
+    max: float | None = Field(None, ge=-NUMBER_LIMIT, le=NUMBER_LIMIT)
+    integer: bool = False
+    # Shown after the field ("years", "minutes").
+    unit: str = Field("", max_length=40)
+    required: bool = False
+    correct: float | None = None
+    levels: Levels = None
+
+    _text = field_validator("text")(_a_question_text)
+
+    @model_validator(mode="after")
+    def _bounds_fit(self) -> NumberQuestion:
+        problems: list[tuple[Location, str]] = []
+        if self.min is not None and self.max is not None and self.min > self.max:
+            problems.append((("max",), f"max {self.max:g} is below min {self.min:g}"))
+        if self.integer:
+            problems += [((key,), f"{key} {v:g} is not a whole number, but the question is integer: true")
+                         for key, v in (("min", self.min), ("max", self.max), ("correct", self.correct))
+                         if v is not None and v != int(v)]
+        if self.correct is not None and not self.accepts(self.correct):
+            problems.append((("correct",), f"correct: {self.correct:g} is outside min..max"))
+        if problems:
+            raise located_problems(problems)
+        return self
+
+    def accepts(self, number: float) -> bool:
+        """Whether ``number`` lies within min and max."""
+        return (self.min is None or number >= self.min) and (self.max is None or number <= self.max)
+
+
+#: A question of a page's ``questions`` list, by its ``type``.
+Question = Annotated[TextQuestion | SingleChoiceQuestion | MultipleChoiceQuestion | NumberQuestion,
+                     Field(discriminator="type")]
+#: The questions the comprehension quiz may ask: those with a right answer.
+QuizQuestion = Annotated[SingleChoiceQuestion | MultipleChoiceQuestion | NumberQuestion,
+                         Field(discriminator="type")]
+
+
+class Quiz(OmitsDefaults):
+    """A comprehension quiz on its own page right after the instructions: every question must be
+    answered right to go on. A wrong attempt is recorded (quiz_attempts: the answers, which were
+    wrong) and the page comes back saying how many questions were wrong (not which, so that the
+    quiz is not passed by elimination) and how many attempts are left, with the instructions
+    repeated above it. After ``max_attempts`` wrong attempts the session ends as
+    ``screened_out``: the participant is thanked and told they cannot go on; they are not sent
+    the study's completion code (it is for those who took part), and a Prolific study may give
+    its screen-out code (``screened_out_code``, Prolific's "screened out" completion code, paid
+    as its screening rules say), shown and linked on that page."""
+
+    OMITTED_DEFAULTS: ClassVar[dict[str, Any]] = {"screened_out_code": None}
+
+    title: str = "Check your understanding"
+    intro: str = "Before you begin, please answer these questions about the instructions."
+    questions: list[QuizQuestion] = Field(min_length=1, max_length=ANSWERS_MAX)
+    max_attempts: int = Field(3, ge=1, le=20)
+    screened_out_message: str = ("Thank you for your time. Unfortunately you cannot continue with "
+                                 "this study, because the comprehension questions were not answered "
+                                 "correctly. Please return the study (or the HIT) now.")
+    screened_out_code: str | None = Field(None, pattern=PROLIFIC_CODE)
+
+    @model_validator(mode="after")
+    def _every_question_has_its_answer(self) -> Quiz:
+        problems: list[tuple[Location, str]] = [
+            (("questions", i, "correct"), f"quiz question {q.id!r} needs its right answer (correct:)")
+            for i, q in enumerate(self.questions) if q.correct is None]
+        problems += [(("questions", i, "correct"), "correct: a multiple choice question of the quiz "
+                      "needs at least one right option") for i, q in enumerate(self.questions)
+                     if isinstance(q, MultipleChoiceQuestion) and q.correct == []]
+        problems += _repeats("question id", [q.id for q in self.questions], "questions",
+                             prefix=("questions",), suffix=("id",))
+        problems += [(("questions", i, "levels"), "a quiz question is asked of every level")
+                     for i, q in enumerate(self.questions) if q.levels is not None]
+        if problems:
+            raise located_problems(problems)
+        return self
+
+
 class Questionnaire(OmitsDefaults):
     """A Likert questionnaire given after each condition (the paper's Table I, adapted per task),
     optionally followed by open questions on the same page (OpenQuestion)."""
 
-    OMITTED_DEFAULTS: ClassVar[dict[str, Any]] = {"open_questions": [], "levels": None}
+    OMITTED_DEFAULTS: ClassVar[dict[str, Any]] = {"open_questions": [], "levels": None, "questions": []}
 
     title: str = "About the robot teammate"
     intro: str = ""
@@ -346,6 +552,10 @@ class Questionnaire(OmitsDefaults):
     # the page's form field names). Left out of the snapshot when empty, so that a questionnaire
     # without open questions keeps its configuration hash.
     open_questions: list[OpenQuestion] = []
+    # Typed questions (free text, single or multiple choice, number: ``type:``), shown after the
+    # statements and before the open questions, in this order; their ids share the namespace of
+    # the items and open questions. Left out of the snapshot when empty.
+    questions: list[Question] = Field([], max_length=ANSWERS_MAX)
     # The whole questionnaire is given only to these levels of the between_factor (unset: every
     # level); the other levels' sessions have no questionnaire pages.
     levels: Levels = None
@@ -353,11 +563,17 @@ class Questionnaire(OmitsDefaults):
     def is_required(self, item: LikertItem) -> bool:
         return self.required if item.required is None else item.required
 
+    def free_text(self) -> list[OpenQuestion]:
+        """The questions answered in a text box: the typed ``text`` questions, then the open
+        questions (page order)."""
+        return [*(q for q in self.questions if isinstance(q, TextQuestion)), *self.open_questions]
+
     @model_validator(mode="after")
     def _check_items(self) -> Questionnaire:
-        ids = [i.id for i in self.items] + [o.id for o in self.open_questions]
+        ids = [i.id for i in self.items] + [o.id for o in self.open_questions] + [q.id for q in self.questions]
         places = [("items", i) for i in range(len(self.items))] + [
-            ("open_questions", j) for j in range(len(self.open_questions))]
+            ("open_questions", j) for j in range(len(self.open_questions))] + [
+            ("questions", j) for j in range(len(self.questions))]
         problems: list[tuple[Location, str]] = [
             ((*places[i], "id"), f"{'item' if i < len(self.items) else 'question'} id {ids[i]!r} is used "
                                  f"twice (first at {places[j][0]}[{places[j][1]}])")
@@ -369,6 +585,9 @@ class Questionnaire(OmitsDefaults):
         if len(ids) > ANSWERS_MAX:
             problems.append((("open_questions",), f"{len(self.items)} statements and {len(self.open_questions)} "
                              f"open questions on one page; the most a page may ask is {ANSWERS_MAX}"))
+        problems += [(("questions", j, "correct"), "correct: belongs to the quiz's questions only "
+                      "(a questionnaire's answers are not marked)")
+                     for j, q in enumerate(self.questions) if getattr(q, "correct", None) is not None]
         if problems:
             raise located_problems(problems)
         return self
@@ -394,9 +613,9 @@ class PostTestSection(Questionnaire):
 
     @model_validator(mode="after")
     def _asks_something(self) -> PostTestSection:
-        if not self.items and not self.open_questions:
+        if not self.items and not self.open_questions and not self.questions:
             raise located_problems([(("items",), f"the post-test section {self.id!r} asks nothing: "
-                                                 "give it a statement (items) or an open question")])
+                                                 "give it a statement (items) or a question")])
         return self
 
 
@@ -564,12 +783,15 @@ class BetweenFactor(StrictModel):
 
 
 class StudyConfig(OmitsDefaults):
-    OMITTED_DEFAULTS: ClassVar[dict[str, Any]] = {"between_factor": None, "post_test": []}
+    OMITTED_DEFAULTS: ClassVar[dict[str, Any]] = {"between_factor": None, "post_test": [], "quiz": None}
 
     id: Slug
     title: str
     description: str = ""
     instructions: list[str] = []
+    # A comprehension quiz on the page after the instructions (Quiz); it must be passed to go on.
+    # Left out of the snapshot when unset.
+    quiz: Quiz | None = None
     design: Literal["between", "within"]
     task: TaskConfig
     agent: AgentSection
@@ -662,6 +884,11 @@ class StudyConfig(OmitsDefaults):
             texts += _form_texts(("questionnaire",), self.questionnaire)
         for k, section in enumerate(self.post_test):
             texts += _form_texts(("post_test", k), section)
+        if self.quiz is not None:
+            z = self.quiz
+            texts += [(("quiz", "title"), z.title), (("quiz", "intro"), z.intro),
+                      (("quiz", "screened_out_message"), z.screened_out_message)]
+            texts += _question_texts(("quiz",), z.questions)
         if self.post_study is not None:
             texts.append((("post_study", "question"), self.post_study.question))
             texts += [(("post_study", "choices", i), t) for i, t in enumerate(self.post_study.choices or [])]
@@ -677,6 +904,7 @@ class StudyConfig(OmitsDefaults):
             uses.append((at, q.levels))
             uses += [((*at, "items", i), it.levels) for i, it in enumerate(q.items)]
             uses += [((*at, "open_questions", i), o.levels) for i, o in enumerate(q.open_questions)]
+            uses += [((*at, "questions", i), x.levels) for i, x in enumerate(q.questions)]
         if self.post_study is not None:
             uses.append((("post_study",), self.post_study.levels))
         return [(where, levels) for where, levels in uses if levels is not None]
@@ -716,7 +944,7 @@ class StudyConfig(OmitsDefaults):
                     problems.append((("questionnaire", "items"),
                                      f"the questionnaire is given to level {name!r} but none of its items is"))
         for k, section in enumerate(self.post_test):
-            asks: list[LikertItem | OpenQuestion] = [*section.items, *section.open_questions]
+            asks: list[Any] = [*section.items, *section.open_questions, *section.questions]
             for name in (section.levels or names):
                 if not any(a.levels is None or name in a.levels for a in asks):
                     problems.append((("post_test", k), f"the post-test section {section.id!r} is given "
@@ -733,6 +961,8 @@ class StudyConfig(OmitsDefaults):
             for i, it in enumerate(s.items)]
         places += [(("post_test", k, "open_questions", i, "id"), o.id) for k, s in enumerate(self.post_test)
                    for i, o in enumerate(s.open_questions)]
+        places += [(("post_test", k, "questions", i, "id"), x.id) for k, s in enumerate(self.post_test)
+                   for i, x in enumerate(s.questions)]
         places.sort(key=lambda place: place[0][1])  # by section, items before questions
         first: dict[str, Location] = {}
         for where, ident in places:
@@ -815,6 +1045,19 @@ def _form_texts(at: Location, q: Questionnaire) -> list[tuple[Location, str]]:
     texts += [((*at, "scale", "labels", i), t) for i, t in enumerate(q.scale.labels)]
     texts += [((*at, "items", i, "text"), it.text) for i, it in enumerate(q.items)]
     texts += [((*at, "open_questions", i, "text"), o.text) for i, o in enumerate(q.open_questions)]
+    texts += _question_texts(at, q.questions)
+    return texts
+
+
+def _question_texts(at: Location, questions: list[Any]) -> list[tuple[Location, str]]:
+    """The texts of typed questions (their labels and their options' labels) under ``at``."""
+    texts: list[tuple[Location, str]] = []
+    for i, x in enumerate(questions):
+        texts.append(((*at, "questions", i, "text"), x.text))
+        texts += [((*at, "questions", i, "options", j, "label"), o.label)
+                  for j, o in enumerate(getattr(x, "options", []))]
+        if getattr(x, "unit", ""):
+            texts.append(((*at, "questions", i, "unit"), x.unit))
     return texts
 
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from typing import Annotated, Any
+from urllib.parse import urlencode
 
 from fastapi import APIRouter, Path, Request
 from fastapi.responses import HTMLResponse, RedirectResponse, Response
@@ -24,7 +25,9 @@ from teamstudy.db.models import StudySession
 from teamstudy.core.clock import utcnow
 from teamstudy.services import flow, sessions
 from teamstudy.services.errors import Conflict, InvalidRequest, NotFound
+from teamstudy.services.quiz import quiz_progress
 from teamstudy.study.page_plan import likert_form
+from teamstudy.study.schema import PROLIFIC_COMPLETE
 from teamstudy.study.teammates import preference_choices, teammates
 
 router = APIRouter(tags=["pages"])
@@ -200,9 +203,24 @@ def _prolific_url(session: StudySession, runtime: Any, settings: Settings) -> st
     return url if allowed_completion_url(url, settings.prolific_completion_hosts) else None
 
 
+def _screened_out_page(request: Request, session: StudySession, study: Any, settings: Settings) -> Response:
+    """The polite end of a session the comprehension quiz screened out: its message, and for a
+    Prolific participant the study's screen-out code and a link back with it (no completion code)."""
+    quiz = study.quiz
+    code = quiz.screened_out_code if quiz is not None else None
+    url = f"{PROLIFIC_COMPLETE}?{urlencode({'cc': code})}" if code and session.platform == "prolific" else None
+    return templates.TemplateResponse(request, "screened_out.html", {
+        "study": study, "title": study.title, "message": quiz.screened_out_message if quiz else "",
+        "code": code, "prolific_url": url if url and allowed_completion_url(url, settings.prolific_completion_hosts)
+        else None})
+
+
 def _render_page(request: Request, session: StudySession, runtime: Any, settings: Settings,
-                 error: str = "", status_code: int = 200, answers: dict[str, str] | None = None) -> Response:
+                 error: str = "", status_code: int = 200, answers: dict[str, str] | None = None,
+                 db: Any = None) -> Response:
     study = runtime.config_for_cell(session.cell)  # the wording and items of the session's level
+    if session.status == "screened_out":
+        return _screened_out_page(request, session, study, settings)
     page = session.pages[session.page_index]
     context: dict[str, Any] = {"study": study, "session_id": session.id, "page_index": session.page_index,
                                "error": error, "title": study.title, "instructions": study.instructions,
@@ -228,6 +246,9 @@ def _render_page(request: Request, session: StudySession, runtime: Any, settings
         # A post-test section is the same page, about no robot in particular (no teammate).
         name = "questionnaire.html"
         context["q"] = likert_form(study, page)
+    elif kind == "quiz":
+        name = "quiz.html"
+        context.update(quiz=study.quiz, progress=quiz_progress(db, session.id, study.quiz))
     elif kind == "post_study":
         name = "post_study.html"
         context.update(ps=study.post_study, choices=preference_choices(study, order))
@@ -258,7 +279,7 @@ def _page_of(request: Request, db: Any, catalog: Any, settings: Settings, sessio
         db.commit()
     try:
         return _render_page(request, session, catalog.runtime_for(db, session.config_hash), settings,
-                            error, status_code, answers)
+                            error, status_code, answers, db=db)
     finally:
         db.rollback()  # end the read transaction before the reply
 
@@ -291,8 +312,10 @@ async def submit(request: Request, session_id: str, page_index: Annotated[int, P
 
 def _submit(request: Request, session_id: str, page_index: int, form: Any, db: Any, catalog: Any,
             settings: Settings) -> Response:
-    # Names and values are checked by the service, as for the API (services/flow.py).
-    answers = {str(k): str(v) for k, v in form.items()}
+    # Names and values are checked by the service, as for the API (services/flow.py). A name sent
+    # more than once (a multiple choice's ticked checkboxes) is one answer, its values joined by
+    # commas, as the API takes it.
+    answers = {str(k): ",".join(str(v) for v in form.getlist(k)) for k in form.keys()}
     try:
         sessions.submit_page(db, catalog, session_id, page_index, answers)
     except Conflict:
