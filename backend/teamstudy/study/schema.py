@@ -487,12 +487,42 @@ class NumberQuestion(OmitsDefaults):
         return (self.min is None or number >= self.min) and (self.max is None or number <= self.max)
 
 
+QUESTION_TYPES: dict[str, type[OmitsDefaults]] = {
+    "text": TextQuestion, "single_choice": SingleChoiceQuestion, "multiple_choice": MultipleChoiceQuestion,
+    "number": NumberQuestion,
+}
+#: The types the quiz may ask: those with a right answer (a text cannot be marked).
+QUIZ_TYPES = ("single_choice", "multiple_choice", "number")
+
+
+def _typed_question(types: tuple[str, ...]) -> Any:
+    """A validator that reads a question as the model of its ``type`` (one of ``types``), so that
+    a problem is reported at the YAML's own keys (``questions[0].options``), not under the
+    union's tag, and an unknown type says which are known. The union's discriminator still
+    describes the question in the JSON Schema."""
+    def read(value: Any) -> Any:
+        if not isinstance(value, dict):
+            return value  # a model already, or a wrong type the union reports
+        kind = value.get("type")
+        if kind not in types:
+            shown = "no type" if kind is None else f"the type {kind!r}"
+            which = ("a quiz question's type is one of " if types == QUIZ_TYPES else "a question's type is one of ")
+            why = " (a quiz's answers are marked: a free text cannot be)" if kind == "text" else ""
+            raise located_problems([(("type",), f"{shown}: {which}{', '.join(types)}{why}")])
+        model = QUESTION_TYPES[kind]
+        try:
+            return model.model_validate(value)
+        except ValidationError as exc:
+            raise located_problems(located_messages(exc, model)) from None
+    return BeforeValidator(read)
+
+
 #: A question of a page's ``questions`` list, by its ``type``.
 Question = Annotated[TextQuestion | SingleChoiceQuestion | MultipleChoiceQuestion | NumberQuestion,
-                     Field(discriminator="type")]
+                     Field(discriminator="type"), _typed_question(tuple(QUESTION_TYPES))]
 #: The questions the comprehension quiz may ask: those with a right answer.
 QuizQuestion = Annotated[SingleChoiceQuestion | MultipleChoiceQuestion | NumberQuestion,
-                         Field(discriminator="type")]
+                         Field(discriminator="type"), _typed_question(QUIZ_TYPES)]
 
 
 class Quiz(OmitsDefaults):
