@@ -38,7 +38,8 @@ class SessionPlan:
 def plan_session(config: StudyConfig, order: list[str], goals: list[str], seed: int,
                  practice_goals: list[str] | None = None) -> SessionPlan:
     """The pages and trials of a session that plays the conditions in ``order``: each condition's
-    test trials play ``goals`` (each once, in random or YAML order), its practice trials goals
+    test trials play ``goals`` (each once, in random or YAML order; a condition's ``test_trials``
+    may ask for more or fewer), its practice trials goals
     drawn from ``practice_goals`` (by default ``goals``)."""
     rng = np.random.default_rng(seed)
     practice_goals = goals if practice_goals is None else practice_goals
@@ -70,11 +71,7 @@ def plan_session(config: StudyConfig, order: list[str], goals: list[str], seed: 
                                 for _ in range(config.trials.practice_trials)]
                     block(condition, practice, True)
                     pages.append({"kind": "practice_over", "condition": condition})
-                if config.trials.goal_order == "random":
-                    sequence = [goals[i] for i in rng.permutation(len(goals))]
-                else:
-                    sequence = list(goals)
-                block(condition, sequence, False)
+                block(condition, _test_goals(config, condition, goals, rng), False)
                 if config.questionnaire is not None:
                     pages.append({"kind": "questionnaire", "condition": condition, "position": k + 1})
         elif section == "post_test":
@@ -85,6 +82,20 @@ def plan_session(config: StudyConfig, order: list[str], goals: list[str], seed: 
             pages.append({"kind": "demographics"})
     pages.append({"kind": "complete"})
     return SessionPlan(pages, trials)
+
+
+def _test_goals(config: StudyConfig, condition: str, goals: list[str], rng: np.random.Generator) -> list[str]:
+    """The goals of a condition's test trials: every goal once per round (in random or YAML
+    order), as many rounds as its ``test_trials`` need, cut to that number (unset: one round, the
+    draws of a study written before the key existed)."""
+    wanted = config.condition(condition).test_trials or len(goals)
+    sequence: list[str] = []
+    while len(sequence) < wanted:
+        if config.trials.goal_order == "random":
+            sequence += [goals[i] for i in rng.permutation(len(goals))]
+        else:
+            sequence += list(goals)
+    return sequence[:wanted]
 
 
 def likert_form(config: StudyConfig, page: dict[str, Any]) -> Questionnaire | None:

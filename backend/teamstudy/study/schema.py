@@ -224,7 +224,7 @@ AgentSection = Annotated[SerializeAsAny[AgentParams], BeforeValidator(_agent_sec
 
 
 class Condition(OmitsDefaults):
-    OMITTED_DEFAULTS: ClassVar[dict[str, Any]] = {"agent": None}
+    OMITTED_DEFAULTS: ClassVar[dict[str, Any]] = {"agent": None, "test_trials": None}
 
     name: Slug
     label: str = ""
@@ -237,6 +237,11 @@ class Condition(OmitsDefaults):
     # explicit-command robot). Left out of the snapshot when unset, so that a configuration
     # written before conditions could name one keeps its hash.
     agent: AgentSection | None = None
+    # How many test trials this condition plays. Unset: one per goal of the task (each goal once).
+    # More than the goals: every goal once, then again, each round in the trials' goal_order
+    # (``random``: a fresh permutation per round); fewer: the first of one such round. Left out
+    # of the snapshot when unset.
+    test_trials: int | None = Field(None, ge=1, le=100)
 
 
 def _stored(info: ValidationInfo) -> bool:

@@ -109,3 +109,37 @@ def test_a_study_without_them_dumps_as_before() -> None:
     nav1 = snapshot_of(load_study(REPO_ROOT / "studies" / "tasc-nav1.yaml"))
     assert "quiz" not in nav1 and "questions" not in nav1["questionnaire"]
     assert all("max_length" not in o for o in nav1["questionnaire"].get("open_questions", []))
+
+
+def _with_test_trials(base: StudyConfig, counts: dict[str, int], goal_order: str) -> StudyConfig:
+    data = snapshot_of(base)
+    for c in data["conditions"]:
+        if c["name"] in counts:
+            c["test_trials"] = counts[c["name"]]
+    data["trials"]["goal_order"] = goal_order
+    return StudyConfig.model_validate(data)
+
+
+@pytest.mark.parametrize("goal_order", ["random", "yaml"])
+def test_a_condition_may_play_more_or_fewer_trials_than_there_are_goals(goal_order: str) -> None:
+    from teamstudy.core.settings import REPO_ROOT
+
+    nav2 = load_study(REPO_ROOT / "studies" / "tasc-nav2.yaml")
+    study = _with_test_trials(nav2, {"legibility": 7, "value": 2}, goal_order)
+    goals = ["A", "B", "C"]
+    plan = plan_session(study, ["legibility", "value"], goals, seed=4)
+    tests = [(c, g) for c, g, practice in plan.trials if not practice]
+    legibility = [g for c, g in tests if c == "legibility"]
+    value = [g for c, g in tests if c == "value"]
+    assert len(legibility) == 7 and len(value) == 2
+    # Every goal once per round of three: rounds 1 and 2 hold each goal once.
+    assert sorted(legibility[:3]) == goals and sorted(legibility[3:6]) == goals
+    assert len(set(value)) == 2
+    if goal_order == "yaml":
+        assert legibility == ["A", "B", "C", "A", "B", "C", "A"] and value == ["A", "B"]
+    assert "test_trials" in snapshot_of(study)["conditions"][0]
+    assert "test_trials" not in snapshot_of(nav2)["conditions"][0]  # unset: the hash is kept
+    # Unset, the draws are those of a study written before the key existed.
+    same = _with_test_trials(nav2, {"legibility": 3, "value": 3}, nav2.trials.goal_order)
+    assert plan_session(same, ["legibility", "value"], goals, seed=9).trials == \
+        plan_session(nav2, ["legibility", "value"], goals, seed=9).trials
