@@ -34,7 +34,7 @@ def _outcome(runtime: StudyRuntime, trial: Trial) -> dict[str, Any]:
         "status": trial.status,
         "practice": trial.practice,
     }
-    own = getattr(runtime.adapter, "outcome", None)
+    own = getattr(runtime.adapter_for(trial.condition), "outcome", None)
     if own is not None and trial.ended_at is not None:
         shown.update(own(measures_of(trial)))
     return shown
@@ -105,11 +105,15 @@ def session_view(db: Session, session: StudySession, runtime: StudyRuntime) -> d
     ).all()
     config = runtime.config_for_cell(session.cell)
     knows_goal = config.task.participant_knows_goal
+    # The task of the part the session is in (a condition may play its own task_params).
+    part = session.pages[session.page_index].get("condition")
+    if part is None and session.current_trial < len(trials):
+        part = trials[session.current_trial].condition
     view: dict[str, Any] = {
         "session_id": session.id,
         "study_id": session.study_id,
         "trial_count": len(trials),
-        "task": fill_texts(runtime.adapter.task_view(), _wording(runtime, session.cell)),
+        "task": fill_texts(runtime.adapter_for(part).task_view(), _wording(runtime, session.cell)),
         "previous_trial": None,
         "trial": None,
     }
@@ -153,7 +157,8 @@ def session_view(db: Session, session: StudySession, runtime: StudyRuntime) -> d
         "goal": trial.goal if knows_goal else None,
         "step_index": trial.next_step,
     }
-    info.update(runtime.adapter.trial_view(play_of(db, session, trial), active=trial.status == "active"))
+    info.update(runtime.adapter_for(trial.condition).trial_view(play_of(db, session, trial),
+                                                                active=trial.status == "active"))
     view["status"] = "playing" if trial.status == "active" else "ready"
     view["trial"] = info
     return view

@@ -199,7 +199,8 @@ def create_session(
     goals = list(runtime.task.goal_names)
     # The level's own pages: a questionnaire given to other levels only is not among them.
     plan = plan_session(runtime.config_for(level), order, goals, seed,
-                        list(getattr(runtime.task, "practice_goal_names", goals)))
+                        list(getattr(runtime.task, "practice_goal_names", goals)),
+                        goals_by_condition={c: list(runtime.task_for(c).goal_names) for c in order})
     session_id = new_uuid()
     db.add(
         StudySession(
@@ -281,7 +282,7 @@ def _advance_timeline(db: Session, session: StudySession, runtime: StudyRuntime)
     trial = _trial(db, session, session.current_trial)
     if trial is None or trial.status != "active" or session.pages[session.page_index]["kind"] != "trials":
         return None
-    advance = getattr(runtime.adapter, "advance", None)
+    advance = getattr(runtime.adapter_for(trial.condition), "advance", None)
     if advance is None:
         return trial
     play = play_of(db, session, trial)
@@ -296,7 +297,7 @@ def _advance_timeline(db: Session, session: StudySession, runtime: StudyRuntime)
 def _finish_trial(db: Session, session: StudySession, runtime: StudyRuntime, trial: Trial,
                   play: TrialPlay) -> None:
     db.flush()  # the trial's last steps are part of its measures
-    measures = dict(runtime.adapter.measures(play))
+    measures = dict(runtime.adapter_for(trial.condition).measures(play))
     # A timed task says when its trial ended (its last event may have fallen due before the request
     # that applied it); otherwise it ends now.
     ended_ms = measures.pop("ended_ms", None)
@@ -354,7 +355,7 @@ def start_trial(db: Session, catalog: StudyCatalog, session_id: str, trial_index
     trial.started_ms = now_ms()
     trial.started_at = utcnow()
     play = play_of(db, session, trial)
-    done, events = runtime.adapter.begin(play)
+    done, events = runtime.adapter_for(trial.condition).begin(play)
     store_play(db, trial, play)
     if done:
         _finish_trial(db, session, runtime, trial, play)
@@ -403,7 +404,7 @@ def apply_event(db: Session, catalog: StudyCatalog, session_id: str, event: Task
         raise conflict(f"this task has no {getattr(event, 'type', '')!r} events; its events are {kinds}")
     play = play_of(db, session, trial)
     try:
-        done, reply = runtime.adapter.apply(play, event)
+        done, reply = runtime.adapter_for(trial.condition).apply(play, event)
     except EventConflict as exc:
         raise conflict(str(exc)) from None
     except EventInvalid as exc:

@@ -36,11 +36,13 @@ class SessionPlan:
 
 
 def plan_session(config: StudyConfig, order: list[str], goals: list[str], seed: int,
-                 practice_goals: list[str] | None = None) -> SessionPlan:
+                 practice_goals: list[str] | None = None,
+                 goals_by_condition: dict[str, list[str]] | None = None) -> SessionPlan:
     """The pages and trials of a session that plays the conditions in ``order``: each condition's
     test trials play ``goals`` (each once, in random or YAML order; a condition's ``test_trials``
     may ask for more or fewer), its practice trials goals
-    drawn from ``practice_goals`` (by default ``goals``)."""
+    drawn from ``practice_goals`` (by default ``goals``). A condition with its own task
+    parameters (``task_params``: another grid) plays its own goals, ``goals_by_condition``."""
     rng = np.random.default_rng(seed)
     practice_goals = goals if practice_goals is None else practice_goals
     pages: list[dict[str, Any]] = []
@@ -67,11 +69,13 @@ def plan_session(config: StudyConfig, order: list[str], goals: list[str], seed: 
                 if k > 0:
                     pages.append({"kind": "new_teammate", "condition": condition, "position": k + 1})
                 if config.trials.practice_trials and (k == 0 or config.trials.practice_before == "each"):
-                    practice = [practice_goals[int(rng.integers(len(practice_goals)))]
-                                for _ in range(config.trials.practice_trials)]
+                    own = (goals_by_condition or {}).get(condition, goals)
+                    pool = practice_goals if own == goals else own  # another task: its own goals
+                    practice = [pool[int(rng.integers(len(pool)))] for _ in range(config.trials.practice_trials)]
                     block(condition, practice, True)
                     pages.append({"kind": "practice_over", "condition": condition})
-                block(condition, _test_goals(config, condition, goals, rng), False)
+                mine = (goals_by_condition or {}).get(condition, goals)
+                block(condition, _test_goals(config, condition, mine, rng), False)
                 if config.questionnaire is not None:
                     pages.append({"kind": "questionnaire", "condition": condition, "position": k + 1})
         elif section == "post_test":

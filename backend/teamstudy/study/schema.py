@@ -224,7 +224,7 @@ AgentSection = Annotated[SerializeAsAny[AgentParams], BeforeValidator(_agent_sec
 
 
 class Condition(OmitsDefaults):
-    OMITTED_DEFAULTS: ClassVar[dict[str, Any]] = {"agent": None, "test_trials": None}
+    OMITTED_DEFAULTS: ClassVar[dict[str, Any]] = {"agent": None, "test_trials": None, "task_params": None}
 
     name: Slug
     label: str = ""
@@ -242,6 +242,10 @@ class Condition(OmitsDefaults):
     # (``random``: a fresh permutation per round); fewer: the first of one such round. Left out
     # of the snapshot when unset.
     test_trials: int | None = Field(None, ge=1, le=100)
+    # Task parameters this condition plays with instead of the study's (``task.params``): the
+    # keys given replace the study's, the others are kept (a different grid, another tower set).
+    # The whole is checked by the task's own model. Left out of the snapshot when unset.
+    task_params: dict[str, Any] | None = None
 
 
 def _stored(info: ValidationInfo) -> bool:
@@ -898,6 +902,7 @@ class StudyConfig(OmitsDefaults):
         if "conditions" not in self.pages:
             problems.append((("pages",), "pages: 'conditions' (the trials) is required"))
         problems += self._teammate_problems(task.agents)
+        problems += self._condition_task_problems()
         problems += self._post_test_problems()
         problems += self._level_problems()
         if problems:
@@ -1013,6 +1018,26 @@ class StudyConfig(OmitsDefaults):
             if section.id == section_id:
                 return section
         raise KeyError(section_id)
+
+    def task_params_for(self, condition: str) -> dict[str, Any]:
+        """The task parameters ``condition`` plays with: the study's, with its own
+        ``task_params`` keys in their place."""
+        own = self.condition(condition).task_params
+        return {**self.task.params, **own} if own else dict(self.task.params)
+
+    def _condition_task_problems(self) -> list[tuple[Location, str]]:
+        """Each condition's own task parameters, merged with the study's, fit the task's model."""
+        model = params_model(self.task.type)
+        problems: list[tuple[Location, str]] = []
+        for k, c in enumerate(self.conditions):
+            if c.task_params is None:
+                continue
+            try:
+                model.model_validate(self.task_params_for(c.name))
+            except ValidationError as exc:
+                problems += [(("conditions", k, "task_params", *loc), message)
+                             for loc, message in located_messages(exc, model)]
+        return problems
 
     def agent_for(self, condition: Condition) -> AgentParams:
         """The teammate section of ``condition``: its own, or the study's."""
