@@ -52,10 +52,11 @@ class StudyRuntime:
             agents = self._teammates(task, members, cache_dir, task_section)
             self.agents.update(agents)
             adapter = self.plugin.adapter(task, agents, self.setup)
-            for c in members:
-                self._tasks[c.name], self._adapters[c.name] = task, adapter
             if key == study_params:
                 self.task, self.adapter = task, adapter
+            else:  # only the conditions with their own parameters are kept apart
+                for c in members:
+                    self._tasks[c.name], self._adapters[c.name] = task, adapter
         if not hasattr(self, "task"):  # every condition has its own parameters
             self.task = self.plugin.task_class.from_params(config.task.params)
             self.adapter = self._adapters[config.conditions[0].name]
