@@ -120,6 +120,9 @@ def test_a_participant_fails_then_passes_the_quiz_and_answers_every_type(
     expect(noticed.get_by_role("checkbox", name="It went first")).not_to_be_checked()
     expect(noticed.get_by_role("checkbox", name="It took a long way")).to_be_checked()
     expect(page.get_by_label("How many moves did the round take?")).to_have_value("80")
+    expect(page.locator(".missing")).to_have_count(1)  # the refused answer, marked beside it
+    expect(page.locator("#question-rounds .missing-note")).to_have_text("Please check this answer.")
+    expect(page.get_by_label("How many moves did the round take?")).to_have_attribute("aria-invalid", "true")
     expect(page.get_by_label("The robot in one word")).to_have_value("Helpful")
     audit.check(page, STUDY, "questionnaire-refused")
     assert stored(db_url, sid) == {}

@@ -21,7 +21,7 @@ from teamstudy.study.question_answers import AnswerRefused, read_answer
 from teamstudy.study.schema import OpenQuestion, StudyConfig
 from teamstudy.study.teammates import preference_choices
 
-__all__ = ["AGE_MESSAGE", "advance", "current_page", "record_answers", "typed_rows", "unanswered"]
+__all__ = ["AGE_MESSAGE", "advance", "current_page", "record_answers", "refused", "typed_rows", "unanswered"]
 
 Row = tuple[str, int | None, str | None]
 
@@ -126,6 +126,22 @@ def unanswered(config: StudyConfig, page: dict[str, Any], answers: dict[str, str
         wanted = (["age"] if config.demographics.ask_age else []) + ["gender"]
         return [k for k in wanted if k not in given]
     return []
+
+
+def refused(config: StudyConfig, page: dict[str, Any], answers: dict[str, str]) -> list[str]:
+    """The ids of a page's typed (and open) questions whose answer in ``answers`` the server
+    would refuse (an unknown option, a number off its bounds, a text too long): what the page
+    marks beside each after a refused submission."""
+    asked = _open_questions(config, page)
+    given = _given(answers, {x.id for x in asked})
+    bad: list[str] = []
+    for question in asked:
+        if question.id in given:
+            try:
+                read_answer(question, given[question.id].replace("\r\n", "\n"))
+            except AnswerRefused:
+                bad.append(question.id)
+    return bad
 
 
 def _quoted(texts: list[str]) -> str:

@@ -232,6 +232,7 @@ def _render_page(request: Request, session: StudySession, runtime: Any, settings
         context["teammate"] = robots[page["condition"]]
     # After a refused page: the required questions still blank, to mark beside each.
     context["missing"] = flow.unanswered(study, page, answers or {}) if error else []
+    context["refused"] = flow.refused(study, page, answers or {}) if error else []  # answers it cannot take
     if kind == "trials":
         name = f"play_{runtime.plugin.page}.html"  # the task plug-in's page (frontend/static/js/<page>/)
         context["predict"] = study.predict_robot_goal
