@@ -82,12 +82,12 @@ def test_the_quiz_view_shows_the_questions_but_never_the_answers(client) -> None
     form = view["form"]
     assert [q["id"] for q in form["questions"]] == ["quiz_goal", "quiz_moves", "quiz_cost"]
     assert form["questions"][0] == {
-        "type": "single_choice", "id": "quiz_goal", "text": "Where must the car go?", "required": False,
+        "type": "single_choice", "id": "quiz_goal", "text": "Where must the car go?", "required": True,
         "options": [{"value": 1, "label": "To the green square"}, {"value": 2, "label": "To the robot"},
                     {"value": 3, "label": "Anywhere"}]}
     assert form["questions"][2] | {} == {
         "type": "number", "id": "quiz_cost", "text": "How many points does one move cost?", "min": 0.0,
-        "max": 100.0, "integer": True, "required": False}
+        "max": 100.0, "integer": True, "required": True}
     assert "correct" not in str(form)
     assert (form["max_attempts"], form["attempts"], form["attempts_left"], form["wrong_last"]) == (2, 0, 2, 0)
     assert form["instructions"][1] == "The car must reach the green square; each move costs one point."

@@ -75,7 +75,9 @@ def _form(config: StudyConfig, page: dict[str, Any], order: list[str]) -> dict[s
     if kind == "quiz" and config.quiz is not None:
         z = config.quiz
         return {"kind": kind, "title": z.title, "intro": z.intro, "instructions": config.instructions,
-                "max_attempts": z.max_attempts, "questions": [question_view(x) for x in z.questions]}
+                "max_attempts": z.max_attempts,
+                # Every quiz question must be answered (an attempt is marked whole).
+                "questions": [question_view(x) | {"required": True} for x in z.questions]}
     if kind == "post_study" and config.post_study is not None:
         return {"kind": kind, "question": config.post_study.question,
                 "choices": preference_choices(config, order), "required": config.post_study.required}

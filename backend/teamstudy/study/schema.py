@@ -539,7 +539,9 @@ class Quiz(OmitsDefaults):
     answered right to go on. A wrong attempt is recorded (quiz_attempts: the answers, which were
     wrong) and the page comes back saying how many questions were wrong (not which, so that the
     quiz is not passed by elimination) and how many attempts are left, with the instructions
-    repeated above it. After ``max_attempts`` wrong attempts the session ends as
+    repeated above it. Every question must be answered, whatever its ``required`` says (a blank is
+    refused, and is no attempt).
+    After ``max_attempts`` wrong attempts the session ends as
     ``screened_out``: the participant is thanked and told they cannot go on; they are not sent
     the study's completion code (it is for those who took part), and a Prolific study may give
     its screen-out code (``screened_out_code``, Prolific's "screened out" completion code, paid
