@@ -82,3 +82,17 @@ def test_condition_task_params_are_checked_by_the_task_model() -> None:
     data["conditions"][1]["task_params"] = {"widht": 4}
     with pytest.raises(ValueError, match=r"conditions\[1\]\.task_params\.widht: unknown key 'widht'; did you mean 'width'"):
         StudyConfig.model_validate(data)
+
+
+def test_each_mturk_session_has_its_own_completion_code(client, db_url) -> None:
+    """One code per session elsewhere than on Prolific (whose study has one fixed code: see
+    tests/api/test_form_pages.py): a code shown to one worker cannot be reused by another."""
+    from teamstudy.db.models import StudySession
+
+    made = [client.post(f"/api/studies/{STUDY}/sessions", json={
+        "platform": "mturk", "worker_id": f"A{k}TESTWORKER", "assignment_id": f"ASG{k}", "hit_id": "HIT1"}).json()
+        for k in range(3)]
+    with session_factory(db_url)() as db:
+        codes = [db.get(StudySession, m["session_id"]).completion_code for m in made]
+    assert len(set(codes)) == 3
+    assert all(len(c) == 8 and c == c.upper() and int(c, 16) >= 0 for c in codes)
