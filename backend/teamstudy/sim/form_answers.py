@@ -122,8 +122,8 @@ def typed_answer(question: dict[str, Any], rng: np.random.Generator) -> str:
         picked = rng.permutation(len(values))[: int(rng.integers(1, len(values) + 1))]
         return ",".join(str(values[i]) for i in sorted(picked.tolist()))
     if kind == "number":
-        low = question.get("min") if question.get("min") is not None else 0
-        high = question.get("max") if question.get("max") is not None else low + 100
+        low = float(question["min"]) if question.get("min") is not None else 0.0
+        high = float(question["max"]) if question.get("max") is not None else low + 100
         if question.get("integer"):
             return str(int(rng.integers(int(low), int(high) + 1)))
         tenths = int(rng.integers(int(np.ceil(low * 10)), int(np.floor(high * 10)) + 1))
@@ -163,8 +163,9 @@ def quiz_answers(form: dict[str, Any], behaviour: str | None, key: dict[str, str
 def _some_other_answer(question: dict[str, Any], avoid: str | None) -> str:
     """An answer the question takes that is not ``avoid``."""
     if question["type"] == "number":
-        low = question.get("min") if question.get("min") is not None else 0
-        candidates = [str(int(low)) if float(low) == int(low) else str(low), str(int(low) + 1), str(int(low) + 2)]
+        low = float(question["min"]) if question.get("min") is not None else 0.0
+        start = int(low) if low == int(low) else int(low) + 1  # a whole number within the bounds
+        candidates = [str(start), str(start + 1), str(start + 2)]
     elif question["type"] == "multiple_choice":
         values = [str(o["value"]) for o in question["options"]]
         candidates = [values[0], ",".join(values), values[-1]]
