@@ -1,15 +1,15 @@
 """quiz_attempts: each attempt at a study's comprehension quiz (answers, wrong ids, passed)
 
-Revision ID: 0003_quiz
-Revises: 0002
+Revision ID: 0004_quiz
+Revises: 0003_payments
 Create Date: 2026-12-17 01:40:00
 """
 from alembic import op
 import sqlalchemy as sa
 
 
-revision = '0003_quiz'
-down_revision = '0002'
+revision = '0004_quiz'
+down_revision = '0003_payments'
 branch_labels = None
 depends_on = None
 
