@@ -21,8 +21,8 @@ from sqlalchemy.orm import DeclarativeBase, Mapped, mapped_column
 from teamstudy.core.clock import utcnow
 
 __all__ = [
-    "Base", "ConfigSnapshot", "EntryLog", "Payment", "Prediction", "Response", "Step", "StudySession",
-    "StudyState", "Trial"]
+    "Base", "ConfigSnapshot", "EntryLog", "Payment", "Prediction", "QuizAttempt", "Response", "Step",
+    "StudySession", "StudyState", "Trial"]
 
 
 class Base(DeclarativeBase):
@@ -221,3 +221,20 @@ class StudyState(Base):
     study_id: Mapped[str] = mapped_column(String(100), primary_key=True)
     paused: Mapped[bool] = mapped_column(Boolean, default=False)
     changed_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow)
+
+
+class QuizAttempt(Base):
+    """One submitted attempt at a study's comprehension quiz (study/schema.py, Quiz): the answers
+    as stored (a choice's value, a multiple choice's values joined by commas, a number), the ids
+    of the questions answered wrong, and whether it passed (no wrong answer)."""
+
+    __tablename__ = "quiz_attempts"
+    __table_args__ = (UniqueConstraint("session_id", "attempt"),)
+
+    id: Mapped[int] = mapped_column(Integer, primary_key=True, autoincrement=True)
+    session_id: Mapped[str] = mapped_column(ForeignKey("sessions.id"), index=True)
+    attempt: Mapped[int] = mapped_column(Integer)  # 1, 2, ...
+    answers: Mapped[dict[str, Any]]
+    wrong: Mapped[list[Any]]
+    passed: Mapped[bool] = mapped_column(Boolean)
+    created_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow)

@@ -35,6 +35,7 @@ from sqlalchemy.orm import Session
 
 from teamstudy.core.worker_identity import worker_key
 from teamstudy.db.models import EntryLog, Payment, Prediction, Response, Step, StudySession
+from teamstudy.services.quiz import write_quiz_csv
 from teamstudy.services.records import load_records
 from teamstudy.services.trial_play import measures_of
 from teamstudy.services.wide_table import WideSession, wide_columns, wide_rows
@@ -346,6 +347,7 @@ def export_all(
                        int(bool(reasons[s.id])), section, "", ""])
     _write_wide(out, wide, configs, [*TRIAL_MEASURES, *task_columns])
     _payment_files(db, out, sessions, ident, who, study_id, include_simulated)
+    write_quiz_csv(db, out, sessions, configs, who, _Writer)  # only when someone took a quiz
     for digest, snapshot in sorted(snapshots.items()):
         (out / "configs" / f"{digest}.json").write_text(
             json.dumps({"hash": digest, "config": snapshot.config}, indent=2, sort_keys=True),

@@ -14,6 +14,7 @@ from sqlalchemy import select
 from sqlalchemy.orm import Session
 
 from teamstudy.db.models import StudySession, Trial
+from teamstudy.services.quiz import quiz_progress
 from teamstudy.services.trial_play import measures_of, play_of
 from teamstudy.study.assignment import level_of
 from teamstudy.study.page_plan import likert_form
@@ -22,7 +23,7 @@ from teamstudy.study.schema import Robot, StudyConfig
 from teamstudy.study.teammates import preference_choices, teammates
 from teamstudy.study.wording import fill_texts
 
-__all__ = ["session_view"]
+__all__ = ["question_view", "session_view"]
 
 
 def _outcome(runtime: StudyRuntime, trial: Trial) -> dict[str, Any]:
@@ -33,7 +34,7 @@ def _outcome(runtime: StudyRuntime, trial: Trial) -> dict[str, Any]:
         "status": trial.status,
         "practice": trial.practice,
     }
-    own = getattr(runtime.adapter, "outcome", None)
+    own = getattr(runtime.adapter_for(trial.condition), "outcome", None)
     if own is not None and trial.ended_at is not None:
         shown.update(own(measures_of(trial)))
     return shown
@@ -41,6 +42,18 @@ def _outcome(runtime: StudyRuntime, trial: Trial) -> dict[str, Any]:
 
 def _robot(robot: Robot) -> dict[str, str]:
     return {"name": robot.name, "color": robot.color}
+
+
+def question_view(question: Any) -> dict[str, Any]:
+    """A typed question as an API client reads it: its ``type``, id, text and required, and its
+    options (value, label), bounds (min, max, integer, unit) or ``max_length``. Never a quiz
+    question's right answer."""
+    view = question.model_dump(mode="json", exclude={"levels", "correct"})
+    if question.type == "text":
+        view["max_length"] = question.limit
+    if question.type in ("single_choice", "multiple_choice", "number"):
+        view.setdefault("required", question.required)
+    return view  # type: ignore[no-any-return]
 
 
 def _form(config: StudyConfig, page: dict[str, Any], order: list[str]) -> dict[str, Any]:
@@ -57,7 +70,14 @@ def _form(config: StudyConfig, page: dict[str, Any], order: list[str]) -> dict[s
         return {"kind": kind, "points": q.scale.points, "labels": q.scale.labels, **about,
                 "items": [{"id": i.id, "text": i.text, "required": q.is_required(i)} for i in q.items],
                 "open_questions": [{"id": o.id, "text": o.text, "required": o.required}
-                                   for o in q.open_questions]}
+                                   for o in q.open_questions],
+                **({"questions": [question_view(x) for x in q.questions]} if q.questions else {})}
+    if kind == "quiz" and config.quiz is not None:
+        z = config.quiz
+        return {"kind": kind, "title": z.title, "intro": z.intro, "instructions": config.instructions,
+                "max_attempts": z.max_attempts,
+                # Every quiz question must be answered (an attempt is marked whole).
+                "questions": [question_view(x) | {"required": True} for x in z.questions]}
     if kind == "post_study" and config.post_study is not None:
         return {"kind": kind, "question": config.post_study.question,
                 "choices": preference_choices(config, order), "required": config.post_study.required}
@@ -87,11 +107,15 @@ def session_view(db: Session, session: StudySession, runtime: StudyRuntime) -> d
     ).all()
     config = runtime.config_for_cell(session.cell)
     knows_goal = config.task.participant_knows_goal
+    # The task of the part the session is in (a condition may play its own task_params).
+    part = session.pages[session.page_index].get("condition")
+    if part is None and session.current_trial < len(trials):
+        part = trials[session.current_trial].condition
     view: dict[str, Any] = {
         "session_id": session.id,
         "study_id": session.study_id,
         "trial_count": len(trials),
-        "task": fill_texts(runtime.adapter.task_view(), _wording(runtime, session.cell)),
+        "task": fill_texts(runtime.adapter_for(part).task_view(), _wording(runtime, session.cell)),
         "previous_trial": None,
         "trial": None,
     }
@@ -107,9 +131,20 @@ def session_view(db: Session, session: StudySession, runtime: StudyRuntime) -> d
         view["status"] = "completed"
         view["completion_code"] = session.completion_code
         return view
+    if session.status == "screened_out" and config.quiz is not None:
+        # Ended by the quiz: no completion code (it is for those who took part); a Prolific
+        # study's screen-out code, if it gives one.
+        view["status"] = "screened_out"
+        view["message"] = config.quiz.screened_out_message
+        view["screened_out_code"] = config.quiz.screened_out_code
+        return view
     if page["kind"] != "trials":
         view["status"] = "page"  # a form page: the browser reloads to show it
         view["form"] = _form(config, page, order)
+        if page["kind"] == "quiz" and config.quiz is not None:
+            progress = quiz_progress(db, session.id, config.quiz)
+            view["form"].update(attempts=progress.attempts, attempts_left=progress.left,
+                                wrong_last=progress.wrong_last)
         return view
     trial = trials[current]
     # The robot of this part, and the trial's place among this page's trials.
@@ -124,7 +159,8 @@ def session_view(db: Session, session: StudySession, runtime: StudyRuntime) -> d
         "goal": trial.goal if knows_goal else None,
         "step_index": trial.next_step,
     }
-    info.update(runtime.adapter.trial_view(play_of(db, session, trial), active=trial.status == "active"))
+    info.update(runtime.adapter_for(trial.condition).trial_view(play_of(db, session, trial),
+                                                                active=trial.status == "active"))
     view["status"] = "playing" if trial.status == "active" else "ready"
     view["trial"] = info
     return view

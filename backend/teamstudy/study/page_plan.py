@@ -10,6 +10,8 @@ conditions when it does not: after the last condition's questionnaire, before th
 question, demographics and the completion page (Tercio, section 4: "the experiment concluded
 with a final post-test questionnaire").
 
+A study with a ``quiz`` has its comprehension quiz page (``quiz``) right after the instructions.
+
 Two short pages say what changes: ``practice_over`` after every practice block ("the practice is
 over, the real trials begin"), and ``new_teammate`` before every condition after the first ("from
 now on you work with a new robot"), so that a part never opens with another part's result.
@@ -34,10 +36,13 @@ class SessionPlan:
 
 
 def plan_session(config: StudyConfig, order: list[str], goals: list[str], seed: int,
-                 practice_goals: list[str] | None = None) -> SessionPlan:
+                 practice_goals: list[str] | None = None,
+                 goals_by_condition: dict[str, list[str]] | None = None) -> SessionPlan:
     """The pages and trials of a session that plays the conditions in ``order``: each condition's
-    test trials play ``goals`` (each once, in random or YAML order), its practice trials goals
-    drawn from ``practice_goals`` (by default ``goals``)."""
+    test trials play ``goals`` (each once, in random or YAML order; a condition's ``test_trials``
+    may ask for more or fewer), its practice trials goals
+    drawn from ``practice_goals`` (by default ``goals``). A condition with its own task
+    parameters (``task_params``: another grid) plays its own goals, ``goals_by_condition``."""
     rng = np.random.default_rng(seed)
     practice_goals = goals if practice_goals is None else practice_goals
     pages: list[dict[str, Any]] = []
@@ -57,20 +62,20 @@ def plan_session(config: StudyConfig, order: list[str], goals: list[str], seed: 
             pages.append({"kind": "consent"})
         elif section == "instructions":
             pages.append({"kind": "instructions"})
+            if config.quiz is not None:  # the comprehension quiz, right after what it checks
+                pages.append({"kind": "quiz"})
         elif section == "conditions":
             for k, condition in enumerate(order):
                 if k > 0:
                     pages.append({"kind": "new_teammate", "condition": condition, "position": k + 1})
                 if config.trials.practice_trials and (k == 0 or config.trials.practice_before == "each"):
-                    practice = [practice_goals[int(rng.integers(len(practice_goals)))]
-                                for _ in range(config.trials.practice_trials)]
+                    own = (goals_by_condition or {}).get(condition, goals)
+                    pool = practice_goals if own == goals else own  # another task: its own goals
+                    practice = [pool[int(rng.integers(len(pool)))] for _ in range(config.trials.practice_trials)]
                     block(condition, practice, True)
                     pages.append({"kind": "practice_over", "condition": condition})
-                if config.trials.goal_order == "random":
-                    sequence = [goals[i] for i in rng.permutation(len(goals))]
-                else:
-                    sequence = list(goals)
-                block(condition, sequence, False)
+                mine = (goals_by_condition or {}).get(condition, goals)
+                block(condition, _test_goals(config, condition, mine, rng), False)
                 if config.questionnaire is not None:
                     pages.append({"kind": "questionnaire", "condition": condition, "position": k + 1})
         elif section == "post_test":
@@ -81,6 +86,20 @@ def plan_session(config: StudyConfig, order: list[str], goals: list[str], seed: 
             pages.append({"kind": "demographics"})
     pages.append({"kind": "complete"})
     return SessionPlan(pages, trials)
+
+
+def _test_goals(config: StudyConfig, condition: str, goals: list[str], rng: np.random.Generator) -> list[str]:
+    """The goals of a condition's test trials: every goal once per round (in random or YAML
+    order), as many rounds as its ``test_trials`` need, cut to that number (unset: one round, the
+    draws of a study written before the key existed)."""
+    wanted = config.condition(condition).test_trials or len(goals)
+    sequence: list[str] = []
+    while len(sequence) < wanted:
+        if config.trials.goal_order == "random":
+            sequence += [goals[i] for i in rng.permutation(len(goals))]
+        else:
+            sequence += list(goals)
+    return sequence[:wanted]
 
 
 def likert_form(config: StudyConfig, page: dict[str, Any]) -> Questionnaire | None:

@@ -33,7 +33,7 @@ from teamstudy.agents.plugin import AgentParams
 from teamstudy.agents.registry import AGENTS
 from teamstudy.core.allowed_urls import completion_url_problem
 from teamstudy.core.settings import get_settings
-from teamstudy.core.text_fields import ANSWERS_MAX
+from teamstudy.core.text_fields import ANSWERS_MAX, FREE_TEXT_MAX
 
 from teamstudy.study.validation_messages import located_messages
 from teamstudy.study.wording import PLACEHOLDER_NAME, WordingError, placeholders
@@ -43,6 +43,8 @@ from teamstudy.tasks.registry import PLUGINS, params_model, plugin
 __all__ = [
     "COMPILED", "AgentSection", "Assignment", "BetweenFactor", "Bonus", "Condition", "Consent", "DEFAULT_ROBOTS", "Demographics", "Exclusions",
     "Level", "LikertItem", "MTurkHit", "OpenQuestion", "PostStudy", "PostTestSection", "Questionnaire", "REVIEW_REASONS", "Recruitment", "Review", "Robot", "StudyConfig",
+    "ChoiceOption", "ChoiceQuestion", "MultipleChoiceQuestion", "NumberQuestion", "Question", "Quiz", "QuizQuestion",
+    "SingleChoiceQuestion", "TextQuestion",
     "TaskConfig", "WeightsConfig",
 ]
 
@@ -226,7 +228,7 @@ AgentSection = Annotated[SerializeAsAny[AgentParams], BeforeValidator(_agent_sec
 
 
 class Condition(OmitsDefaults):
-    OMITTED_DEFAULTS: ClassVar[dict[str, Any]] = {"agent": None}
+    OMITTED_DEFAULTS: ClassVar[dict[str, Any]] = {"agent": None, "test_trials": None, "task_params": None}
 
     #: The condition's id: stored with every session and trial, and exported.
     name: Slug
@@ -241,6 +243,15 @@ class Condition(OmitsDefaults):
     # explicit-command robot). Left out of the snapshot when unset, so that a configuration
     # written before conditions could name one keeps its hash.
     agent: AgentSection | None = None
+    # How many test trials this condition plays. Unset: one per goal of the task (each goal once).
+    # More than the goals: every goal once, then again, each round in the trials' goal_order
+    # (``random``: a fresh permutation per round); fewer: the first of one such round. Left out
+    # of the snapshot when unset.
+    test_trials: int | None = Field(None, ge=1, le=100)
+    # Task parameters this condition plays with instead of the study's (``task.params``): the
+    # keys given replace the study's, the others are kept (a different grid, another tower set).
+    # The whole is checked by the task's own model. Left out of the snapshot when unset.
+    task_params: dict[str, Any] | None = None
 
 
 def _stored(info: ValidationInfo) -> bool:
@@ -330,7 +341,7 @@ class OpenQuestion(OmitsDefaults):
     which is about the scored statements.
     """
 
-    OMITTED_DEFAULTS: ClassVar[dict[str, Any]] = {"levels": None}
+    OMITTED_DEFAULTS: ClassVar[dict[str, Any]] = {"levels": None, "max_length": None}
 
     #: The question's id: survey.csv's ``item_id``; shares the items' namespace.
     id: Slug
@@ -340,6 +351,14 @@ class OpenQuestion(OmitsDefaults):
     required: bool = False
     # Asked only of these levels of the study's between_factor (unset: of every level).
     levels: Levels = None
+    # The longest answer, in characters (a line break counts one); a longer one is refused whole
+    # (422), never cut. Unset: the server's limit for free text, FREE_TEXT_MAX.
+    max_length: int | None = Field(None, ge=1, le=FREE_TEXT_MAX)
+
+    @property
+    def limit(self) -> int:
+        """The longest answer the server accepts."""
+        return self.max_length if self.max_length is not None else FREE_TEXT_MAX
 
     @field_validator("text")
     @classmethod
@@ -349,11 +368,239 @@ class OpenQuestion(OmitsDefaults):
         return text
 
 
+#: The most options a choice question may list (each is a labelled radio or checkbox).
+MAX_OPTIONS = 50
+#: The largest magnitude of a number question's bounds and answers: beyond it a number is a typo.
+NUMBER_LIMIT = 1e12
+
+
+def _a_question_text(text: str) -> str:
+    if not text.strip():
+        raise ValueError("a question needs a text (the label of its answer)")
+    return text
+
+
+class TextQuestion(OpenQuestion):
+    """A free-text question in a page's ``questions`` list: an OpenQuestion (``max_length``,
+    ``required``, ``levels``) with its ``type``."""
+
+    type: Literal["text"]
+
+
+class ChoiceOption(StrictModel):
+    """One answer of a choice question: the ``value`` stored (survey.csv ``raw``, a code such as
+    a Likert point or a gender's number) and the ``label`` the participant reads."""
+
+    value: int = Field(ge=-1_000_000, le=1_000_000)
+    label: str = Field(min_length=1, max_length=500)
+
+    @field_validator("label")
+    @classmethod
+    def _a_label(cls, label: str) -> str:
+        if not label.strip():
+            raise ValueError("an option needs a label (what the participant reads)")
+        return label
+
+
+class ChoiceQuestion(OmitsDefaults):
+    """A question answered by choosing among ``options`` (single or multiple choice): the fields
+    both share. The server refuses an answer that is not one of the options' values."""
+
+    OMITTED_DEFAULTS: ClassVar[dict[str, Any]] = {"levels": None, "correct": None}
+
+    id: Slug
+    text: str
+    options: list[ChoiceOption] = Field(min_length=2, max_length=MAX_OPTIONS)
+    # Optional unless ``required: true`` (as an open question): a blank answer is simply absent.
+    required: bool = False
+    levels: Levels = None
+
+    _text = field_validator("text")(_a_question_text)
+
+    @field_validator("options")
+    @classmethod
+    def _options_a_participant_can_tell_apart(cls, options: list[ChoiceOption]) -> list[ChoiceOption]:
+        problems = _repeats("option value", [str(o.value) for o in options], "options", suffix=("value",))
+        problems += _repeats("option label", [robot_name_key(o.label) for o in options], "options",
+                             suffix=("label",))
+        if problems:
+            raise located_problems(problems)
+        return options
+
+    def values(self) -> list[int]:
+        """The options' values, in the page's order."""
+        return [o.value for o in self.options]
+
+    def label_of(self, value: int) -> str:
+        """The label of the option whose value is ``value``; KeyError when there is none."""
+        for option in self.options:
+            if option.value == value:
+                return option.label
+        raise KeyError(value)
+
+
+class SingleChoiceQuestion(ChoiceQuestion):
+    """One option (radio buttons); stored as the option's ``value``. In the quiz, ``correct`` is
+    the value of the right answer."""
+
+    type: Literal["single_choice"]
+    correct: int | None = None
+
+    @model_validator(mode="after")
+    def _correct_is_an_option(self) -> SingleChoiceQuestion:
+        if self.correct is not None and self.correct not in self.values():
+            raise located_problems([(("correct",), f"correct: {self.correct} is not one of the options' "
+                                                   f"values ({', '.join(map(str, self.values()))})")])
+        return self
+
+
+class MultipleChoiceQuestion(ChoiceQuestion):
+    """Any number of options (checkboxes), at least one when required; stored as the chosen
+    values in the options' order joined by commas (``"1,3"``, survey.csv ``text``). In the quiz,
+    ``correct`` is the exact set of options to tick."""
+
+    type: Literal["multiple_choice"]
+    correct: list[int] | None = None
+
+    @model_validator(mode="after")
+    def _correct_are_options(self) -> MultipleChoiceQuestion:
+        if self.correct is not None:
+            unknown = [v for v in self.correct if v not in self.values()]
+            problems: list[tuple[Location, str]] = [
+                (("correct",), f"correct: {', '.join(map(str, unknown))} not among the options' values "
+                               f"({', '.join(map(str, self.values()))})")] if unknown else []
+            problems += _repeats("correct value", [str(v) for v in self.correct], "correct", prefix=("correct",))
+            if problems:
+                raise located_problems(problems)
+        return self
+
+
+class NumberQuestion(OmitsDefaults):
+    """A number typed in a text field (``inputmode`` numeric/decimal): ``min`` and ``max``
+    inclusive, whole numbers only when ``integer``. A whole-number question stores the number as
+    survey.csv's ``raw``; any other stores it as written in its plain decimal form (``text``,
+    e.g. ``"2.5"``), so that nothing is rounded. In the quiz, ``correct`` is the right number."""
+
+    OMITTED_DEFAULTS: ClassVar[dict[str, Any]] = {"levels": None, "correct": None, "unit": ""}
+
+    type: Literal["number"]
+    id: Slug
+    text: str
+    min: float | None = Field(None, ge=-NUMBER_LIMIT, le=NUMBER_LIMIT)
+    max: float | None = Field(None, ge=-NUMBER_LIMIT, le=NUMBER_LIMIT)
+    integer: bool = False
+    # Shown after the field ("years", "minutes").
+    unit: str = Field("", max_length=40)
+    required: bool = False
+    correct: float | None = None
+    levels: Levels = None
+
+    _text = field_validator("text")(_a_question_text)
+
+    @model_validator(mode="after")
+    def _bounds_fit(self) -> NumberQuestion:
+        problems: list[tuple[Location, str]] = []
+        if self.min is not None and self.max is not None and self.min > self.max:
+            problems.append((("max",), f"max {self.max:g} is below min {self.min:g}"))
+        if self.integer:
+            problems += [((key,), f"{key} {v:g} is not a whole number, but the question is integer: true")
+                         for key, v in (("min", self.min), ("max", self.max), ("correct", self.correct))
+                         if v is not None and v != int(v)]
+        if self.correct is not None and not self.accepts(self.correct):
+            problems.append((("correct",), f"correct: {self.correct:g} is outside min..max"))
+        if problems:
+            raise located_problems(problems)
+        return self
+
+    def accepts(self, number: float) -> bool:
+        """Whether ``number`` lies within min and max."""
+        return (self.min is None or number >= self.min) and (self.max is None or number <= self.max)
+
+
+QUESTION_TYPES: dict[str, type[OmitsDefaults]] = {
+    "text": TextQuestion, "single_choice": SingleChoiceQuestion, "multiple_choice": MultipleChoiceQuestion,
+    "number": NumberQuestion,
+}
+#: The types the quiz may ask: those with a right answer (a text cannot be marked).
+QUIZ_TYPES = ("single_choice", "multiple_choice", "number")
+
+
+def _typed_question(types: tuple[str, ...]) -> Any:
+    """A validator that reads a question as the model of its ``type`` (one of ``types``), so that
+    a problem is reported at the YAML's own keys (``questions[0].options``), not under the
+    union's tag, and an unknown type says which are known. The union's discriminator still
+    describes the question in the JSON Schema."""
+    def read(value: Any) -> Any:
+        if not isinstance(value, dict):
+            return value  # a model already, or a wrong type the union reports
+        kind = value.get("type")
+        if kind not in types:
+            shown = "no type" if kind is None else f"the type {kind!r}"
+            which = ("a quiz question's type is one of " if types == QUIZ_TYPES else "a question's type is one of ")
+            why = " (a quiz's answers are marked: a free text cannot be)" if kind == "text" else ""
+            raise located_problems([(("type",), f"{shown}: {which}{', '.join(types)}{why}")])
+        model = QUESTION_TYPES[kind]
+        try:
+            return model.model_validate(value)
+        except ValidationError as exc:
+            raise located_problems(located_messages(exc, model)) from None
+    return BeforeValidator(read)
+
+
+#: A question of a page's ``questions`` list, by its ``type``.
+Question = Annotated[TextQuestion | SingleChoiceQuestion | MultipleChoiceQuestion | NumberQuestion,
+                     Field(discriminator="type"), _typed_question(tuple(QUESTION_TYPES))]
+#: The questions the comprehension quiz may ask: those with a right answer.
+QuizQuestion = Annotated[SingleChoiceQuestion | MultipleChoiceQuestion | NumberQuestion,
+                         Field(discriminator="type"), _typed_question(QUIZ_TYPES)]
+
+
+class Quiz(OmitsDefaults):
+    """A comprehension quiz on its own page right after the instructions: every question must be
+    answered right to go on. A wrong attempt is recorded (quiz_attempts: the answers, which were
+    wrong) and the page comes back saying how many questions were wrong (not which, so that the
+    quiz is not passed by elimination) and how many attempts are left, with the instructions
+    repeated above it. Every question must be answered, whatever its ``required`` says (a blank is
+    refused, and is no attempt).
+    After ``max_attempts`` wrong attempts the session ends as
+    ``screened_out``: the participant is thanked and told they cannot go on; they are not sent
+    the study's completion code (it is for those who took part), and a Prolific study may give
+    its screen-out code (``screened_out_code``, Prolific's "screened out" completion code, paid
+    as its screening rules say), shown and linked on that page."""
+
+    OMITTED_DEFAULTS: ClassVar[dict[str, Any]] = {"screened_out_code": None}
+
+    title: str = "Check your understanding"
+    intro: str = "Before you begin, please answer these questions about the instructions."
+    questions: list[QuizQuestion] = Field(min_length=1, max_length=ANSWERS_MAX)
+    max_attempts: int = Field(3, ge=1, le=20)
+    screened_out_message: str = ("Thank you for your time. Unfortunately you cannot continue with "
+                                 "this study, because the comprehension questions were not answered "
+                                 "correctly. Please return the study (or the HIT) now.")
+    screened_out_code: str | None = Field(None, pattern=PROLIFIC_CODE)
+
+    @model_validator(mode="after")
+    def _every_question_has_its_answer(self) -> Quiz:
+        problems: list[tuple[Location, str]] = [
+            (("questions", i, "correct"), f"quiz question {q.id!r} needs its right answer (correct:)")
+            for i, q in enumerate(self.questions) if q.correct is None]
+        problems += [(("questions", i, "correct"), "correct: a multiple choice question of the quiz "
+                      "needs at least one right option") for i, q in enumerate(self.questions)
+                     if isinstance(q, MultipleChoiceQuestion) and q.correct == []]
+        problems += _repeats("question id", [q.id for q in self.questions], "questions",
+                             prefix=("questions",), suffix=("id",))
+        problems += [(("questions", i, "levels"), "a quiz question is asked of every level")
+                     for i, q in enumerate(self.questions) if q.levels is not None]
+        if problems:
+            raise located_problems(problems)
+        return self
+
+
 class Questionnaire(OmitsDefaults):
     """A Likert questionnaire given after each condition (the paper's Table I, adapted per task),
     optionally followed by open questions on the same page (OpenQuestion)."""
 
-    OMITTED_DEFAULTS: ClassVar[dict[str, Any]] = {"open_questions": [], "levels": None}
+    OMITTED_DEFAULTS: ClassVar[dict[str, Any]] = {"open_questions": [], "levels": None, "questions": []}
 
     #: The page's heading.
     title: str = "About the robot teammate"
@@ -371,6 +618,10 @@ class Questionnaire(OmitsDefaults):
     # the page's form field names). Left out of the snapshot when empty, so that a questionnaire
     # without open questions keeps its configuration hash.
     open_questions: list[OpenQuestion] = []
+    # Typed questions (free text, single or multiple choice, number: ``type:``), shown after the
+    # statements and before the open questions, in this order; their ids share the namespace of
+    # the items and open questions. Left out of the snapshot when empty.
+    questions: list[Question] = Field([], max_length=ANSWERS_MAX)
     # The whole questionnaire is given only to these levels of the between_factor (unset: every
     # level); the other levels' sessions have no questionnaire pages.
     levels: Levels = None
@@ -378,11 +629,17 @@ class Questionnaire(OmitsDefaults):
     def is_required(self, item: LikertItem) -> bool:
         return self.required if item.required is None else item.required
 
+    def free_text(self) -> list[OpenQuestion]:
+        """The questions answered in a text box: the typed ``text`` questions, then the open
+        questions (page order)."""
+        return [*(q for q in self.questions if isinstance(q, TextQuestion)), *self.open_questions]
+
     @model_validator(mode="after")
     def _check_items(self) -> Questionnaire:
-        ids = [i.id for i in self.items] + [o.id for o in self.open_questions]
+        ids = [i.id for i in self.items] + [o.id for o in self.open_questions] + [q.id for q in self.questions]
         places = [("items", i) for i in range(len(self.items))] + [
-            ("open_questions", j) for j in range(len(self.open_questions))]
+            ("open_questions", j) for j in range(len(self.open_questions))] + [
+            ("questions", j) for j in range(len(self.questions))]
         problems: list[tuple[Location, str]] = [
             ((*places[i], "id"), f"{'item' if i < len(self.items) else 'question'} id {ids[i]!r} is used "
                                  f"twice (first at {places[j][0]}[{places[j][1]}])")
@@ -394,6 +651,9 @@ class Questionnaire(OmitsDefaults):
         if len(ids) > ANSWERS_MAX:
             problems.append((("open_questions",), f"{len(self.items)} statements and {len(self.open_questions)} "
                              f"open questions on one page; the most a page may ask is {ANSWERS_MAX}"))
+        problems += [(("questions", j, "correct"), "correct: belongs to the quiz's questions only "
+                      "(a questionnaire's answers are not marked)")
+                     for j, q in enumerate(self.questions) if getattr(q, "correct", None) is not None]
         if problems:
             raise located_problems(problems)
         return self
@@ -422,9 +682,9 @@ class PostTestSection(Questionnaire):
 
     @model_validator(mode="after")
     def _asks_something(self) -> PostTestSection:
-        if not self.items and not self.open_questions:
+        if not self.items and not self.open_questions and not self.questions:
             raise located_problems([(("items",), f"the post-test section {self.id!r} asks nothing: "
-                                                 "give it a statement (items) or an open question")])
+                                                 "give it a statement (items) or a question")])
         return self
 
 
@@ -727,7 +987,7 @@ class BetweenFactor(StrictModel):
 
 
 class StudyConfig(OmitsDefaults):
-    OMITTED_DEFAULTS: ClassVar[dict[str, Any]] = {"between_factor": None, "post_test": []}
+    OMITTED_DEFAULTS: ClassVar[dict[str, Any]] = {"between_factor": None, "post_test": [], "quiz": None}
 
     #: The study's id: its URL (``/s/<id>``) and the ``study`` column of every file.
     id: Slug
@@ -737,6 +997,9 @@ class StudyConfig(OmitsDefaults):
     description: str = ""
     #: The instructions page, one paragraph each.
     instructions: list[str] = []
+    #: A comprehension quiz on the page after the instructions (Quiz); it must be passed to go on.
+    #: Left out of the snapshot when unset.
+    quiz: Quiz | None = None
     #: ``between``: each participant plays one condition; ``within``: every condition, in a
     #: counterbalanced order.
     design: Literal["between", "within"]
@@ -822,6 +1085,7 @@ class StudyConfig(OmitsDefaults):
         if "conditions" not in self.pages:
             problems.append((("pages",), "pages: 'conditions' (the trials) is required"))
         problems += self._teammate_problems(task.agents)
+        problems += self._condition_task_problems()
         problems += self._post_test_problems()
         problems += self._level_problems()
         if problems:
@@ -843,6 +1107,11 @@ class StudyConfig(OmitsDefaults):
             texts += _form_texts(("questionnaire",), self.questionnaire)
         for k, section in enumerate(self.post_test):
             texts += _form_texts(("post_test", k), section)
+        if self.quiz is not None:
+            z = self.quiz
+            texts += [(("quiz", "title"), z.title), (("quiz", "intro"), z.intro),
+                      (("quiz", "screened_out_message"), z.screened_out_message)]
+            texts += _question_texts(("quiz",), z.questions)
         if self.post_study is not None:
             texts.append((("post_study", "question"), self.post_study.question))
             texts += [(("post_study", "choices", i), t) for i, t in enumerate(self.post_study.choices or [])]
@@ -858,6 +1127,7 @@ class StudyConfig(OmitsDefaults):
             uses.append((at, q.levels))
             uses += [((*at, "items", i), it.levels) for i, it in enumerate(q.items)]
             uses += [((*at, "open_questions", i), o.levels) for i, o in enumerate(q.open_questions)]
+            uses += [((*at, "questions", i), x.levels) for i, x in enumerate(q.questions)]
         if self.post_study is not None:
             uses.append((("post_study",), self.post_study.levels))
         return [(where, levels) for where, levels in uses if levels is not None]
@@ -897,7 +1167,7 @@ class StudyConfig(OmitsDefaults):
                     problems.append((("questionnaire", "items"),
                                      f"the questionnaire is given to level {name!r} but none of its items is"))
         for k, section in enumerate(self.post_test):
-            asks: list[LikertItem | OpenQuestion] = [*section.items, *section.open_questions]
+            asks: list[Any] = [*section.items, *section.open_questions, *section.questions]
             for name in (section.levels or names):
                 if not any(a.levels is None or name in a.levels for a in asks):
                     problems.append((("post_test", k), f"the post-test section {section.id!r} is given "
@@ -914,6 +1184,8 @@ class StudyConfig(OmitsDefaults):
             for i, it in enumerate(s.items)]
         places += [(("post_test", k, "open_questions", i, "id"), o.id) for k, s in enumerate(self.post_test)
                    for i, o in enumerate(s.open_questions)]
+        places += [(("post_test", k, "questions", i, "id"), x.id) for k, s in enumerate(self.post_test)
+                   for i, x in enumerate(s.questions)]
         places.sort(key=lambda place: place[0][1])  # by section, items before questions
         first: dict[str, Location] = {}
         for where, ident in places:
@@ -929,6 +1201,26 @@ class StudyConfig(OmitsDefaults):
             if section.id == section_id:
                 return section
         raise KeyError(section_id)
+
+    def task_params_for(self, condition: str) -> dict[str, Any]:
+        """The task parameters ``condition`` plays with: the study's, with its own
+        ``task_params`` keys in their place."""
+        own = self.condition(condition).task_params
+        return {**self.task.params, **own} if own else dict(self.task.params)
+
+    def _condition_task_problems(self) -> list[tuple[Location, str]]:
+        """Each condition's own task parameters, merged with the study's, fit the task's model."""
+        model = params_model(self.task.type)
+        problems: list[tuple[Location, str]] = []
+        for k, c in enumerate(self.conditions):
+            if c.task_params is None:
+                continue
+            try:
+                model.model_validate(self.task_params_for(c.name))
+            except ValidationError as exc:
+                problems += [(("conditions", k, "task_params", *loc), message)
+                             for loc, message in located_messages(exc, model)]
+        return problems
 
     def agent_for(self, condition: Condition) -> AgentParams:
         """The teammate section of ``condition``: its own, or the study's."""
@@ -996,6 +1288,19 @@ def _form_texts(at: Location, q: Questionnaire) -> list[tuple[Location, str]]:
     texts += [((*at, "scale", "labels", i), t) for i, t in enumerate(q.scale.labels)]
     texts += [((*at, "items", i, "text"), it.text) for i, it in enumerate(q.items)]
     texts += [((*at, "open_questions", i, "text"), o.text) for i, o in enumerate(q.open_questions)]
+    texts += _question_texts(at, q.questions)
+    return texts
+
+
+def _question_texts(at: Location, questions: list[Any]) -> list[tuple[Location, str]]:
+    """The texts of typed questions (their labels and their options' labels) under ``at``."""
+    texts: list[tuple[Location, str]] = []
+    for i, x in enumerate(questions):
+        texts.append(((*at, "questions", i, "text"), x.text))
+        texts += [((*at, "questions", i, "options", j, "label"), o.label)
+                  for j, o in enumerate(getattr(x, "options", []))]
+        if getattr(x, "unit", ""):
+            texts.append(((*at, "questions", i, "unit"), x.unit))
     return texts
 
 
