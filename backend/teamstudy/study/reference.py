@@ -236,6 +236,12 @@ def _type(node: Mapping[str, Any], defs: Mapping[str, Any]) -> str:
             return (f"mapping (one of {len(forms)} forms, by `type`: see below)"
                     + (" or null" if nullable else ""))
         return " or ".join(_type(o, defs) for o in node["anyOf"]) + suffix
+    if "oneOf" in node:  # a union told apart by a field (the typed questions, by `type`)
+        tag = (node.get("discriminator") or {}).get("propertyName")
+        names = list((node.get("discriminator") or {}).get("mapping", {}))
+        if tag and names:
+            return f"mapping with `{tag}` one of " + ", ".join(f"`{n}`" for n in names) + suffix
+        return " or ".join(_type(o, defs) for o in node["oneOf"]) + suffix
     kind = node.get("type")
     if kind == "array":
         if "prefixItems" in node:
