@@ -173,7 +173,8 @@ def cmd_export(args: argparse.Namespace) -> int:
     settings = get_settings()
     with session_factory(settings.database_url)() as db:
         summary = export_all(db, Path(args.out), study_id=args.study, key=settings.pseudonym_key_bytes(),
-                             raw_ids=args.raw_ids, include_simulated=not args.no_simulated)
+                             raw_ids=args.raw_ids, include_simulated=not args.no_simulated,
+                             include_loadtest=args.include_loadtest)
     print(
         f"teamstudy: wrote {summary.sessions} participants ({summary.excluded} excluded), "
         f"{summary.trials} trials, {summary.steps} steps and {summary.configs} configurations to {args.out}"
@@ -332,6 +333,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--raw-ids", action="store_true",
                    help="write recruitment ids as they are (default: pseudonymized by a keyed hash)")
     p.add_argument("--no-simulated", action="store_true", help="leave simulated participants out")
+    p.add_argument("--include-loadtest", action="store_true",
+                   help="also the sessions of `teamstudy loadtest` (left out by default)")
     p.set_defaults(func=cmd_export)
 
     p = sub.add_parser("links", help="print a study's direct, MTurk and Prolific links")

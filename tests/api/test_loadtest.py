@@ -12,14 +12,15 @@ import pytest
 from sqlalchemy import create_engine, delete, select
 
 from teamstudy.db.models import Step
-from teamstudy.sim.loadtest import NotLoopback, _kind, is_loadtest, is_loopback, missing_steps, run_loadtest, server_pids
+from teamstudy.core.loadtest_sessions import is_loadtest
+from teamstudy.sim.loadtest import NotLoopback, _kind, is_loopback, missing_steps, run_loadtest, server_pids
 from tests.conftest import REPO_ROOT, free_port, start_server, stop_server
 from tests.utils import SIM_KEY
 
 NAV1 = REPO_ROOT / "studies" / "tasc-nav1.yaml"
 
 
-def test_fifty_participants_lose_nothing(db_url: str, cache_dir: Path) -> None:
+def test_fifty_participants_lose_nothing(db_url: str, cache_dir: Path, tmp_path: Path) -> None:
     port = free_port()
     proc = start_server([sys.executable, "-m", "teamstudy.cli", "serve", "--log-level", "warning", "--no-migrate"],
                         {"DATABASE_URL": db_url, "PORT": str(port), "CACHE_DIR": str(cache_dir),
@@ -53,6 +54,14 @@ def test_fifty_participants_lose_nothing(db_url: str, cache_dir: Path) -> None:
         conn.execute(delete(Step).where(Step.id.in_(ids)))
     engine.dispose()
     assert missing_steps(db_url, Counter(report.acknowledged)) == 3
+
+    # The export leaves the load test's sessions out unless asked for them.
+    from teamstudy.db.engine import session_factory
+    from teamstudy.services.export import export_all
+
+    with session_factory(db_url)() as db:
+        assert export_all(db, tmp_path / "plain").sessions == 0
+        assert export_all(db, tmp_path / "all", include_loadtest=True).sessions == 50
 
 
 @pytest.mark.parametrize("url, loopback", [

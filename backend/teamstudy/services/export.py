@@ -33,6 +33,7 @@ from typing import Any
 from sqlalchemy import select
 from sqlalchemy.orm import Session
 
+from teamstudy.core.loadtest_sessions import LOADTEST_PREFIX
 from teamstudy.core.worker_identity import worker_key
 from teamstudy.db.models import EntryLog, Payment, Prediction, Response, Step, StudySession
 from teamstudy.services.quiz import write_quiz_csv
@@ -218,15 +219,17 @@ class _Writer:
 
 def export_all(
     db: Session, out: Path, *, study_id: str | None = None, key: bytes = b"", raw_ids: bool = False,
-    include_simulated: bool = True,
+    include_simulated: bool = True, include_loadtest: bool = False,
 ) -> ExportSummary:
     """Export every session (or one study's) to ``out``; creates the folder.
 
-    Recruitment ids are pseudonymized with ``key`` unless ``raw_ids``.
+    Recruitment ids are pseudonymized with ``key`` unless ``raw_ids``. A load test's sessions
+    are left out unless ``include_loadtest``.
     """
     out.mkdir(parents=True, exist_ok=True)
     (out / "configs").mkdir(exist_ok=True)
-    records = load_records(db, study_id=study_id, simulated=None if include_simulated else False)
+    records = load_records(db, study_id=study_id, simulated=None if include_simulated else False,
+                           loadtest=include_loadtest)
     sessions, snapshots = records.sessions, records.snapshots
     configs, reasons = records.configs, records.reasons
     trials, responses, predictions = records.trials, records.responses, records.predictions
@@ -286,8 +289,12 @@ def export_all(
             steps = steps.where(StudySession.study_id == study_id)
         if not include_simulated:
             steps = steps.where(StudySession.simulated.is_(False))
+        if not include_loadtest:
+            steps = steps.where(~StudySession.participant_id.startswith(LOADTEST_PREFIX, autoescape=True))
         for st in db.scalars(steps.order_by(Step.session_id, Step.trial_index, Step.step_index, Step.id)):
-            s = sessions[st.session_id]
+            s = sessions.get(st.session_id)
+            if s is None:  # a load test's (load_records leaves them out)
+                continue
             t = trial_of[(st.session_id, st.trial_index)]
             w.row([
                 who(s), st.session_id, s.study_id, t.condition, st.trial_index, t.goal, st.step_index,

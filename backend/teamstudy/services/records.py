@@ -13,6 +13,7 @@ from typing import Any
 from sqlalchemy import select
 from sqlalchemy.orm import Session
 
+from teamstudy.core.loadtest_sessions import LOADTEST_PREFIX
 from teamstudy.db.models import ConfigSnapshot, Prediction, Response, StudySession, Trial
 from teamstudy.services.exclusions import exclusion_reasons
 from teamstudy.study.schema import StudyConfig
@@ -39,9 +40,13 @@ class SessionRecords:
                                  self.trials, self.predictions)
 
 
-def load_records(db: Session, *, study_id: str | None = None, simulated: bool | None = None) -> SessionRecords:
-    """Sessions of one study (or all), real, simulated (or both), in creation order."""
+def load_records(db: Session, *, study_id: str | None = None, simulated: bool | None = None,
+                 loadtest: bool = False) -> SessionRecords:
+    """Sessions of one study (or all), real, simulated (or both), in creation order; a load test's
+    sessions (core/loadtest_sessions.py) only with ``loadtest``."""
     filters: list[Any] = []
+    if not loadtest:
+        filters.append(~StudySession.participant_id.startswith(LOADTEST_PREFIX, autoescape=True))
     if study_id is not None:
         filters.append(StudySession.study_id == study_id)
     if simulated is not None:

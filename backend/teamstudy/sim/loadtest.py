@@ -16,7 +16,9 @@ started), ``view`` (the page reloaded or polled), and each participant event by 
 (``move``, ``press``, ``drop``, ``predict``, ``allocate``, ...).
 
 Its sessions are simulated sessions (it holds the simulation key), with participant ids
-``loadtest-<run>-<n>``, the tag by which ``is_loadtest`` knows them.
+``loadtest-<run>-<slot>-<n>``, the tag by which ``core.loadtest_sessions.is_loadtest`` knows them:
+the export leaves them out unless asked (``teamstudy export --include-loadtest``), and as
+simulated sessions they neither fill a study's targets nor are turned away.
 
 Missing steps. Every event the server acknowledges (200) must be stored: after the run, for every
 session, the database must hold at least as many participant rows (steps whose actor is the
@@ -50,6 +52,7 @@ from urllib.parse import urlsplit
 import httpx
 import numpy as np
 
+from teamstudy.core.loadtest_sessions import LOADTEST_PREFIX, is_loadtest
 from teamstudy.services.participants import events_storing_a_row
 
 __all__ = [
@@ -57,13 +60,6 @@ __all__ = [
     "run_loadtest", "server_pids",
 ]
 
-#: The participant id prefix of a load test's sessions.
-LOADTEST_PREFIX = "loadtest-"
-
-
-def is_loadtest(participant_id: str | None) -> bool:
-    """Whether a session's participant id marks it as a load test's."""
-    return bool(participant_id) and str(participant_id).startswith(LOADTEST_PREFIX)
 
 
 class NotLoopback(ValueError):
