@@ -24,6 +24,8 @@ ALLOWED = {
     "api": {"services", "study", "db", "core"},
     "sim": {"study", "core", "main", "db", "services"},
     "recruitment": {"study", "core"},
+    # Above the export: reads its CSVs; reaches tasks only through the registry's plug-ins.
+    "analysis": {"tasks", "core"},
 }
 WEB_OR_DB = {"fastapi", "starlette", "sqlalchemy", "alembic", "uvicorn", "httpx", "jinja2", "psycopg"}
 

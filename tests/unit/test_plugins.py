@@ -56,7 +56,7 @@ def _named_imports(path: Path) -> set[str]:
 
 PLUGIN_PACKAGES = {f"teamstudy.tasks.{d.name}" for d in (PACKAGE / "tasks").iterdir() if (d / "__init__.py").exists()} | \
                   {f"teamstudy.agents.{d.name}" for d in (PACKAGE / "agents").iterdir() if (d / "__init__.py").exists()}
-ABOVE = sorted(p for layer in ("services", "api", "study", "sim") for p in (PACKAGE / layer).rglob("*.py"))
+ABOVE = sorted(p for layer in ("services", "api", "study", "sim", "analysis") for p in (PACKAGE / layer).rglob("*.py"))
 
 
 def test_the_plugin_packages_are_found() -> None:

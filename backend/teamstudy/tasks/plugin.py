@@ -33,6 +33,7 @@ from typing import Any, Protocol
 
 import numpy as np
 
+from teamstudy.tasks.analysis_spec import TaskAnalysis
 from teamstudy.tasks.params import Location
 from teamstudy.tasks.play import PlayAdapter, PlaySetup, TaskEvent
 
@@ -107,6 +108,8 @@ class TaskPlugin:
     always_exported: bool = False
     snapshot_extras: Callable[[Mapping[str, Any]], dict[str, Any]] = field(default=lambda params: {})
     extra_exports: tuple[ExportFile, ...] = ()
+    #: What ``teamstudy analyze`` analyses and plots of its trials (tasks/analysis_spec.py).
+    analysis: TaskAnalysis = field(default_factory=TaskAnalysis)
 
     @property
     def event_types(self) -> tuple[str, ...]:

@@ -12,6 +12,7 @@ from teamstudy.tasks.assembly.participant import AssemblyHuman
 from teamstudy.tasks.assembly.play import AssemblyPlay
 from teamstudy.tasks.assembly.plan import compile_plan, equal_partners_plan, plan_goals
 from teamstudy.tasks.assembly.task import AssemblyTask
+from teamstudy.tasks.analysis_spec import GanttSource, Measure, TaskAnalysis
 from teamstudy.tasks.plugin import TaskPlugin
 
 __all__ = ["PLUGIN"]
@@ -43,4 +44,10 @@ PLUGIN = TaskPlugin(
     trial_values=_trial_values,
     snapshot_extras=_snapshot_extras,
     extra_exports=(ACTIVITIES, IDLE),
+    analysis=TaskAnalysis(
+        measures=(Measure("idle_s", "Human idle time (s)", per_trial=True),
+                  Measure("completion_s", "Completion time (s)", per_trial=True)),
+        gantt=GanttSource("activities.csv", agent="agent", activity="activity", begin="begin_t_ms",
+                          end="end_t_ms", to_seconds=0.001),
+    ),
 )

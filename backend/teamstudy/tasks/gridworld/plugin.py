@@ -12,6 +12,7 @@ from teamstudy.tasks.gridworld.participant import GridHuman
 from teamstudy.tasks.gridworld.play import GridPlay
 from teamstudy.tasks.gridworld.task import GridworldTask
 from teamstudy.tasks.params import Location
+from teamstudy.tasks.analysis_spec import Measure, TaskAnalysis
 from teamstudy.tasks.plugin import TaskPlugin
 
 __all__ = ["PLUGIN"]
@@ -53,4 +54,11 @@ PLUGIN = TaskPlugin(
     trial_values=_trial_values,
     agent_problems=_agent_problems,
     asks_predictions=True,
+    analysis=TaskAnalysis(
+        measures=(Measure("path_length", "Path length"), Measure("reward", "Reward"),
+                  Measure("task_time_s", "Task time (s)"), Measure("human_counter_moves", "Human counter moves"),
+                  Measure("first_correct_prediction", "1st correct prediction (robot moves)"),
+                  Measure("confidence_changes", "Confidence changes")),
+        paths=True,
+    ),
 )

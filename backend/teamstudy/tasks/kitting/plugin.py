@@ -11,6 +11,7 @@ from teamstudy.tasks.kitting.export import SCHEDULES, SUBTASKS
 from teamstudy.tasks.kitting.participant import KittingParticipant
 from teamstudy.tasks.kitting.play import KittingPlay
 from teamstudy.tasks.kitting.task import KittingTask
+from teamstudy.tasks.analysis_spec import CountContrast, GanttSource, Measure, ShareReference, TaskAnalysis
 from teamstudy.tasks.plugin import TaskPlugin
 
 __all__ = ["COLUMNS", "PLUGIN"]
@@ -36,4 +37,14 @@ PLUGIN = TaskPlugin(
     trial_columns=COLUMNS,
     trial_values=_trial_values,
     extra_exports=(SUBTASKS, SCHEDULES),
+    analysis=TaskAnalysis(
+        measures=(Measure("assembly_s", "Assembly time (s)"), Measure("rescheduling_s", "Rescheduling time (s)"),
+                  Measure("idle_s", "Subject idle time (s)")),
+        counts=(CountContrast("co_leader_fetches_assistant", "co_leader_fetches_subject",
+                              "Trials in which the co-leader fetched more kits for the assistant than for the subject"),),
+        shares=(ShareReference("subject_share", "autonomous_share",
+                               "Work the subject was assigned, % difference from the autonomous allocation"),),
+        gantt=GanttSource("subtasks.csv", agent="agent", activity="subtask", begin="begin_s", end="end_s",
+                          to_seconds=1.0),
+    ),
 )

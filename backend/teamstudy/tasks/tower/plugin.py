@@ -7,6 +7,7 @@ from pathlib import Path
 from typing import Any
 
 from teamstudy.tasks.params import Location
+from teamstudy.tasks.analysis_spec import Measure, TaskAnalysis
 from teamstudy.tasks.plugin import TaskPlugin
 from teamstudy.tasks.tower.events import DropEvent, PressEvent
 from teamstudy.tasks.tower.participant import TowerHuman
@@ -39,4 +40,10 @@ PLUGIN = TaskPlugin(
     trial_columns=("exhaustion_pct", "restarts"),
     trial_values=_trial_values,
     agent_problems=_agent_problems,
+    analysis=TaskAnalysis(
+        measures=(Measure("reward", "Reward"), Measure("task_time_s", "Task time (s)"),
+                  Measure("human_moves", "Human actions"),
+                  Measure("robot_moves", "Robot actions"), Measure("exhaustion_pct", "Exhaustion (%)")),
+        meter="exhaustion_after", meter_label="Exhaustion (%)",
+    ),
 )
