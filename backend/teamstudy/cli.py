@@ -1,4 +1,4 @@
-"""The ``teamstudy`` command: serve, migrate, validate, simulate, export, bench."""
+"""The ``teamstudy`` command: serve, migrate, validate, simulate, export, analyze, bench."""
 
 from __future__ import annotations
 
@@ -227,6 +227,26 @@ def cmd_mturk_create_hit(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_analyze(args: argparse.Namespace) -> int:
+    import warnings
+
+    from teamstudy.analysis.errors import AnalysisError
+    from teamstudy.analysis.export_data import load_export
+    from teamstudy.analysis.plan import analyse
+    from teamstudy.analysis.report import write_report
+
+    warnings.simplefilter("ignore")  # the libraries' warnings about degenerate data: notes say it
+    try:
+        data = load_export(Path(args.export), args.study, include_excluded=args.include_excluded)
+        path = write_report(analyse(data), Path(args.out))
+    except AnalysisError as exc:
+        print(f"teamstudy: {exc}", file=sys.stderr)
+        return 2
+    kept = "with the excluded sessions" if args.include_excluded else f"{sum(data.dropped.values())} excluded left out"
+    print(f"teamstudy: analysed {len(data.participants)} sessions of {data.study_id} ({kept}); report: {path}")
+    return 0
+
+
 def _load_named_study(value: str) -> StudyConfig | None:
     """The study given by file or by id (STUDIES_DIR/<id>.yaml); None once stderr says why not."""
     from teamstudy.study.loader import StudyError, load_study
@@ -297,6 +317,14 @@ def build_parser() -> argparse.ArgumentParser:
                    help="write recruitment ids as they are (default: pseudonymized by a keyed hash)")
     p.add_argument("--no-simulated", action="store_true", help="leave simulated participants out")
     p.set_defaults(func=cmd_export)
+
+    p = sub.add_parser("analyze", help="the paper's analyses of an exported study: an HTML report and CSV tables")
+    p.add_argument("study", help="the study id (as in the export's participants.csv)")
+    p.add_argument("--export", required=True, help="the folder `teamstudy export --out` wrote")
+    p.add_argument("--out", required=True, help="where to write report.html and its CSV tables")
+    p.add_argument("--include-excluded", action="store_true",
+                   help="keep the sessions the exclusion rules flag (the sensitivity run)")
+    p.set_defaults(func=cmd_analyze)
 
     p = sub.add_parser("links", help="print a study's direct, MTurk and Prolific links")
     p.add_argument("study", help="a study id or YAML file")
