@@ -90,9 +90,9 @@ def grid_paths(steps: pd.DataFrame, params: Mapping[str, Any], conditions: Seque
                 a, b = _cell(step["state_before"]), _cell(step["state_after"])
                 if a is None or b is None:
                     continue
-                color = "#888" if step["actor"] == "robot" else "#000"
+                robot = step["actor"] == "robot"
                 ax.plot([a[0] + jitter[0], b[0] + jitter[0]], [a[1] + jitter[1], b[1] + jitter[1]],
-                        color=color, alpha=0.35, linewidth=1)
+                        color="#999" if robot else "#000", alpha=0.3 if robot else 0.6, linewidth=1)
         start = params.get("start")
         if start:
             ax.plot(*start, marker="*", color="#d62728", markersize=10)
@@ -103,7 +103,8 @@ def grid_paths(steps: pd.DataFrame, params: Mapping[str, Any], conditions: Seque
 
 def meter_over_steps(steps: pd.DataFrame, key: str, label: str, conditions: Sequence[str],
                      labels: Mapping[str, str]) -> str:
-    """The meter ``details[key]`` after each time step: every trial thin, the mean per step thick."""
+    """The meter ``details[key]`` after each time step: every trial thin, the mean per step thick
+    (where a fifth of the trials, two at least, last that long)."""
     fig, ax = plt.subplots(figsize=(5.5, 3))
     rows = steps[steps["actor"] == "human"]
     for i, condition in enumerate(conditions):
@@ -120,10 +121,14 @@ def meter_over_steps(steps: pd.DataFrame, key: str, label: str, conditions: Sequ
             stack = np.full((len(curves), longest), np.nan)
             for j, c in enumerate(curves):
                 stack[j, :len(c)] = c
-            ax.plot(np.arange(1, longest + 1), np.nanmean(stack, axis=0), color=COLORS[i], linewidth=2.2,
+            mean = np.nanmean(stack, axis=0)
+            # The mean only where a fifth of the trials (two at least) are still running.
+            mean[(~np.isnan(stack)).sum(axis=0) < max(2, len(curves) / 5)] = np.nan
+            ax.plot(np.arange(1, longest + 1), mean, color=COLORS[i], linewidth=2.2,
                     label=f"{labels.get(condition, condition)} (mean of {len(curves)} trials)")
     ax.set_xlabel("time step")
     ax.set_ylabel(label)
+    ax.set_title(f"{label} after each time step", fontsize=9)
     ax.legend(fontsize=7, frameon=False)
     return _svg(fig)
 
@@ -180,6 +185,7 @@ def likert_diverging(items: pd.DataFrame, conditions: Sequence[str], labels: Map
     ax.invert_yaxis()
     ax.axvline(0, color="#333", linewidth=0.8)
     ax.set_xlabel("% of answers (disagree ← | → agree)")
+    ax.set_title("Questionnaire answers per subscale and condition", fontsize=9)
     ax.legend(title="answer", ncol=points, fontsize=6, title_fontsize=7, frameon=False,
               loc="upper center", bbox_to_anchor=(0.5, -0.18 if len(rows) > 6 else -0.3))
     return _svg(fig)

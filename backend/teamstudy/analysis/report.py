@@ -67,19 +67,26 @@ def paper_rows(analysis: StudyAnalysis) -> tuple[str, list[PaperRow]]:
     return str(entry["paper"]), rows
 
 
-def _fmt(value: Any, digits: int = 3) -> str:
+def _fmt(value: Any, digits: int = 3, small: bool = False) -> str:
+    """A number for the page: NaN as a dash; ``small`` (p values) in scientific notation below
+    the digits shown."""
     if isinstance(value, float):
         if math.isnan(value):
             return "–"
-        if value != 0 and abs(value) < 10 ** -digits:
+        if small and value != 0 and abs(value) < 10 ** -digits:
             return f"{value:.1e}"
         return f"{value:.{digits}f}"
     return str(value)
 
 
+def _labels(data: StudyData) -> dict[str, str]:
+    # A condition's label on the page when it is short and has no placeholder; else its name.
+    return {c: label if len(label) <= 24 and "{" not in label else c for c, label in data.condition_labels.items()}
+
+
 def _plots(data: StudyData, analysis: StudyAnalysis) -> list[tuple[str, str]]:
     spec = task_analysis(data)
-    labels = data.condition_labels
+    labels = _labels(data)
     plots = []
     by_measure: dict[tuple[str, str], list[Descriptive]] = {}
     for d in analysis.descriptives:
@@ -150,7 +157,7 @@ def write_report(analyses: list[StudyAnalysis], out: Path) -> Path:
     env = jinja2.Environment(loader=jinja2.FileSystemLoader(TEMPLATE.parent), autoescape=True)
     env.filters["fmt"] = _fmt
     html = env.get_template(TEMPLATE.name).render(
-        data=data, sections=sections, labels=data.condition_labels, columns=TestResult.__dataclass_fields__)
+        data=data, sections=sections, labels=_labels(data), columns=TestResult.__dataclass_fields__)
     path = out / "report.html"
     path.write_text(html, encoding="utf-8")
     return path
