@@ -224,3 +224,33 @@ def test_validate_agrees_with_serve_on_ids_suffixes_and_limits(tmp_path: Path) -
     huge.write_text(tower.replace("    blocks:\n", "    blocks:\n" + "      - {color: red, size: small}\n" * 4000, 1))
     out = run("validate", str(huge))
     assert out.returncode == 1 and "at most 16 items" in out.stderr and "Traceback" not in out.stderr
+
+
+def test_analyze_exports_from_the_database_and_reports(tmp_path: Path) -> None:
+    from scipy import stats
+
+    env = {"DATABASE_URL": f"sqlite:///{tmp_path / 'cli.db'}"}
+    sim = run("simulate", "studies/tasc-nav1.yaml", "--participants", "6", "--seed", "4", "--quiet", env=env)
+    assert sim.returncode == 0, sim.stderr
+    out = run("analyze", "tasc-nav1", "--out", str(tmp_path / "report"), env=env)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.startswith("teamstudy: analysed 6 sessions of tasc-nav1")
+    html = (tmp_path / "report" / "report.html").read_text()
+    assert html.count("<svg") >= 5 and "The paper's means beside ours" in html
+    # The report's ANOVA on path length is scipy's on the exported test trials' session means.
+    with open(tmp_path / "report" / "export" / "trials.csv") as fh:
+        trials = [t for t in csv.DictReader(fh) if t["practice"] == "0"]
+    means: dict[str, dict[str, list[float]]] = {}
+    for t in trials:
+        means.setdefault(t["condition"], {}).setdefault(t["session_id"], []).append(float(t["path_length"]))
+    groups = [[sum(v) / len(v) for v in sessions.values()] for sessions in means.values()]
+    expected = stats.f_oneway(*groups)
+    with open(tmp_path / "report" / "tests.csv") as fh:
+        (row,) = [r for r in csv.DictReader(fh) if r["measure"] == "Path length" and r["test"] == "one-way ANOVA"]
+    assert float(row["statistic"]) == pytest.approx(expected.statistic)
+    assert float(row["p"]) == pytest.approx(expected.pvalue)
+    assert row["df"] == "2, 3"
+    # A study the export does not hold is one line.
+    missing = run("analyze", "tasc-tower", "--export", str(tmp_path / "report" / "export"),
+                  "--out", str(tmp_path / "r2"), env=env)
+    assert "no sessions of study 'tasc-tower'" in one_line(missing)

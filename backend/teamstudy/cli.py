@@ -236,8 +236,17 @@ def cmd_analyze(args: argparse.Namespace) -> int:
     from teamstudy.analysis.report import write_report
 
     warnings.simplefilter("ignore")  # the libraries' warnings about degenerate data: notes say it
+    export = Path(args.export) if args.export else Path(args.out) / "export"
+    if not args.export:
+        # No export given: export the study from the database first, beside the report.
+        from teamstudy.db.engine import session_factory
+        from teamstudy.services.export import export_all
+
+        settings = get_settings()
+        with session_factory(settings.database_url)() as db:
+            export_all(db, export, study_id=args.study, key=settings.pseudonym_key_bytes())
     try:
-        data = load_export(Path(args.export), args.study, include_excluded=args.include_excluded)
+        data = load_export(export, args.study, include_excluded=args.include_excluded)
         path = write_report(analyse(data), Path(args.out))
     except AnalysisError as exc:
         print(f"teamstudy: {exc}", file=sys.stderr)
@@ -320,7 +329,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("analyze", help="the paper's analyses of an exported study: an HTML report and CSV tables")
     p.add_argument("study", help="the study id (as in the export's participants.csv)")
-    p.add_argument("--export", required=True, help="the folder `teamstudy export --out` wrote")
+    p.add_argument("--export", default=None,
+                   help="the folder `teamstudy export --out` wrote (default: export the study from the "
+                        "database into OUT/export first)")
     p.add_argument("--out", required=True, help="where to write report.html and its CSV tables")
     p.add_argument("--include-excluded", action="store_true",
                    help="keep the sessions the exclusion rules flag (the sensitivity run)")
