@@ -20,7 +20,7 @@ RESAMPLES = 1000
 SEED = 20261217
 
 
-def bootstrap_ci(samples: tuple[np.ndarray, ...], statistic: Callable[..., float], *,
+def bootstrap_ci(samples: tuple[np.ndarray, ...], statistic: Callable[..., float | np.ndarray], *,
                  paired: bool, vectorized: bool = False) -> tuple[float, float]:
     """The 95% percentile-bootstrap interval of ``statistic(*samples)``.
 
