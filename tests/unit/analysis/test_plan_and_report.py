@@ -1,0 +1,98 @@
+"""The analysis plan's choices (design and task declare the tests), the task's own comparisons,
+and the report's files, on small hand-computed export folders."""
+
+from __future__ import annotations
+
+import csv
+import math
+from pathlib import Path
+
+import pytest
+import yaml
+
+from teamstudy.analysis.export_data import load_export
+from teamstudy.analysis.plan import analyse
+from teamstudy.analysis.report import PAPER_MEANS, paper_rows, write_report
+from teamstudy.core.settings import REPO_ROOT
+from teamstudy.study.loader import load_studies
+from teamstudy.tasks.registry import plugin
+from tests.unit.analysis.export_folder import write_export
+
+pytestmark = pytest.mark.filterwarnings("ignore::RuntimeWarning")
+
+
+def _tests(folder: Path) -> set[tuple[str, str, str]]:
+    (analysis,) = analyse(load_export(folder))
+    return {(t.name, r.test, r.measure) for t in analysis.tables for r in t.results}
+
+
+def test_per_trial_measures_get_a_test_per_test_trial(tmp_path: Path) -> None:
+    # Chaski: idle time per trial, Welch between two groups; the session mean as well.
+    trials = [{"session_id": f"{c}{i}", "condition": c, "trial_index": k, "idle_s": v + k, "completion_s": 100 + v}
+              for c, base in (("implicit", 1.0), ("explicit", 40.0)) for i in range(4) for k in (1, 2)
+              for v in [base + 3 * i]]
+    folder = write_export(tmp_path, design="between", conditions=["implicit", "explicit"], trials=trials,
+                          task="assembly-v1")
+    found = _tests(folder)
+    for measure in ("Human idle time (s)", "Human idle time (s), test trial 1", "Human idle time (s), test trial 2"):
+        assert ("measures", "Welch t-test", measure) in found
+        assert ("sensitivity", "Mann-Whitney U", measure) in found
+    (analysis,) = analyse(load_export(folder))
+    first = next(d for d in analysis.descriptives
+                 if d.measure == "Human idle time (s), test trial 1" and d.condition == "implicit")
+    assert (first.mean, first.n) == (pytest.approx(1 + 1 + 4.5), 4)  # base + trial 1 + mean of 0, 3, 6, 9
+
+
+def test_the_work_share_of_fig_8_is_a_percent_difference_tested_against_zero(tmp_path: Path) -> None:
+    # Shares 0.55, 0.60, 0.65 against an autonomous 0.5: +10, +20, +30 %; mean 20, SD 10,
+    # t = 20 / (10 / sqrt 3) = 3.4641 on 2 df, two-sided p = 1 - t / sqrt(t^2 + 2) = 0.074180.
+    trials = [{"session_id": f"s{i}", "condition": c, "trial_index": j, "subject_share": share,
+               "autonomous_share": 0.5}
+              for i, share in enumerate((0.55, 0.60, 0.65))
+              for j, (c, share) in enumerate((("manual", share), ("autonomous", 0.5)))]
+    folder = write_export(tmp_path, design="within", conditions=["manual", "autonomous"], trials=trials,
+                          task="kitting-v1")
+    (analysis,) = analyse(load_export(folder))
+    (row,) = [r for t in analysis.tables for r in t.results if r.test == "one-sample t-test"]
+    t = 20 / (10 / math.sqrt(3))
+    assert (row.comparison, row.statistic, row.df, row.p, row.effect) == (
+        "manual vs 0", pytest.approx(t), "2", pytest.approx(1 - t / math.sqrt(t * t + 2)), pytest.approx(20.0))
+
+
+def test_the_report_sets_the_papers_means_beside_ours(tmp_path: Path) -> None:
+    trials = [{"session_id": f"s{i}", "condition": c, "trial_index": j, "exhaustion_pct": v}
+              for i, pair in enumerate(((60.0, 50.0), (70.0, 56.0), (62.0, 59.0)))
+              for j, (c, v) in enumerate(zip(("value", "effort"), pair))]
+    folder = write_export(tmp_path / "export", design="within", conditions=["value", "effort"], trials=trials,
+                          task="tower-v1", study="tasc-tower")
+    analyses = analyse(load_export(folder))
+    _, rows = paper_rows(analyses[0])
+    exhaustion = {r.condition: r for r in rows if r.measure == "Exhaustion (%)"}
+    assert (exhaustion["value"].paper_mean, exhaustion["value"].ours_mean) == (65.17, pytest.approx(64.0))
+    assert (exhaustion["effort"].paper_mean, exhaustion["effort"].ours_mean) == (58.87, pytest.approx(55.0))
+    assert exhaustion["effort"].where == "Table IV" and exhaustion["effort"].ours_n == 3
+    html = write_report(analyses, tmp_path / "report")
+    assert html.name == "report.html" and "Table IV" in html.read_text()
+    with open(tmp_path / "report" / "tests.csv") as fh:
+        (t,) = [r for r in csv.DictReader(fh) if r["test"] == "paired t-test"]
+    # Differences -10, -14, -3: mean -9, SD sqrt(31), t = -9 / (sqrt(31) / sqrt(3)).
+    assert float(t["statistic"]) == pytest.approx(-9 / (math.sqrt(31) / math.sqrt(3)))
+    assert t["df"] == "2" and t["comparison"] == "effort - value"
+
+
+def test_every_paper_mean_names_a_measure_the_study_reports() -> None:
+    """A renamed measure, subscale or condition would leave the side-by-side table blank."""
+    studies = dict(load_studies(REPO_ROOT / "studies"))
+    entries = yaml.safe_load(PAPER_MEANS.read_text())
+    assert set(entries) == set(studies)
+    for study_id, entry in entries.items():
+        study = studies[study_id]
+        spec = plugin(study.task.type).analysis
+        labels = {m.label for m in spec.measures} | {f"{m.label}, test trial {k}" for m in spec.measures
+                                                     if m.per_trial for k in (1, 2)}
+        subscales = {i.subscale for i in study.questionnaire.items if i.subscale}
+        names = {"measure": labels, "subscale": subscales, "share": {s.label for s in spec.shares},
+                 "count": {c.label for c in spec.counts}}
+        for row in entry["rows"]:
+            assert row["measure"] in names[row["group"]], (study_id, row)
+            assert row["condition"] in {c.name for c in study.conditions}, (study_id, row)
