@@ -13,7 +13,8 @@ tables they fill.
 - The task's own comparisons: ``counts`` (a χ² over conditions), ``shares`` (a percent difference
   tested against 0 per condition, and between conditions).
 - A study with a between-subjects factor (Tercio's robot or human co-leader) is analysed for each
-  level on its own, as the paper did for its two experiments.
+  level on its own, as the paper did for its two experiments, and the levels are compared by a
+  mixed ANOVA of each outcome measure (the paper's two-factor ANOVA of Figs. 10 and 11).
 
 A test that cannot run (too few sessions, a condition without values) leaves a note in its table
 instead of numbers; a measure the study does not record (blank everywhere) is left out.
@@ -34,7 +35,7 @@ from teamstudy.analysis.errors import TooFewData
 from teamstudy.analysis.export_data import StudyData
 from teamstudy.analysis.reliability import cronbach_alpha
 from teamstudy.analysis.result import TestResult
-from teamstudy.analysis.within import friedman, one_sample_t, paired_t, rm_anova
+from teamstudy.analysis.within import friedman, mixed_anova, one_sample_t, paired_t, rm_anova
 from teamstudy.tasks.analysis_spec import Measure, TaskAnalysis
 from teamstudy.tasks.registry import plugin
 
@@ -236,6 +237,23 @@ def _task_comparisons(data: StudyData, spec: TaskAnalysis, table: Table, descrip
                  analysis="share", measure=share.label)
 
 
+def _between_factor(data: StudyData) -> StudyAnalysis:
+    """The levels compared: a mixed ANOVA of every outcome measure (Tercio Figs. 10 and 11: robot
+    against human co-leader, the paper's two-factor ANOVA)."""
+    factor = str(data.config["between_factor"].get("name", "level"))
+    table = Table("between_factor", f"Between-subjects factor '{factor}': mixed ANOVA")
+    levels = data.participants.set_index("session_id")["level"]
+    for m in task_analysis(data).measures:
+        if m.column not in data.trials or pd.to_numeric(data.trials[m.column], errors="coerce").isna().all():
+            continue
+        wide = _per_session(data.trials, m.column, data.conditions).dropna(axis=1, how="all")
+        try:
+            table.results.extend(mixed_anova(wide, levels, analysis="measure", measure=m.label, factor=factor))
+        except TooFewData as exc:
+            table.notes.append(f"{m.label}: mixed ANOVA not run: {exc}")
+    return StudyAnalysis(data, f"{factor}: all levels", [table], [], {})
+
+
 def analyse(data: StudyData) -> list[StudyAnalysis]:
     """Every analysis of a study (see the module docstring): one StudyAnalysis, or one per level
     of its between-subjects factor."""
@@ -244,9 +262,12 @@ def analyse(data: StudyData) -> list[StudyAnalysis]:
         declared = [str(lv.get("name", lv)) if isinstance(lv, dict) else str(lv)
                     for lv in data.config["between_factor"].get("levels", [])]
         ordered = [lv for lv in declared if lv in levels] + [lv for lv in levels if lv not in declared]
-        return [_analyse_level(data.restricted(set(data.participants.loc[data.participants["level"] == lv,
-                                                                          "session_id"])), lv)
-                for lv in ordered]
+        per_level = [_analyse_level(data.restricted(set(data.participants.loc[data.participants["level"] == lv,
+                                                                               "session_id"])), lv)
+                     for lv in ordered]
+        if len(ordered) > 1 and data.design == "within":
+            per_level.append(_between_factor(data))
+        return per_level
     return [_analyse_level(data, "")]
 
 

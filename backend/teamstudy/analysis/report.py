@@ -150,7 +150,7 @@ def write_report(analyses: list[StudyAnalysis], out: Path) -> Path:
         descriptives.extend({"level": analysis.level, **asdict(d)} for d in analysis.descriptives)
         papers.extend(asdict(r) for r in rows)
         sections.append({"level": analysis.level, "tables": analysis.tables, "paper": paper, "paper_rows": rows,
-                         "plots": _plots(analysis.data, analysis), "n": len(analysis.data.participants)})
+                         "plots": _plots(analysis.data, analysis) if analysis.descriptives else [], "n": len(analysis.data.participants)})
     _write_csv(out / "tests.csv", tests)
     _write_csv(out / "descriptives.csv", descriptives)
     _write_csv(out / "paper_vs_ours.csv", papers)

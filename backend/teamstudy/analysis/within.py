@@ -20,7 +20,7 @@ from teamstudy.analysis.bootstrap import bootstrap_ci
 from teamstudy.analysis.errors import TooFewData
 from teamstudy.analysis.result import TestResult
 
-__all__ = ["complete_cases", "friedman", "one_sample_t", "paired_t", "rm_anova"]
+__all__ = ["complete_cases", "friedman", "mixed_anova", "one_sample_t", "paired_t", "rm_anova"]
 
 
 def complete_cases(wide: pd.DataFrame, least: int = 2) -> pd.DataFrame:
@@ -176,3 +176,36 @@ def one_sample_t(values: np.ndarray, *, analysis: str, measure: str, comparison:
     return TestResult(analysis, measure, "one-sample t-test", comparison, "t", float(res["T"].iloc[0]),
                       str(int(res["dof"].iloc[0])), _p(res), "mean", float(np.mean(x)), float(ci[0]),
                       float(ci[1]), len(x))
+
+
+def mixed_anova(wide: pd.DataFrame, levels: pd.Series, *, analysis: str, measure: str,
+                factor: str) -> list[TestResult]:
+    """A mixed ANOVA (pingouin): the conditions within subjects, ``levels`` (a between-subjects
+    factor, by session) between; the between factor, the conditions and their interaction, each
+    with partial η² and its 95% CI (statsmodels' noncentral-F interval at the effect's df).
+
+    Raises
+    ------
+    TooFewData : fewer than two levels with complete sessions, or an undefined F.
+    """
+    clean = complete_cases(wide)
+    level_of = levels.astype(str)
+    level_of.index = pd.Index([str(i) for i in level_of.index])
+    long = _long(clean)
+    long["_level"] = long["_subject"].map(level_of)
+    long = long.dropna(subset=["_level"])
+    if long["_level"].nunique() < 2:
+        raise TooFewData("needs complete sessions in two or more levels of the between factor")
+    aov = pg.mixed_anova(data=long, dv="_score", within="_condition", between="_level", subject="_subject")
+    rows = []
+    names = {"_level": factor, "_condition": "condition", "Interaction": f"{factor} x condition"}
+    for _, row in aov.iterrows():
+        f = float(row["F"])
+        if not np.isfinite(f):
+            raise TooFewData("the values do not vary within the cells (F is undefined)")
+        df1, df2 = int(row["DF1"]), int(row["DF2"])
+        ci = confint_effectsize_oneway(f, (df1, df2), alpha=0.05).ci_eta ** 2
+        rows.append(TestResult(analysis, measure, "mixed ANOVA", names.get(str(row["Source"]), str(row["Source"])),
+                               "F", f, f"{df1}, {df2}", float(row["p_unc"]), "partial_eta2", float(row["np2"]),
+                               float(ci[0]), float(ci[1]), long["_subject"].nunique()))
+    return rows

@@ -24,18 +24,21 @@ def _write(path: Path, columns: Sequence[str], rows: Sequence[Mapping[str, Any]]
 
 def write_export(folder: Path, *, design: str, conditions: Sequence[str], trials: Sequence[Mapping[str, Any]],
                  survey: Sequence[Mapping[str, Any]] = (), task: str = "gridworld-v1",
-                 excluded: Mapping[str, str] | None = None, study: str = "reference") -> Path:
+                 excluded: Mapping[str, str] | None = None, study: str = "reference",
+                 levels: Mapping[str, str] | None = None) -> Path:
     """Write participants.csv, trials.csv, survey.csv and the configuration snapshot; each session
     named in ``trials`` or ``survey`` is one participant; ``excluded`` maps a session to its
-    exclusion reasons."""
+    exclusion reasons; ``levels`` maps a session to its level of a between-subjects factor
+    (``co_leader``)."""
     folder.mkdir(parents=True, exist_ok=True)
     excluded = dict(excluded or {})
     sessions = sorted({str(r["session_id"]) for r in [*trials, *survey]})
     _write(folder / "participants.csv",
            ("participant_id", "session_id", "study", "status", "simulated", "excluded", "exclusion_reasons",
-            "config_hash"),
+            "config_hash", *(("level",) if levels else ())),
            [{"participant_id": f"p-{s}", "session_id": s, "study": study, "status": "completed", "simulated": 1,
-             "excluded": int(s in excluded), "exclusion_reasons": excluded.get(s, ""), "config_hash": HASH}
+             "excluded": int(s in excluded), "exclusion_reasons": excluded.get(s, ""), "config_hash": HASH,
+             "level": (levels or {}).get(s, "")}
             for s in sessions])
     measure_columns = sorted({k for r in trials for k in r} - {"session_id", "condition", "trial_index", "practice"})
     _write(folder / "trials.csv",
@@ -50,6 +53,9 @@ def write_export(folder: Path, *, design: str, conditions: Sequence[str], trials
     (folder / "configs").mkdir(exist_ok=True)
     config = {"id": study, "design": design, "task": {"type": task, "params": {}},
               "conditions": [{"name": c, "label": c.title()} for c in conditions]}
+    if levels:
+        config["between_factor"] = {"name": "co_leader",
+                                    "levels": [{"name": lv} for lv in dict.fromkeys(levels.values())]}
     (folder / "configs" / f"{HASH}.json").write_text(json.dumps({"config": config, "hash": HASH}))
     return folder
 

@@ -7,8 +7,10 @@ import csv
 import math
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
+from scipy import stats
 
 from teamstudy.analysis.export_data import load_export
 from teamstudy.analysis.plan import analyse
@@ -18,7 +20,8 @@ from teamstudy.study.loader import load_studies
 from teamstudy.tasks.registry import plugin
 from tests.unit.analysis.export_folder import write_export
 
-pytestmark = pytest.mark.filterwarnings("ignore::RuntimeWarning")
+pytestmark = [pytest.mark.filterwarnings("ignore::RuntimeWarning"),
+              pytest.mark.filterwarnings("ignore:The inplace keyword")]  # pingouin under pandas 3.1
 
 
 def _tests(folder: Path) -> set[tuple[str, str, str]]:
@@ -96,3 +99,35 @@ def test_every_paper_mean_names_a_measure_the_study_reports() -> None:
         for row in entry["rows"]:
             assert row["measure"] in names[row["group"]], (study_id, row)
             assert row["condition"] in {c.name for c in study.conditions}, (study_id, row)
+
+
+def test_a_between_factor_gets_each_level_and_a_mixed_anova(tmp_path: Path) -> None:
+    rows = {"s1": (1, 3), "s2": (3, 4), "s3": (2, 2.5), "s4": (2, 6), "s5": (4, 7), "s6": (3, 5)}
+    levels = {s: ("robot" if i < 3 else "human") for i, s in enumerate(rows)}
+    trials = [{"session_id": s, "condition": c, "trial_index": j, "assembly_s": v}
+              for s, pair in rows.items() for j, (c, v) in enumerate(zip(("manual", "autonomous"), pair))]
+    folder = write_export(tmp_path, design="within", conditions=["manual", "autonomous"], trials=trials,
+                          task="kitting-v1", levels=levels)
+    analyses = analyse(load_export(folder))
+    assert [a.level for a in analyses] == ["robot", "human", "co_leader: all levels"]
+    assert [len(a.data.participants) for a in analyses] == [3, 3, 6]
+    mixed = {r.comparison: r for r in analyses[2].tables[0].results}
+    # The sums of squares of a split-plot design, decomposed here by hand (numpy): the level
+    # between subjects, the condition and the interaction within.
+    y = np.array(list(rows.values()))  # sessions x conditions
+    group = np.array([levels[s] == "robot" for s in rows])
+    grand = y.mean()
+    ss_level = sum(2 * 3 * (y[g].mean() - grand) ** 2 for g in (group, ~group))
+    ss_subjects = 2 * sum(((y[g].mean(axis=1) - y[g].mean()) ** 2).sum() for g in (group, ~group))
+    ss_condition = 6 * ((y.mean(axis=0) - grand) ** 2).sum()
+    cells = np.array([y[g].mean(axis=0) for g in (group, ~group)])
+    ss_cells = 3 * ((cells - grand) ** 2).sum()
+    ss_interaction = ss_cells - ss_level - ss_condition
+    ss_error = ((y - grand) ** 2).sum() - ss_level - ss_subjects - ss_condition - ss_interaction
+    f_level = (ss_level / 1) / (ss_subjects / 4)
+    f_condition = (ss_condition / 1) / (ss_error / 4)
+    f_interaction = (ss_interaction / 1) / (ss_error / 4)
+    assert (mixed["co_leader"].statistic, mixed["co_leader"].df) == (pytest.approx(f_level), "1, 4")
+    assert mixed["condition"].statistic == pytest.approx(f_condition)
+    assert mixed["co_leader x condition"].statistic == pytest.approx(f_interaction)
+    assert mixed["condition"].p == pytest.approx(stats.f.sf(f_condition, 1, 4))

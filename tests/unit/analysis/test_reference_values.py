@@ -34,7 +34,8 @@ from teamstudy.analysis.plan import StudyAnalysis, analyse
 from teamstudy.analysis.result import TestResult
 from tests.unit.analysis.export_folder import between_trials, within_trials, write_export
 
-pytestmark = pytest.mark.filterwarnings("ignore::RuntimeWarning")
+pytestmark = [pytest.mark.filterwarnings("ignore::RuntimeWarning"),
+              pytest.mark.filterwarnings("ignore:The inplace keyword")]  # pingouin under pandas 3.1
 
 PLANT = {"ctrl": [4.17, 5.58, 5.18, 6.11, 4.50, 4.61, 5.17, 4.53, 5.33, 5.14],
          "trt1": [4.81, 4.17, 4.41, 3.59, 5.87, 3.83, 6.03, 4.89, 4.32, 4.69],
