@@ -13,6 +13,8 @@ tasc-nav1:
     - {group: measure, measure: "Task time (s)", condition: value, mean: 31.12, sd: 32.12, where: "Table II"}
     - {group: measure, measure: "Task time (s)", condition: equal, mean: 35.49, sd: 46.75, where: "Table II"}
     - {group: measure, measure: "Task time (s)", condition: legibility, mean: 37.48, sd: 20.32, where: "Table II"}
+    # Table II's path lengths look like the sum over the four goals (its rewards are per goal):
+    # ours is the mean per goal, so x 4 is the comparable figure.
     - {group: measure, measure: Path length, condition: value, mean: 34.51, sd: 12.83, where: "Table II"}
     - {group: measure, measure: Path length, condition: equal, mean: 36.98, sd: 11.54, where: "Table II"}
     - {group: measure, measure: Path length, condition: legibility, mean: 50.37, sd: 10.35, where: "Table II"}
