@@ -80,10 +80,13 @@ def grid_paths(steps: pd.DataFrame, params: Mapping[str, Any], conditions: Seque
         for goal in params.get("goals", []):
             x, y = goal["cell"]
             ax.add_patch(plt.Rectangle((x - 0.5, y - 0.5), 1, 1, color="#5c5"))
-            ax.text(x, y, goal["name"], ha="center", va="center", fontsize=8)
+            ax.text(x, y, goal["name"], ha="center", va="center", fontsize=8, zorder=5, fontweight="bold")
         part = steps[steps["condition"] == condition]
+        groups = list(part.groupby(["session_id", "trial_index"]))
+        # Fainter as trials pile up, so that the paths most trials share stand out.
+        fade = min(1.0, 8 / max(1, len(groups)))
         trials = 0
-        for _, trial in part.groupby(["session_id", "trial_index"]):
+        for _, trial in groups:
             trials += 1
             jitter = rng.uniform(-0.15, 0.15, 2)  # overlaid paths stay visible
             for _, step in trial.sort_values("step_index").iterrows():
@@ -92,7 +95,7 @@ def grid_paths(steps: pd.DataFrame, params: Mapping[str, Any], conditions: Seque
                     continue
                 robot = step["actor"] == "robot"
                 ax.plot([a[0] + jitter[0], b[0] + jitter[0]], [a[1] + jitter[1], b[1] + jitter[1]],
-                        color="#999" if robot else "#000", alpha=0.3 if robot else 0.6, linewidth=1)
+                        color="#999" if robot else "#000", alpha=(0.3 if robot else 0.6) * fade, linewidth=1)
         start = params.get("start")
         if start:
             ax.plot(*start, marker="*", color="#d62728", markersize=10)
