@@ -80,7 +80,8 @@ def welch_t(groups: Mapping[str, np.ndarray], *, analysis: str, measure: str) ->
         x, y = clean[a], clean[b]
         res = pg.ttest(y, x, correction=True)
         g = float(pg.compute_effsize(y, x, eftype="hedges"))
-        low, high = pg.compute_esci(stat=g, nx=len(y), ny=len(x), eftype="cohen", confidence=0.95)
+        low, high = pg.compute_esci(stat=g, nx=len(y), ny=len(x), eftype="cohen", confidence=0.95,
+                                    decimals=6)
         p = float(res["p_val"].iloc[0]) if "p_val" in res else float(res["p-val"].iloc[0])
         rows.append(TestResult(analysis, measure, "Welch t-test", f"{b} - {a}", "t",
                                float(res["T"].iloc[0]), f"{float(res['dof'].iloc[0]):.2f}", p,

@@ -67,7 +67,7 @@ def paired_t(wide: pd.DataFrame, *, analysis: str, measure: str) -> list[TestRes
         res = pg.ttest(y, x, paired=True)
         d = float(pg.compute_effsize(y, x, paired=True, eftype="cohen"))
         low, high = pg.compute_esci(stat=d, nx=len(x), ny=len(y), paired=True, eftype="cohen",
-                                    confidence=0.95)
+                                    confidence=0.95, decimals=6)
         p = _p(res)
         rows.append(TestResult(analysis, measure, "paired t-test", f"{b} - {a}", "t",
                                float(res["T"].iloc[0]), str(int(res["dof"].iloc[0])), p, "cohen_d", d,
