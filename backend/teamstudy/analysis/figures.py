@@ -151,8 +151,10 @@ def gantt(activities: pd.DataFrame, source: GanttSource, title: str) -> str:
             ax.barh(i, end - begin, left=begin, color=COLORS[i % len(COLORS)], alpha=0.55 + 0.35 * (k % 2),
                     edgecolor="white", height=0.6)
             if end - begin > 0:
-                ax.text(begin + (end - begin) / 2, i, str(row[source.activity]).split(":")[-1], ha="center",
-                        va="center", fontsize=5.5, clip_on=True)
+                # "build:S1:base" -> "S1 base", "fetch:pink_squares" -> "pink_squares".
+                name = str(row[source.activity]).split(":")
+                ax.text(begin + (end - begin) / 2, i, " ".join(name[1:]) or name[0], ha="center",
+                        va="center", fontsize=5.5, clip_on=True, rotation=90 if end - begin < 12 else 0)
     ax.set_yticks(range(len(agents)))
     ax.set_yticklabels(agents)
     ax.invert_yaxis()

@@ -131,3 +131,17 @@ def test_a_between_factor_gets_each_level_and_a_mixed_anova(tmp_path: Path) -> N
     assert mixed["condition"].statistic == pytest.approx(f_condition)
     assert mixed["co_leader x condition"].statistic == pytest.approx(f_interaction)
     assert mixed["condition"].p == pytest.approx(stats.f.sf(f_condition, 1, 4))
+
+
+def test_a_folder_that_is_no_export_or_names_no_study_is_refused(tmp_path: Path) -> None:
+    from teamstudy.analysis.errors import ExportFolderError
+
+    with pytest.raises(ExportFolderError, match="not a teamstudy export folder"):
+        load_export(tmp_path)
+    trials = [{"session_id": "a", "condition": "one", "trial_index": 1, "path_length": 3}]
+    write_export(tmp_path / "x", design="between", conditions=["one"], trials=trials, excluded={"a": "straight_lining"})
+    with pytest.raises(ExportFolderError, match="all are excluded; see --include-excluded"):
+        load_export(tmp_path / "x")
+    with pytest.raises(ExportFolderError, match="no sessions of study 'other'"):
+        load_export(tmp_path / "x", "other")
+    assert len(load_export(tmp_path / "x", include_excluded=True).participants) == 1
