@@ -36,7 +36,7 @@ from teamstudy.analysis.export_data import StudyData
 from teamstudy.analysis.reliability import cronbach_alpha
 from teamstudy.analysis.result import TestResult
 from teamstudy.analysis.within import friedman, mixed_anova, one_sample_t, paired_t, rm_anova
-from teamstudy.tasks.analysis_spec import Measure, TaskAnalysis
+from teamstudy.tasks.analysis_spec import TaskAnalysis
 from teamstudy.tasks.registry import plugin
 
 __all__ = ["Descriptive", "StudyAnalysis", "Table", "analyse", "task_analysis"]
@@ -269,6 +269,3 @@ def analyse(data: StudyData) -> list[StudyAnalysis]:
             per_level.append(_between_factor(data))
         return per_level
     return [_analyse_level(data, "")]
-
-
-_ = Measure  # re-exported type of the plug-in's declarations
