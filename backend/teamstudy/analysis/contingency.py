@@ -22,7 +22,9 @@ def _cramer_of_codes(shape: tuple[int, int]) -> Callable[[np.ndarray, np.ndarray
         table = np.bincount(r * shape[1] + c, minlength=shape[0] * shape[1]).reshape(shape)
         table = table[table.sum(axis=1) > 0][:, table.sum(axis=0) > 0]
         if min(table.shape) < 2:
-            return float("nan")
+            # A resample with a single row or column shows no association (V = 0); NaN would
+            # void the whole interval of a small table.
+            return 0.0
         return float(association(table, method="cramer"))
     return cramer
 

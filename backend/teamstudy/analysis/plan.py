@@ -24,7 +24,8 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
+from itertools import combinations
 
 import numpy as np
 import pandas as pd
@@ -203,11 +204,22 @@ def _task_comparisons(data: StudyData, spec: TaskAnalysis, table: Table, descrip
         than = pd.to_numeric(trials[count.than], errors="coerce")
         known = more.notna() & than.notna()
         outcome = np.where(more[known] > than[known], "more", "not more")
+        conditions = trials.loc[known, "condition"].to_numpy()
         try:
-            table.results.append(chi_square(trials.loc[known, "condition"].to_numpy(), outcome,
-                                            analysis="count", measure=count.label))
+            table.results.append(chi_square(conditions, outcome, analysis="count", measure=count.label))
         except TooFewData as exc:
             table.notes.append(f"{count.label}: not run: {exc}")
+        # Each pair of conditions too (the paper's 2 x 2: autonomous against manual), Bonferroni.
+        present = [c for c in data.conditions if c in set(conditions)]
+        pairs = list(combinations(present, 2))
+        for a, b in pairs if len(present) > 2 else []:
+            keep = np.isin(conditions, (a, b))
+            try:
+                res = chi_square(conditions[keep], outcome[keep], analysis="count", measure=count.label)
+            except TooFewData as exc:
+                table.notes.append(f"{count.label}, {a} vs {b}: not run: {exc}")
+                continue
+            table.results.append(replace(res, comparison=f"{b} vs {a}", p_adjusted=min(1.0, res.p * len(pairs))))
         shares = pd.Series(outcome == "more").groupby(trials.loc[known, "condition"].to_numpy()).agg(["sum", "count"])
         for condition, row in shares.iterrows():
             descriptives.append(Descriptive("count", count.label, str(condition), float(row["sum"]), math.nan,

@@ -145,3 +145,21 @@ def test_a_folder_that_is_no_export_or_names_no_study_is_refused(tmp_path: Path)
     with pytest.raises(ExportFolderError, match="no sessions of study 'other'"):
         load_export(tmp_path / "x", "other")
     assert len(load_export(tmp_path / "x", include_excluded=True).participants) == 1
+
+
+def test_fig_9_pairs_get_a_2x2_chi_square_with_yates_and_bonferroni(tmp_path: Path) -> None:
+    # Autonomous: 6 of 24 trials with more fetches for the assistant; manual 20 of 24 (the paper's
+    # counts); semi 12 of 24. Autonomous against manual: expected 13 and 11 per row, |O - E| = 7,
+    # Yates: 6.5^2 (2/13 + 2/11) = 42.25 * 48 / 143.
+    more = {"autonomous": 6, "manual": 20, "semi": 12}
+    trials = [{"session_id": f"{c}{i}", "condition": c, "trial_index": 1,
+               "co_leader_fetches_assistant": 2 if i < k else 0, "co_leader_fetches_subject": 1}
+              for c, k in more.items() for i in range(24)]
+    folder = write_export(tmp_path, design="within", conditions=["manual", "semi", "autonomous"], trials=trials,
+                          task="kitting-v1")
+    (analysis,) = analyse(load_export(folder))
+    rows = {r.comparison: r for t in analysis.tables for r in t.results if r.test == "chi-square"}
+    pair = rows["autonomous vs manual"]
+    assert (pair.statistic, pair.df, pair.n) == (pytest.approx(42.25 * 48 / 143), "1", 48)
+    assert pair.p_adjusted == pytest.approx(3 * stats.chi2.sf(42.25 * 48 / 143, 1))
+    assert rows["3 x 2"].df == "2"
