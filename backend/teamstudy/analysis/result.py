@@ -18,6 +18,8 @@ class TestResult:
     adjusted p of a pairwise comparison (NaN for an omnibus test).
     """
 
+    __test__ = False  # a result, not a pytest test class
+
     analysis: str
     measure: str
     test: str
