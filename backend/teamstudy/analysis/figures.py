@@ -84,7 +84,7 @@ def grid_paths(steps: pd.DataFrame, params: Mapping[str, Any], conditions: Seque
         part = steps[steps["condition"] == condition]
         groups = list(part.groupby(["session_id", "trial_index"]))
         # Fainter as trials pile up, so that the paths most trials share stand out.
-        fade = min(1.0, 8 / max(1, len(groups)))
+        fade = min(1.0, 25 / max(1, len(groups)))
         trials = 0
         for _, trial in groups:
             trials += 1
