@@ -1,4 +1,5 @@
-"""The ``teamstudy`` command: serve, migrate, validate, simulate, export, schema, bench."""
+"""The ``teamstudy`` command: serve, migrate, validate, simulate, export, analyze, schema, loadtest,
+bench, and the MTurk and Prolific commands."""
 
 from __future__ import annotations
 
@@ -247,6 +248,35 @@ def cmd_schema(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_analyze(args: argparse.Namespace) -> int:
+    import warnings
+
+    from teamstudy.analysis.errors import AnalysisError
+    from teamstudy.analysis.export_data import load_export
+    from teamstudy.analysis.plan import analyse
+    from teamstudy.analysis.report import write_report
+
+    warnings.simplefilter("ignore")  # the libraries' warnings about degenerate data: notes say it
+    export = Path(args.export) if args.export else Path(args.out) / "export"
+    if not args.export:
+        # No export given: export the study from the database first, beside the report.
+        from teamstudy.db.engine import session_factory
+        from teamstudy.services.export import export_all
+
+        settings = get_settings()
+        with session_factory(settings.database_url)() as db:
+            export_all(db, export, study_id=args.study, key=settings.pseudonym_key_bytes())
+    try:
+        data = load_export(export, args.study, include_excluded=args.include_excluded)
+        path = write_report(analyse(data), Path(args.out))
+    except AnalysisError as exc:
+        print(f"teamstudy: {exc}", file=sys.stderr)
+        return 2
+    kept = "with the excluded sessions" if args.include_excluded else f"{sum(data.dropped.values())} excluded left out"
+    print(f"teamstudy: analysed {len(data.participants)} sessions of {data.study_id} ({kept}); report: {path}")
+    return 0
+
+
 def _load_named_study(value: str) -> StudyConfig | None:
     """The study given by file or by id (STUDIES_DIR/<id>.yaml); None once stderr says why not."""
     from teamstudy.study.loader import StudyError, load_study
@@ -336,6 +366,16 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--include-loadtest", action="store_true",
                    help="also the sessions of `teamstudy loadtest` (left out by default)")
     p.set_defaults(func=cmd_export)
+
+    p = sub.add_parser("analyze", help="the paper's analyses of an exported study: an HTML report and CSV tables")
+    p.add_argument("study", help="the study id (as in the export's participants.csv)")
+    p.add_argument("--export", default=None,
+                   help="the folder `teamstudy export --out` wrote (default: export the study from the "
+                        "database into OUT/export first)")
+    p.add_argument("--out", required=True, help="where to write report.html and its CSV tables")
+    p.add_argument("--include-excluded", action="store_true",
+                   help="keep the sessions the exclusion rules flag (the sensitivity run)")
+    p.set_defaults(func=cmd_analyze)
 
     p = sub.add_parser("links", help="print a study's direct, MTurk and Prolific links")
     p.add_argument("study", help="a study id or YAML file")
