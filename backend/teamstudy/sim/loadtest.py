@@ -447,9 +447,25 @@ def run_loadtest(
         sys.stderr.write("\r" + line)
         sys.stderr.flush()
 
-    recorder, wall = asyncio.run(_run(study.id, url.rstrip("/"), participants, think, ramp, duration,
-                                      simulation_key or settings.simulation_key_value(), seed,
-                                      show if progress else None))
+    # The loop runs in a thread of its own, so that a caller that has an event loop running in
+    # this thread (a notebook, Playwright's sync API in a test run) can call this too.
+    result: list[tuple[_Recorder, float]] = []
+    failure: list[BaseException] = []
+
+    def run_loop() -> None:
+        try:
+            result.append(asyncio.run(_run(study.id, url.rstrip("/"), participants, think, ramp, duration,
+                                           simulation_key or settings.simulation_key_value(), seed,
+                                           show if progress else None)))
+        except BaseException as exc:  # handed to the caller below
+            failure.append(exc)
+
+    runner = threading.Thread(target=run_loop, name="loadtest-loop")
+    runner.start()
+    runner.join()
+    if failure:
+        raise failure[0]
+    recorder, wall = result[0]
     if progress:
         sys.stderr.write("\n")
     report = LoadReport(study.id, url, participants, think, duration, wall=wall)
