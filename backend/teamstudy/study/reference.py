@@ -6,7 +6,9 @@ Two outputs, one source. :func:`study_json_schema` is the JSON Schema of a study
 teammate, so that an editor's YAML language server checks a study as it is typed.
 :func:`study_reference_markdown` renders that schema as ``docs/study-reference.md``
 (``teamstudy schema --markdown``): each key's dotted path, type, default, bounds, description and
-an example.
+an example. A key whose value is one of several forms told apart by a tag (a pydantic
+discriminated union, e.g. the typed questions by ``type``) has one section per form, as a task's
+``params`` has one per task: ``questions[] (type: number)``, listing where such an item may be.
 
 The tasks and teammates come from their registries (tasks/registry.py, agents/registry.py), never
 by name: a new task's parameters are in the reference as soon as its registry line is.
@@ -237,10 +239,12 @@ def _type(node: Mapping[str, Any], defs: Mapping[str, Any]) -> str:
                     + (" or null" if nullable else ""))
         return " or ".join(_type(o, defs) for o in node["anyOf"]) + suffix
     if "oneOf" in node:  # a union told apart by a field (the typed questions, by `type`)
-        tag = (node.get("discriminator") or {}).get("propertyName")
-        names = list((node.get("discriminator") or {}).get("mapping", {}))
-        if tag and names:
-            return f"mapping with `{tag}` one of " + ", ".join(f"`{n}`" for n in names) + suffix
+        tagged = _tagged(node)
+        if tagged is not None:
+            tag, variants = tagged
+            names = [f"`{value}`" for value, _ in variants]
+            listed = names[0] if len(names) == 1 else ", ".join(names[:-1]) + " or " + names[-1]
+            return f"mapping (by `{tag}`: {listed}; see below)" + suffix
         return " or ".join(_type(o, defs) for o in node["oneOf"]) + suffix
     kind = node.get("type")
     if kind == "array":
@@ -295,6 +299,119 @@ def _object_of(node: Mapping[str, Any], defs: Mapping[str, Any]) -> tuple[Mappin
         if "properties" in values:
             return values, ".<key>"
     return None
+
+
+def _tagged(node: Mapping[str, Any]) -> tuple[str, list[tuple[str, str]]] | None:
+    """(the tag, [(its value, the variant's definition)] in the union's order) of a ``oneOf``
+    told apart by a discriminator whose every variant is a definition; None for any other node."""
+    discriminator = node.get("discriminator") or {}
+    tag, mapping = discriminator.get("propertyName"), discriminator.get("mapping") or {}
+    options = node.get("oneOf") or []
+    if not (tag and mapping and options and all("$ref" in o for o in options)):
+        return None
+    value_of = {ref: value for value, ref in mapping.items()}
+    if any(o["$ref"] not in value_of for o in options):
+        return None
+    return str(tag), [(value_of[o["$ref"]], o["$ref"].split("/")[-1]) for o in options]
+
+
+def _union_of(node: Mapping[str, Any],
+              defs: Mapping[str, Any]) -> tuple[Mapping[str, Any], str] | None:
+    """(the tagged union, the path suffix) of a key whose value is one (``""``), a list of
+    (``"[]"``) or a mapping of (``".<key>"``) a union told apart by a tag (_tagged)."""
+    node, _ = _without_null(node, defs)
+    places = ((node, ""), (node.get("items"), "[]"), (node.get("additionalProperties"), ".<key>"))
+    for inner, suffix in places:
+        if suffix == "[]" and node.get("type") != "array":
+            continue
+        if isinstance(inner, Mapping) and _tagged(inner) is not None:
+            return inner, suffix
+    return None
+
+
+@dataclass(frozen=True)
+class _Variant:
+    """One form of a tagged union, with a section of its own: ``questions`` (the key's last name)
+    with ``type: single_choice``, the union's place in the key (``[]``: its list's items; ``""``:
+    the key itself; ``.<key>``: its mapping's values), the form's definition, and every key where
+    it may be given (``quiz.questions``, ``questionnaire.questions``, ...)."""
+
+    name: str
+    suffix: str
+    tag: str
+    value: str
+    definition: str
+    used_at: tuple[str, ...]
+
+    @property
+    def label(self) -> str:
+        """The start of the section's paths: ``questions[]``."""
+        return f"{self.name}{self.suffix}"
+
+    @property
+    def key(self) -> str:
+        """The section's key among reference_rows' tables: ``questions[] (type: number)``."""
+        return f"{self.label} ({self.tag}: {self.value})"
+
+
+def _variants(sources: Iterable[tuple[str, Mapping[str, Any]]],
+              defs: Mapping[str, Any]) -> list[_Variant]:
+    """The forms of every tagged union among the keys ``sources`` (path, schema) and, in turn,
+    among the keys of those forms: one per (label, tag, value). A label's forms come in the order
+    of its union with the most forms (the typed questions': text first, though the quiz has none).
+
+    Raises
+    ------
+    ReferenceError
+        Two unions of one label give one tag value different definitions (one section could not
+        show both).
+    """
+    found: dict[tuple[str, str, str], list[tuple[str, list[tuple[str, str]]]]] = {}
+    seen: set[str] = set()
+    todo = list(sources)
+    while todo:
+        path, node = todo.pop(0)
+        union = _union_of(node, defs)
+        if union is None:
+            continue
+        tag, forms = _tagged(union[0]) or ("", [])
+        name = path.rsplit(".", 1)[-1]
+        found.setdefault((name, union[1], tag), []).append((path, forms))
+        for _, definition in forms:
+            if definition not in seen:
+                seen.add(definition)
+                keys = _walk(defs[definition], defs, "", frozenset())
+                todo += [(f"{name}{union[1]}.{p}", n) for p, n, _ in keys]
+    variants = []
+    for (name, suffix, tag), unions in found.items():
+        order: list[str] = []
+        for _, forms in sorted(unions, key=lambda u: -len(u[1])):
+            order += [value for value, _ in forms if value not in order]
+        for value in order:
+            definitions = {d for _, forms in unions for v, d in forms if v == value}
+            if len(definitions) > 1:
+                raise ReferenceError(f"{name}{suffix} with {tag}: {value} is "
+                                     f"{' and '.join(sorted(definitions))}")
+            used_at = tuple(at for at, forms in unions if any(v == value for v, _ in forms))
+            variants.append(_Variant(name, suffix, tag, value, definitions.pop(), used_at))
+    return variants
+
+
+def _variant_examples(variant: _Variant,
+                      studies: Iterable[Mapping[str, Any]]) -> list[dict[str, Any]]:
+    """Each item with ``variant``'s tag that ``studies`` give where it may be, as a study of its
+    own holding that item alone under ``variant.label`` (``{"questions": [item]}``): so that the
+    section's paths find their examples, in the studies' order."""
+    name = variant.name
+    wrap = {"": lambda item: {name: item}, "[]": lambda item: {name: [item]},
+            ".<key>": lambda item: {name: {"key": item}}}[variant.suffix]
+    found = []
+    for data in studies:
+        for at in variant.used_at:
+            for item in _example_values(data, at + variant.suffix):
+                if isinstance(item, dict) and item.get(variant.tag) == variant.value:
+                    found.append(wrap(item))
+    return found
 
 
 def _walk(node: Mapping[str, Any], defs: Mapping[str, Any], prefix: str,
@@ -373,8 +490,10 @@ def _row(path: str, node: Mapping[str, Any], required: bool, defs: Mapping[str, 
 
 def reference_rows() -> dict[str, list[KeyRow]]:
     """The reference's tables: ``study`` (every key of a study file but a task's parameters and a
-    teammate's settings), then ``task.params`` of each registered task (``task: <id>``) and the
-    ``agent`` section of each registered teammate (``agent: <type>``).
+    teammate's settings), then the keys of each form of a union told apart by a tag (e.g.
+    ``questions[] (type: number)``: a typed question's keys, wherever such a question may be), then
+    ``task.params`` of each registered task (``task: <id>``) and the ``agent`` section of each
+    registered teammate (``agent: <type>``).
 
     Returns
     -------
@@ -397,17 +516,41 @@ def reference_rows() -> dict[str, list[KeyRow]]:
                                  "required", "", "the task (below: each task's `task.params`)",
                                  _example("task.type", {}, studies))
                 tables["study"].append(row)
+    sections: dict[str, list[KeyRow]] = {}
     for task_id in PLUGINS:
         node = _resolve(_ref(_params_def(task_id)), defs)
         mine = [s for s in studies if (s.get("task") or {}).get("type") == task_id]
-        tables[f"task: {task_id}"] = [_row(p, n, r, defs, mine)
-                                      for p, n, r in _walk(node, defs, "task.params.", frozenset())]
+        keys = _walk(node, defs, "task.params.", frozenset())
+        sections[f"task: {task_id}"] = [_row(p, n, r, defs, mine) for p, n, r in keys]
     for agent_type, agent in AGENTS.items():
         node = _resolve(_ref(_agent_def(agent_type)), defs)
         mine = [s for s in studies if (s.get("agent") or {}).get("type", "tasc") == agent_type]
-        tables[f"agent: {agent_type}"] = [_row(p, n, r, defs, mine)
-                                          for p, n, r in _walk(node, defs, "agent.", frozenset())]
-    return tables
+        keys = _walk(node, defs, "agent.", frozenset())
+        sections[f"agent: {agent_type}"] = [_row(p, n, r, defs, mine) for p, n, r in keys]
+    for variant in _union_variants():
+        mine = _variant_examples(variant, studies)
+        keys = _walk(defs[variant.definition], defs, f"{variant.label}.", frozenset())
+        rows = [_row(p, n, r, defs, mine) for p, n, r in keys]
+        tag = f"{variant.label}.{variant.tag}"  # first, as task.type is: it says which form this is
+        tables[variant.key] = sorted(rows, key=lambda r: r.path != tag)  # stable: the rest in order
+    return {**tables, **sections}
+
+
+@cache
+def _union_variants() -> tuple[_Variant, ...]:
+    """The forms of the tagged unions of a study file (the typed questions), task parameters and
+    teammates' sections, each with a section of the reference."""
+    schema = _composed()
+    defs = schema["$defs"]
+    stop = frozenset({"task", "agent", "conditions[].agent"})
+    sources = [(p, n) for p, n, _ in _walk(schema, defs, "", stop)]
+    for task_id in PLUGINS:
+        keys = _walk(defs[_params_def(task_id)], defs, "task.params.", frozenset())
+        sources += [(p, n) for p, n, _ in keys]
+    for agent_type in AGENTS:
+        sources += [(p, n) for p, n, _ in _walk(defs[_agent_def(agent_type)], defs, "agent.",
+                                                frozenset())]
+    return tuple(_variants(sources, defs))
 
 
 def _params_def(task_id: str) -> str:
@@ -445,7 +588,9 @@ file against the same schema (and the rules across keys that a table cannot show
 weights sum to 1, a goal's cell lies inside the grid), reporting each problem at its line.
 
 How to read a path: `conditions[].name` is the `name` of each item of the list `conditions`;
-`<key>` stands for any key of a mapping. A default `required` means the key must be given. Every
+`<key>` stands for any key of a mapping. The typed questions (`questionnaire.questions`,
+`post_test[].questions`, `quiz.questions`) have a section per `type`, whose paths begin
+`questions[]`. A default `required` means the key must be given. Every
 model is strict: an unknown key, a number where a string belongs or `10.7` for an integer is an
 error, and numbers must be finite.
 
@@ -482,6 +627,8 @@ def study_reference_markdown() -> str:
     titles = {"study": "The study file"}
     titles.update({k: f"`task.params` of `{k.split(': ')[1]}`" for k in tables if k.startswith("task: ")})
     titles.update({k: f"`agent` of type `{k.split(': ')[1]}`" for k in tables if k.startswith("agent: ")})
+    variants = {v.key: v for v in _union_variants()}
+    titles.update({k: f"`{v.label}` with `{v.tag}: {v.value}`" for k, v in variants.items()})
     toc = "\n".join(f"- [{titles[k]}](#{_anchor(titles[k])})" for k in tables)
     parts = [INTRO.format(regenerate=REGENERATE, toc=toc)]
     for key, rows in tables.items():
@@ -491,6 +638,8 @@ def study_reference_markdown() -> str:
         elif key.startswith("agent: "):
             parts.append("The `agent:` section (and a condition's own `conditions[].agent`) of this "
                          "teammate.\n")
+        elif key in variants:
+            parts.append(_variant_intro(variants[key]) + "\n")
         parts.append("| key | type | default | bounds | description | example |")
         parts.append("| --- | --- | --- | --- | --- | --- |")
         for r in rows:
@@ -499,6 +648,18 @@ def study_reference_markdown() -> str:
                          f"| {_cell(r.description)} | {_cell(_code(r.example))} |")
         parts.append("")
     return "\n".join(parts).rstrip("\n") + "\n"
+
+
+def _variant_intro(variant: _Variant) -> str:
+    """The paragraph above a union form's table: where it may be given, then its model's
+    docstring."""
+    places = [f"`{at}`" for at in variant.used_at]
+    where = places[0] if len(places) == 1 else ", ".join(places[:-1]) + " or " + places[-1]
+    what = {"[]": "An item of", "": "The value of",
+            ".<key>": "A value of the mapping"}[variant.suffix]
+    text = f"{what} {where} with `{variant.tag}: {variant.value}`: its keys."
+    about = " ".join(str(_composed()["$defs"][variant.definition].get("description", "")).split())
+    return f"{text} {about}".strip().replace("``", "`")
 
 
 def _anchor(title: str) -> str:

@@ -384,6 +384,7 @@ class TextQuestion(OpenQuestion):
     """A free-text question in a page's ``questions`` list: an OpenQuestion (``max_length``,
     ``required``, ``levels``) with its ``type``."""
 
+    #: ``text``: a free-text answer in a text box (not in the quiz: a text cannot be marked).
     type: Literal["text"]
 
 
@@ -391,7 +392,10 @@ class ChoiceOption(StrictModel):
     """One answer of a choice question: the ``value`` stored (survey.csv ``raw``, a code such as
     a Likert point or a gender's number) and the ``label`` the participant reads."""
 
+    #: The code stored when this option is chosen (survey.csv ``raw``; a multiple choice's
+    #: ``text`` joins the chosen codes); unique in the question.
     value: int = Field(ge=-1_000_000, le=1_000_000)
+    #: The option's text, as the participant reads it; not blank, unique in the question.
     label: str = Field(min_length=1, max_length=500)
 
     @field_validator("label")
@@ -408,11 +412,18 @@ class ChoiceQuestion(OmitsDefaults):
 
     OMITTED_DEFAULTS: ClassVar[dict[str, Any]] = {"levels": None, "correct": None}
 
+    #: The question's id: survey.csv's ``item_id``; shares the namespace of the page's items and
+    #: questions (in the quiz: quiz.csv's ``item_id``, unique in the quiz).
     id: Slug
+    #: The question, as the participant reads it (the legend of its options); not blank.
     text: str
+    #: The answers to choose from, in the order shown; their values and labels are unique.
     options: list[ChoiceOption] = Field(min_length=2, max_length=MAX_OPTIONS)
     # Optional unless ``required: true`` (as an open question): a blank answer is simply absent.
+    # The quiz's questions must all be answered, whatever this says.
     required: bool = False
+    #: Asked only of these levels of the study's between_factor (unset: of every level); not in
+    #: the quiz, which asks every level.
     levels: Levels = None
 
     _text = field_validator("text")(_a_question_text)
@@ -443,7 +454,10 @@ class SingleChoiceQuestion(ChoiceQuestion):
     """One option (radio buttons); stored as the option's ``value``. In the quiz, ``correct`` is
     the value of the right answer."""
 
+    #: ``single_choice``: one option, as radio buttons; the answer stored is its ``value``.
     type: Literal["single_choice"]
+    #: The quiz only (a questionnaire refuses it, and the quiz requires it): the ``value`` of the
+    #: right option.
     correct: int | None = None
 
     @model_validator(mode="after")
@@ -459,7 +473,11 @@ class MultipleChoiceQuestion(ChoiceQuestion):
     values in the options' order joined by commas (``"1,3"``, survey.csv ``text``). In the quiz,
     ``correct`` is the exact set of options to tick."""
 
+    #: ``multiple_choice``: any number of options, as checkboxes (at least one when required);
+    #: stored as the chosen values in the options' order joined by commas (``"1,3"``).
     type: Literal["multiple_choice"]
+    #: The quiz only (a questionnaire refuses it, and the quiz requires it, with at least one
+    #: value): the values of the options to tick; an answer is right when it ticks exactly these.
     correct: list[int] | None = None
 
     @model_validator(mode="after")
@@ -483,16 +501,31 @@ class NumberQuestion(OmitsDefaults):
 
     OMITTED_DEFAULTS: ClassVar[dict[str, Any]] = {"levels": None, "correct": None, "unit": ""}
 
+    #: ``number``: a number typed in a text field; the server refuses one that is not a number,
+    #: off ``min``..``max``, or a fraction when ``integer``.
     type: Literal["number"]
+    #: The question's id: survey.csv's ``item_id``; shares the namespace of the page's items and
+    #: questions (in the quiz: quiz.csv's ``item_id``, unique in the quiz).
     id: Slug
+    #: The question, as the participant reads it (the label of its field); not blank.
     text: str
+    #: The smallest answer accepted (inclusive). Unset: no lower bound.
     min: float | None = Field(None, ge=-NUMBER_LIMIT, le=NUMBER_LIMIT)
+    #: The largest answer accepted (inclusive; not below ``min``). Unset: no upper bound.
     max: float | None = Field(None, ge=-NUMBER_LIMIT, le=NUMBER_LIMIT)
+    #: Whole numbers only (``min``, ``max`` and ``correct`` must then be whole too); the answer is
+    #: stored as survey.csv's ``raw``, else as written in plain decimal form in ``text``.
     integer: bool = False
     # Shown after the field ("years", "minutes").
     unit: str = Field("", max_length=40)
+    #: The answer must be given before the page is accepted (default: optional); the quiz's
+    #: questions must all be answered, whatever this says.
     required: bool = False
+    #: The quiz only (a questionnaire refuses it, and the quiz requires it): the right number,
+    #: within ``min``..``max``; an answer is right when it is numerically equal.
     correct: float | None = None
+    #: Asked only of these levels of the study's between_factor (unset: of every level); not in
+    #: the quiz, which asks every level.
     levels: Levels = None
 
     _text = field_validator("text")(_a_question_text)
@@ -570,13 +603,21 @@ class Quiz(OmitsDefaults):
 
     OMITTED_DEFAULTS: ClassVar[dict[str, Any]] = {"screened_out_code": None}
 
+    #: The quiz page's heading (and its browser title).
     title: str = "Check your understanding"
+    #: A paragraph above the questions, below the repeated instructions (empty: none).
     intro: str = "Before you begin, please answer these questions about the instructions."
+    #: The questions, in the order shown: single_choice, multiple_choice or number (a text cannot
+    #: be marked), each with its right answer (``correct``), none with ``levels``; ids unique.
     questions: list[QuizQuestion] = Field(min_length=1, max_length=ANSWERS_MAX)
+    #: How many wrong attempts end the session as ``screened_out`` (1: one chance).
     max_attempts: int = Field(3, ge=1, le=20)
+    #: The text of the page a screened-out participant sees (instead of the completion code).
     screened_out_message: str = ("Thank you for your time. Unfortunately you cannot continue with "
                                  "this study, because the comprehension questions were not answered "
                                  "correctly. Please return the study (or the HIT) now.")
+    #: Prolific's "screened out" completion code, shown (and linked back to Prolific, for a Prolific
+    #: participant) on the screened-out page. Unset: no code.
     screened_out_code: str | None = Field(None, pattern=PROLIFIC_CODE)
 
     @model_validator(mode="after")
@@ -775,6 +816,7 @@ class MTurkHit(StrictModel):
     title: str | None = Field(None, min_length=1, max_length=128, description="default: the study's title")
     description: str | None = Field(None, min_length=1, max_length=2000,
                                     description="default: the study's description")
+    #: The HIT's search keywords (sent to MTurk joined by commas).
     keywords: list[Annotated[str, Field(min_length=1, max_length=100)]] = Field(
         ["research", "robot", "game", "study"], max_length=20)
     reward: str | None = Field(None, pattern=USD_AMOUNT,
@@ -800,8 +842,13 @@ class Review(StrictModel):
     checks is harsh (it harms a worker's standing), and many labs approve all and exclude in
     analysis."""
 
+    #: The reasons a completed submission is rejected for (a wrong completion code, or an
+    #: exclusion reason); a submission with none of them is approved. Empty: approve every one.
     reject_for: list[Literal[REVIEW_REASONS]] = []  # type: ignore[valid-type]
+    #: The message an approved MTurk worker is sent with the approval (RequesterFeedback).
     approve_feedback: str = Field("Thank you for taking part in our study.", max_length=1024)
+    #: The message a rejected participant is sent (MTurk's RequesterFeedback, Prolific's rejection
+    #: message, which Prolific wants at least 100 characters long).
     reject_feedback: str = Field(
         "We are sorry: your submission could not be approved because it did not meet the study's "
         "stated requirements (a valid completion code and the attention checks).",
@@ -816,12 +863,19 @@ class Bonus(StrictModel):
 
     measure: str = Field(pattern=r"^[a-z][a-z0-9_]*$", max_length=MAX_NAME_LENGTH,
                          description="a trial measure: reward, path_length, human_moves, ...")
+    #: How the measure's values over the trials make the total: ``sum``, or ``mean`` (a trial
+    #: without a value is left out of it).
     aggregate: Literal["sum", "mean"] = "sum"
     trials: Literal["test", "all"] = Field("test", description="test trials only, or practice too")
     per_unit: str = Field(pattern=RATE, description="currency per unit of the measure")
+    #: The amount added to ``per_unit`` x the total (may be negative), in the platform's currency.
     base: str = Field("0", pattern=RATE)
+    #: The least one participant is paid: a lower amount is raised to it (0: a low score gets no
+    #: bonus).
     min: str = Field("0", pattern=USD_AMOUNT)
     cap: str = Field(pattern=USD_AMOUNT, description="the most one participant is paid")
+    #: The message sent to the worker with an MTurk bonus (its Reason); kept in the payments
+    #: ledger for Prolific, which sends none.
     reason: str = Field("A bonus for your score in the game. Thank you for taking part!",
                         min_length=1, max_length=1024)
 

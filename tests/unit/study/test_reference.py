@@ -18,6 +18,7 @@ from teamstudy.core.settings import REPO_ROOT
 from teamstudy.study.reference import (
     REFERENCE_PATH, SCHEMA_PATH, KeyRow, reference_rows, study_json_schema, study_reference_markdown,
 )
+from teamstudy.study.schema import QUESTION_TYPES
 from teamstudy.tasks.registry import PLUGINS
 
 STUDIES = sorted((REPO_ROOT / "studies").glob("*.yaml"))
@@ -57,6 +58,21 @@ def _rows() -> dict[str, KeyRow]:
     ("task: gridworld-v1/task.params.step_cap", "integer", "60", "≥ 1", None, None),
     # A teammate's section, through the agent registry.
     ("agent: tasc/agent.solver.discount", "number", "0.9", "> 0; < 1", None, None),
+    # The typed questions: the union in the study's table, each type's keys in a section of its own.
+    ("study/quiz.questions", "list of mapping (by `type`: `single_choice`, `multiple_choice` or "
+     "`number`; see below)", "required", "items ≥ 1; items ≤ 200", None, None),
+    ("study/questionnaire.questions", "list of mapping (by `type`: `text`, `single_choice`, "
+     "`multiple_choice` or `number`; see below)", "[]", "items ≤ 200", None, None),
+    ("questions[] (type: single_choice)/questions[].type", '"single_choice"', "required", "", None,
+     '"single_choice"'),
+    ("questions[] (type: single_choice)/questions[].options[].label", "string", "required",
+     "length ≥ 1; length ≤ 500", None, None),
+    ("questions[] (type: multiple_choice)/questions[].correct", "list of integer or null", "null", "",
+     None, None),
+    ("questions[] (type: number)/questions[].unit", "string", '""', "length ≤ 40",
+     'Shown after the field ("years", "minutes").', None),
+    ("questions[] (type: text)/questions[].max_length", "integer or null", "null", "≥ 1; ≤ 5000", None,
+     None),
 ])
 def test_a_key_s_row(key: str, type_: str, default: str, bounds: str, description: str | None,
                      example: str | None) -> None:
@@ -78,6 +94,24 @@ def test_every_registered_task_and_teammate_has_its_section() -> None:
         keys = {r.path.removeprefix("task.params.").split(".")[0].split("[")[0]
                 for r in sections[f"task: {task_id}"]}
         assert keys == set(task.task_class.params_model.model_fields)
+
+
+def test_every_question_type_has_its_section() -> None:
+    sections = reference_rows()
+    assert [k for k in sections if k.startswith("questions[] ")] == [
+        f"questions[] (type: {t})" for t in QUESTION_TYPES]
+    for kind, model in QUESTION_TYPES.items():
+        rows = sections[f"questions[] (type: {kind})"]
+        assert rows[0].path == "questions[].type" and rows[0].type == json.dumps(kind)
+        keys = {r.path.removeprefix("questions[].").split(".")[0].split("[")[0] for r in rows}
+        assert keys == set(model.model_fields)
+    text = study_reference_markdown()
+    # The quiz asks no free text: the text type's section says where it may be, without the quiz.
+    assert ("An item of `questionnaire.questions` or `post_test[].questions` with `type: text`: "
+            "its keys.") in text
+    assert ("An item of `quiz.questions`, `questionnaire.questions` or `post_test[].questions` with "
+            "`type: number`: its keys.") in text
+    assert "- [`questions[]` with `type: single_choice`](#questions-with-type-single_choice)" in text
 
 
 def test_every_key_is_described() -> None:
