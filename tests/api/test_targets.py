@@ -183,3 +183,25 @@ def test_two_arrivals_racing_for_the_last_place_do_not_overfill(db_url, cache_di
     with factory() as db:
         cells = Counter(s.cell for s in db.scalars(select(StudySession)))
     assert cells == {"value": 1, "equal": 1, "legibility": 1}
+
+
+def test_a_pilot_link_plays_a_full_study_until_it_is_paused(db_url, cache_dir) -> None:
+    """On a pilot server (``?condition=`` allowed), a condition link opens the landing page and
+    starts a session even when every place is held; a pause refuses it as it refuses everyone."""
+    catalog = small_catalog(cache_dir, 1)
+    settings = Settings(database_url=db_url, studies_dir=REPO_ROOT / "studies", cache_dir=cache_dir,
+                        simulation_key=SIM_KEY, allow_condition_override=True)
+    with TestClient(create_app(settings, catalog)) as client:
+        for i in range(3):
+            assert arrive(client, f"P{i}").status_code == 201
+        assert arrive(client, "P3").status_code == 503  # every place held
+        assert client.get(f"/s/{STUDY}").status_code == 503  # a plain link: full for now
+        page = client.get(f"/s/{STUDY}?condition=value")
+        assert page.status_code == 200 and "full" not in page.text.lower()
+        r = client.post(f"/api/studies/{STUDY}/sessions", json={"worker_id": "P4", "condition": "value"})
+        assert r.status_code == 201
+        with session_factory(db_url)() as db:
+            set_paused(db, STUDY, True)
+            db.commit()
+        paused = client.get(f"/s/{STUDY}?condition=value")
+        assert paused.status_code == 503 and "paused" in paused.text.lower()

@@ -139,7 +139,10 @@ def landing(request: Request, study_id: str, db: DbDep, catalog: CatalogDep,
         StudySession.study_id == study_id, StudySession.platform == platform,
         StudySession.worker_id == worker, StudySession.status == "active").limit(1)) is not None
     db.rollback()
-    if not state.takes_participants and not under_way:
+    # A pilot's ?condition= (allowed by the server's settings: _entry_params drops it otherwise)
+    # is refused only by a pause, as the session API does (services/sessions.py).
+    piloting = "condition" in params and not state.paused
+    if not state.takes_participants and not under_way and not piloting:
         return _unavailable(request, study, state.refusal(study))
     if wrong_device:  # before consent, and before any session exists
         return _use_a_computer(request, study)
