@@ -115,7 +115,11 @@ def test_every_file_s_header_is_the_dictionary_s(export: Path) -> None:
     documented = {f: cols for f, cols in documented_columns(DICTIONARY.read_text(encoding="utf-8")).items()
                   if f != "snapshot.csv"}
     files = sorted(p.name for p in export.glob("*.csv"))
-    assert files == sorted(documented), "every exported file has its section, and every section a file"
+    # A file written only when something happened (quiz.csv: someone took a quiz) says so in its
+    # heading, "## quiz.csv (only when ...)": this export may lack it.
+    conditional = set(re.findall(r"^## (\S+\.csv) \(only when", DICTIONARY.read_text(encoding="utf-8"), re.M))
+    assert set(files) <= set(documented), "every exported file has its section"
+    assert set(documented) - set(files) <= conditional, "every section a file (unless it says when it is written)"
     problems = []
     for name in files:
         with open(export / name, newline="", encoding="utf-8") as fh:
