@@ -38,8 +38,15 @@ def sweep(mdp: TabularMDP, values: np.ndarray, gamma: float) -> tuple[np.ndarray
     """One Bellman sweep: the greedy policy for ``values`` and the backed-up values.
 
     Equals ``greedy(q_values(mdp, values, gamma))`` bit for bit; the deterministic form works on
-    the pairs that action 0 does not dominate (``DeterministicMDP.candidates``), in place.
+    the pairs that action 0 does not dominate (``DeterministicMDP.candidates``) when they are few,
+else in place on one (S, A) buffer, reading each state's maximum at its argmax.
     """
     if isinstance(mdp, DeterministicMDP):
-        return mdp.candidates.greedy(values, gamma)
+        if mdp.candidates is not None:
+            return mdp.candidates.greedy(values, gamma)
+        q = np.take(values, mdp.next_state)  # in place on one (S, A) buffer
+        q *= gamma
+        q += mdp.reward
+        policy = q.argmax(axis=1)
+        return policy, q[np.arange(q.shape[0]), policy]
     return greedy(q_values(mdp, values, gamma))

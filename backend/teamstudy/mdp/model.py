@@ -16,7 +16,12 @@ import scipy.sparse as sp
 
 from teamstudy.mdp.errors import MDPError
 
-__all__ = ["Candidates", "DeterministicMDP", "StochasticMDP", "TabularMDP"]
+__all__ = ["CANDIDATE_SHARE", "Candidates", "DeterministicMDP", "StochasticMDP", "TabularMDP"]
+
+
+#: Undominated pairs are kept apart only when they are at most this share of all pairs (the
+#: tower's are 15%; a gridworld's nearly all).
+CANDIDATE_SHARE = 0.25
 
 
 @dataclass(frozen=True, eq=False)
@@ -44,8 +49,13 @@ class Candidates:
     starts: np.ndarray
 
     @classmethod
-    def of(cls, next_state: np.ndarray, reward: np.ndarray) -> Candidates:
+    def of(cls, next_state: np.ndarray, reward: np.ndarray, max_share: float = CANDIDATE_SHARE,
+           ) -> Candidates | None:
+        """The undominated pairs, or None when they are more than ``max_share`` of all (the
+        dense row-wise argmax is then faster, and needs no second copy of the pairs)."""
         keep = (next_state != next_state[:, :1]) | (reward >= reward[:, :1])
+        if np.count_nonzero(keep) > max_share * keep.size:
+            return None
         state, action = np.nonzero(keep)
         starts = np.searchsorted(state, np.arange(next_state.shape[0]))
         return cls(state, action, next_state[state, action], reward[state, action], starts)
@@ -100,9 +110,9 @@ class DeterministicMDP:
         return int(self.next_state.shape[0])
 
     @cached_property
-    def candidates(self) -> Candidates:
+    def candidates(self) -> Candidates | None:
         """The state-action pairs that can be a first maximizer of Q for some values (see
-        ``Candidates``), computed once."""
+        ``Candidates``), computed once; None when most pairs are (a gridworld's)."""
         return Candidates.of(self.next_state, self.reward)
 
     @property

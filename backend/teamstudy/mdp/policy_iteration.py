@@ -76,8 +76,8 @@ def improve_policy(mdp: TabularMDP, policy: np.ndarray, values: np.ndarray, gamm
     """The greedy policy for ``values`` (first maximizer), keeping the current action wherever it
     is within IMPROVEMENT_TOLERANCE of the best."""
     rows = np.arange(mdp.n_states)
-    if isinstance(mdp, DeterministicMDP):  # over the undominated pairs only, as bellman.sweep
-        improved, best = mdp.candidates.greedy(values, gamma)
+    if isinstance(mdp, DeterministicMDP):  # as bellman.sweep: the undominated pairs when few
+        improved, best = sweep(mdp, values, gamma)
         current = gamma * values[mdp.next_state[rows, policy]] + mdp.reward[rows, policy]
     else:
         q = q_values(mdp, values, gamma)

@@ -21,17 +21,18 @@ MIB = 2**20
 def solve_memory_bytes(states: int, actions: int, goals: int) -> int:
     """Peak memory, in bytes, of building every goal's MDP and solving them one after another.
 
-    Per state-action pair: 16 bytes per goal (an int64 successor and a float64 reward; the task
-    keeps every goal's MDP), 8 bytes for a successor table shared by the goals (the tower's), and
-    16 for the solver's working arrays (a float64 Q table and one temporary of its size).
+    Per state-action pair: 24 bytes per goal (an int64 successor and a float64 reward, as the
+    task keeps every goal's MDP, and the undominated pairs the solver keeps beside it,
+    ``DeterministicMDP.candidates``: 32 bytes each, for up to a quarter of the pairs), and 24
+    shared by the goals (the tower's successor tables and the solver's working arrays).
 
     Notes
     -----
-    An upper estimate: the peaks tracemalloc measures are a little lower (a 7-block tower: 69.8 MiB
-    measured, 74 MiB estimated; 8 blocks: 628 MiB measured, 675 MiB estimated;
-    ``tests/unit/tasks/test_task_size.py`` checks smaller tasks).
+    An upper estimate (a 7-block tower: 99 MiB; 8 blocks: 0.88 GiB):
+    ``tests/unit/tasks/test_task_size.py`` checks that smaller tasks' peaks, as tracemalloc
+    measures them, are below it and above half of it.
     """
-    return states * actions * (16 * goals + 24)
+    return states * actions * (24 * goals + 24)
 
 
 @dataclass(frozen=True)
@@ -63,9 +64,8 @@ class TaskLimits:
     """The largest task a study may configure.
 
     The defaults, 1,000,000 states and 2 GiB, let the shipped 7-block tower (37,201 states, about
-    74 MiB) and an 8-block one (297,857 states, about 0.7 GiB; on the 2-core test machine about 2 s
-    to build and 13 s to solve all three towers) through, and refuse 9 blocks (2,681,217 states,
-    about 6.7 GiB). A gridworld may have up to about a 1000 x 1000 grid, if its goals fit in memory.
+    99 MiB) and an 8-block one (297,857 states, about 0.9 GiB) through, and refuse 9 blocks
+    (2,681,217 states, about 8.9 GiB). A gridworld may have up to about a 1000 x 1000 grid, if its goals fit in memory.
     """
 
     max_states: int = 1_000_000

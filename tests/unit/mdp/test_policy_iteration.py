@@ -7,6 +7,8 @@ import numpy as np
 import pytest
 
 from teamstudy.mdp import DeterministicMDP, policy_iteration, value_iteration
+from teamstudy.mdp.bellman import sweep
+from teamstudy.mdp.model import Candidates
 from teamstudy.mdp.policy_iteration import evaluate_policy
 from tests.unit.mdp.cases import navigation_mdps, random_deterministic, random_stochastic
 from tests.unit.mdp.test_value_iteration import assert_policy_tie_aware
@@ -83,7 +85,10 @@ def test_undominated_pairs_give_the_dense_argmax_bit_for_bit(seed: int) -> None:
     mdp = DeterministicMDP(next_state, reward)
     values = rng.integers(-5, 5, s).astype(float)
     q = reward + 0.9 * values[next_state]
-    policy, best = mdp.candidates.greedy(values, 0.9)
+    candidates = Candidates.of(mdp.next_state, mdp.reward, max_share=1.0)
+    assert candidates is not None
+    policy, best = candidates.greedy(values, 0.9)
+    assert all(np.array_equal(x, y) for x, y in zip(sweep(mdp, values, 0.9), (policy, best)))
     assert np.array_equal(policy, q.argmax(axis=1))
     assert np.array_equal(best, q.max(axis=1))
     dense = DeterministicMDP(next_state, reward).to_stochastic()

@@ -163,10 +163,10 @@ def test_the_task_size_limit_is_a_loader_parameter(tmp_path: Path) -> None:
     line = next(i for i, l in enumerate(GOOD.splitlines(), 1) if l.strip() == "width: 10")
     with pytest.raises(StudyError) as exc:
         load_study(path, limits=TaskLimits(max_states=100))
-    # 101 states x 9 actions x (16 x 4 goals + 24) bytes = 79,992 bytes, 78.1 KiB.
+    # 101 states x 9 actions x (24 x 4 goals + 24) bytes = 109,080 bytes, 106.5 KiB.
     assert [str(p) for p in exc.value.problems] == [
         f"{path}:{line} task.params.width: a 10x10 grid with 4 goals has 101 states and 9 actions "
-        "(about 78.1 KiB to build and solve its 4 goal MDPs); the limit is 100 states and 2.0 GiB"
+        "(about 106.5 KiB to build and solve its 4 goal MDPs); the limit is 100 states and 2.0 GiB"
     ]
-    with pytest.raises(StudyError, match=r"\(about 78.1 KiB .*\); the limit is 1,000 states and 48.8 KiB"):
+    with pytest.raises(StudyError, match=r"\(about 106.5 KiB .*\); the limit is 1,000 states and 48.8 KiB"):
         load_studies(tmp_path, limits=TaskLimits(max_states=1000, max_memory_bytes=50_000))

@@ -86,17 +86,17 @@ def test_the_default_limits_let_eight_blocks_through_and_refuse_nine() -> None:
     assert DEFAULT_TASK_LIMITS.problem(estimate_size("tower-v1", tower_params(7))) is None
     assert DEFAULT_TASK_LIMITS.problem(eight) is None
     assert DEFAULT_TASK_LIMITS.problem(nine) == (
-        "a 9-block tower has 2,681,217 states and 37 actions (about 6.7 GiB to build and solve its 3 goal "
+        "a 9-block tower has 2,681,217 states and 37 actions (about 8.9 GiB to build and solve its 3 goal "
         "MDPs); the limit is 1,000,000 states and 2.0 GiB"
     )
-    assert nine.memory_bytes == 2_681_217 * 37 * (16 * 3 + 24)
+    assert nine.memory_bytes == 2_681_217 * 37 * (24 * 3 + 24)
 
 
 def test_memory_alone_can_refuse_a_task() -> None:
     # A small grid with very many goals: few states, one MDP per goal.
     size = TaskSize("a 100x100 grid with 5000 goals", states=10_001, actions=9, goals=5000)
-    assert size.memory_bytes == solve_memory_bytes(10_001, 9, 5000) == 10_001 * 9 * 80_024
+    assert size.memory_bytes == solve_memory_bytes(10_001, 9, 5000) == 10_001 * 9 * 120_024
     assert size.memory_bytes > 2 * GIB
-    assert "about 6.7 GiB" in (DEFAULT_TASK_LIMITS.problem(size) or "")
+    assert "about 10.1 GiB" in (DEFAULT_TASK_LIMITS.problem(size) or "")
     assert TaskLimits(max_states=10, max_memory_bytes=10**12).problem(size) is not None
     assert TaskLimits(max_states=10**6, max_memory_bytes=10**12).problem(size) is None
