@@ -8,9 +8,10 @@ code off-site; only exact https origins from settings pass.
 
 from __future__ import annotations
 
+import ipaddress
 from urllib.parse import urlsplit
 
-__all__ = ["allowed_completion_url", "allowed_submit_origin", "completion_url_problem"]
+__all__ = ["allowed_completion_url", "allowed_submit_origin", "completion_url_problem", "is_loopback"]
 
 
 def _origin(url: str) -> str | None:
@@ -63,3 +64,14 @@ def completion_url_problem(url: str, hosts: list[str] | tuple[str, ...]) -> str 
 def allowed_completion_url(url: str, hosts: list[str]) -> bool:
     """True for a completion URL the server may redirect to (see completion_url_problem)."""
     return completion_url_problem(url, hosts) is None
+
+
+def is_loopback(url: str) -> bool:
+    """Whether the URL names this machine (localhost, 127.0.0.0/8 or ::1)."""
+    host = urlsplit(url).hostname or ""
+    if host == "localhost":
+        return True
+    try:
+        return ipaddress.ip_address(host).is_loopback
+    except ValueError:
+        return False

@@ -2,8 +2,9 @@
 
 from __future__ import annotations
 
-import ipaddress
 from urllib.parse import urlsplit
+
+from teamstudy.core.allowed_urls import is_loopback
 
 from teamstudy.recruitment.errors import InsecureURL
 from teamstudy.study.schema import StudyConfig
@@ -11,17 +12,6 @@ from teamstudy.study.schema import StudyConfig
 __all__ = ["direct_link", "is_loopback", "platform_links", "require_https", "study_links"]
 
 PROLIFIC_QUERY = "PROLIFIC_PID={{%PROLIFIC_PID%}}&STUDY_ID={{%STUDY_ID%}}&SESSION_ID={{%SESSION_ID%}}"
-
-
-def is_loopback(url: str) -> bool:
-    """Whether the URL names this machine (localhost, 127.0.0.0/8 or ::1)."""
-    host = urlsplit(url).hostname or ""
-    if host == "localhost":
-        return True
-    try:
-        return ipaddress.ip_address(host).is_loopback
-    except ValueError:
-        return False
 
 
 def require_https(url: str, *, what: str) -> None:

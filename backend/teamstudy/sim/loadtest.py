@@ -35,7 +35,6 @@ over the run, divided by the participant events acknowledged.
 from __future__ import annotations
 
 import asyncio
-import ipaddress
 import os
 import sys
 import threading
@@ -52,6 +51,7 @@ from urllib.parse import urlsplit
 import httpx
 import numpy as np
 
+from teamstudy.core.allowed_urls import is_loopback
 from teamstudy.core.loadtest_sessions import LOADTEST_PREFIX, is_loadtest
 from teamstudy.services.participants import events_storing_a_row
 
@@ -64,17 +64,6 @@ __all__ = [
 
 class NotLoopback(ValueError):
     """The URL is not on this machine and ``--i-own-this-server`` was not given."""
-
-
-def is_loopback(url: str) -> bool:
-    """Whether ``url``'s host is this machine (localhost, 127.0.0.0/8, ::1)."""
-    host = urlsplit(url).hostname or ""
-    if host == "localhost":
-        return True
-    try:
-        return ipaddress.ip_address(host).is_loopback
-    except ValueError:
-        return False
 
 
 @dataclass(frozen=True)
@@ -202,8 +191,9 @@ class _BridgeClient:
     """A synchronous client for a participant model's thread whose requests run on the loop."""
 
     def __init__(self, loop: asyncio.AbstractEventLoop, client: httpx.AsyncClient, recorder: _Recorder,
-                 deadline: float, think: float, rng: np.random.Generator) -> None:
+                 deadline: float, think: float, rng: np.random.Generator, participant_id: str) -> None:
         self.loop = loop
+        self.participant_id = participant_id
         self.client = client
         self.recorder = recorder
         self.deadline = deadline
@@ -243,6 +233,8 @@ class _BridgeClient:
         return asyncio.run_coroutine_threadsafe(self._timed(method, url, body), self.loop).result()
 
     def post(self, url: str, json: dict[str, Any] | None = None) -> httpx.Response:
+        if json is not None and _kind("POST", url, json) == "create":  # the load test's tag
+            json = {**json, "participant_id": self.participant_id}
         return self._request("POST", url, json)
 
     def get(self, url: str) -> httpx.Response:
@@ -338,10 +330,11 @@ async def _run(study_id: str, url: str, participants: int, think: float, ramp: f
             rng = np.random.default_rng([seed, index])
             n = 0
             while time.monotonic() < deadline:
-                bridge = _BridgeClient(loop, client, recorder, deadline, think, rng)
-                pid = f"{LOADTEST_PREFIX}{run_id}-{index}-{n}"
+                bridge = _BridgeClient(loop, client, recorder, deadline, think, rng,
+                                       f"{LOADTEST_PREFIX}{run_id}-{index}-{n}")
                 try:
-                    _play(bridge, study_id, rng, pid)
+                    play_session(bridge, study_id, rng, 0.1,  # type: ignore[arg-type]
+                                 pass_time=lambda ms: _pause(bridge, ms))
                 except _Stop:
                     return
                 except Exception as exc:  # a failed request is counted; the slot starts anew
@@ -351,18 +344,6 @@ async def _run(study_id: str, url: str, participants: int, think: float, ramp: f
                     if time.monotonic() >= deadline:
                         return
                 n += 1
-
-        def _play(bridge: _BridgeClient, sid_study: str, rng: np.random.Generator, pid: str) -> None:
-            original = bridge.post
-
-            def post(url_: str, json: dict[str, Any] | None = None) -> httpx.Response:
-                if json is not None and url_.endswith("/sessions") and "/studies/" in url_:
-                    json = {**json, "participant_id": pid}
-                return original(url_, json=json)
-
-            bridge.post = post  # type: ignore[method-assign]
-            play_session(bridge, sid_study, rng, 0.1,  # type: ignore[arg-type]
-                         pass_time=lambda ms: _pause(bridge, ms))
 
         async def start(index: int) -> None:
             await asyncio.sleep(ramp * index / max(1, participants))
