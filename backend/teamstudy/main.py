@@ -104,7 +104,7 @@ def create_app(settings: Settings | None = None, catalog: StudyCatalog | None = 
     # the document itself is /openapi.json.
     app = FastAPI(title="teamstudy", version="0.1.0", docs_url=None, redoc_url=None)
     app.state.catalog = catalog
-    app.dependency_overrides[get_settings] = lambda: settings
+    app.state.settings = settings
     app.mount("/static", StaticFiles(directory=str(FRONTEND / "static")), name="static")
     app.include_router(sessions.router)
     app.include_router(pages.router)

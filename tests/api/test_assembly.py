@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from teamstudy.services.session_view import merge_reply
 from teamstudy.core.clock import VirtualClock, use_clock
 from teamstudy.db.engine import session_factory
 from teamstudy.services.export import export_all
@@ -32,7 +33,7 @@ def play(client, clock: VirtualClock, condition: str, seed: int) -> dict:
 
     def send(event: dict) -> dict:
         r = client.post(f"/api/sessions/{sid}/events", json=event)
-        return r.json()["state"] if r.status_code == 409 else r.raise_for_status().json()
+        return r.json()["state"] if r.status_code == 409 else merge_reply(view, r.raise_for_status().json())
 
     def reload() -> dict:
         return client.get(f"/api/sessions/{sid}").json()

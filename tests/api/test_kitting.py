@@ -10,6 +10,7 @@ from unittest import mock
 
 import numpy as np
 
+from teamstudy.services.session_view import merge_reply
 from teamstudy.agents.tercio.co_leader import TercioCoLeader
 from teamstudy.core.clock import VirtualClock, use_clock
 from teamstudy.db.engine import session_factory
@@ -116,7 +117,7 @@ def play_session(client, clock: VirtualClock, condition: str, seed: int, hostile
 
     def send(event: dict) -> dict:
         r = s.event(**event)
-        return r.json()["state"] if r.status_code == 409 else r.raise_for_status().json()
+        return r.json()["state"] if r.status_code == 409 else merge_reply(s.view, r.raise_for_status().json())
 
     for _ in range(20000):
         view = s.view

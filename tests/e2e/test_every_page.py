@@ -28,6 +28,7 @@ import pytest
 import yaml
 from playwright.sync_api import Browser, BrowserContext, Page, expect
 
+from teamstudy.services.session_view import merge_reply
 from teamstudy.services.participants import participant_for
 from teamstudy.sim.form_answers import answer_form
 from teamstudy.tasks.tower.participant import planned_move
@@ -145,7 +146,7 @@ def play_part_by_plugin(api: ParticipantApi, sid: str) -> dict:
     human = participant_for(view["task"]["type"])(np.random.default_rng(3), 0.0)
 
     def send(event: dict) -> dict:
-        return api.call("POST", f"/api/sessions/{sid}/events", event)
+        return merge_reply(view, api.call("POST", f"/api/sessions/{sid}/events", event))
 
     def wait(ms: int) -> dict:
         seen = api.view(sid)

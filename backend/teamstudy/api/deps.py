@@ -1,16 +1,23 @@
-"""Request dependencies as Annotated aliases."""
+"""Request dependencies as Annotated aliases.
+
+They are ``async def``: FastAPI runs a plain ``def`` dependency in its thread pool, one hand-off
+per dependency and request, and none of these blocks (the settings and the catalog are in
+``app.state``, the simulation key is read once per process, and a database session connects only
+when the endpoint, in the thread pool, first uses it).
+"""
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import AsyncIterator
 from typing import Annotated
 
 import hmac
 
 from fastapi import Depends, Header, Request
+from starlette.concurrency import run_in_threadpool
 from sqlalchemy.orm import Session
 
-from teamstudy.core.settings import Settings, get_settings
+from teamstudy.core.settings import Settings
 from teamstudy.db.engine import session_factory
 from teamstudy.services.catalog import StudyCatalog
 
@@ -19,24 +26,36 @@ __all__ = ["CatalogDep", "DbDep", "SettingsDep", "SimulationClientDep", "SIMULAT
 SIMULATION_KEY_HEADER = "X-Simulation-Key"
 
 
-def get_db(settings: Annotated[Settings, Depends(get_settings)]) -> Iterator[Session]:
-    db = session_factory(settings.database_url)()
+async def get_settings_of_app(request: Request) -> Settings:
+    """The settings the app was built with (``create_app``). Not a dependency override: FastAPI
+    rebuilds an overridden dependency's signature on every request."""
+    return request.app.state.settings  # type: ignore[no-any-return]
+
+
+async def get_db(request: Request) -> AsyncIterator[Session]:
+    """A database session for the request. Closed after the endpoint: at once when it holds no
+    connection (the endpoint committed or rolled back), in the thread pool when it still does (a
+    rollback is a round trip to the database, which the event loop must not wait on)."""
+    db = session_factory(request.app.state.settings.database_url)()
     try:
         yield db
     finally:
-        db.close()
+        if db.in_transaction():
+            await run_in_threadpool(db.close)
+        else:
+            db.close()
 
 
-def get_catalog(request: Request) -> StudyCatalog:
+async def get_catalog(request: Request) -> StudyCatalog:
     return request.app.state.catalog
 
 
-SettingsDep = Annotated[Settings, Depends(get_settings)]
+SettingsDep = Annotated[Settings, Depends(get_settings_of_app)]
 DbDep = Annotated[Session, Depends(get_db)]
 CatalogDep = Annotated[StudyCatalog, Depends(get_catalog)]
 
 
-def holds_simulation_key(
+async def holds_simulation_key(
     settings: SettingsDep,
     x_simulation_key: Annotated[
         str | None, Header(max_length=200, description="simulation clients only (the CLI's simulate)")

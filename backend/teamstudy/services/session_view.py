@@ -22,8 +22,9 @@ from teamstudy.study.runtime import StudyRuntime
 from teamstudy.study.schema import Robot, StudyConfig
 from teamstudy.study.teammates import preference_choices, teammates
 from teamstudy.study.wording import fill_texts
+from teamstudy.tasks.play import TrialPlay
 
-__all__ = ["question_view", "session_view"]
+__all__ = ["merge_reply", "question_view", "session_view", "trial_reply"]
 
 
 def _outcome(runtime: StudyRuntime, trial: Trial) -> dict[str, Any]:
@@ -106,7 +107,6 @@ def session_view(db: Session, session: StudySession, runtime: StudyRuntime) -> d
         select(Trial).where(Trial.session_id == session.id).order_by(Trial.trial_index)
     ).all()
     config = runtime.config_for_cell(session.cell)
-    knows_goal = config.task.participant_knows_goal
     # The task of the part the session is in (a condition may play its own task_params).
     part = session.pages[session.page_index].get("condition")
     if part is None and session.current_trial < len(trials):
@@ -147,9 +147,19 @@ def session_view(db: Session, session: StudySession, runtime: StudyRuntime) -> d
                                 wrong_last=progress.wrong_last)
         return view
     trial = trials[current]
-    # The robot of this part, and the trial's place among this page's trials.
+    # The robot of this part.
     view["teammate"] = _robot(teammates(config, order)[page["condition"]])
+    view["status"] = "playing" if trial.status == "active" else "ready"
+    view["trial"] = _trial_info(session, runtime, trial, play_of(db, session, trial))
+    return view
+
+
+def _trial_info(session: StudySession, runtime: StudyRuntime, trial: Trial, play: TrialPlay) -> dict[str, Any]:
+    """The running (or ready) trial as its page shows it: its place among its page's trials, the
+    next step's index, and its task's own fields (the adapter's ``trial_view``)."""
+    page = session.pages[session.page_index]
     place, count = page["trials"].index(trial.trial_index) + 1, len(page["trials"])
+    knows_goal = runtime.config_for_cell(session.cell).task.participant_knows_goal
     info: dict[str, Any] = {
         "index": trial.trial_index,
         "number": trial.trial_index + 1,
@@ -159,8 +169,24 @@ def session_view(db: Session, session: StudySession, runtime: StudyRuntime) -> d
         "goal": trial.goal if knows_goal else None,
         "step_index": trial.next_step,
     }
-    info.update(runtime.adapter_for(trial.condition).trial_view(play_of(db, session, trial),
-                                                                active=trial.status == "active"))
-    view["status"] = "playing" if trial.status == "active" else "ready"
-    view["trial"] = info
-    return view
+    info.update(runtime.adapter_for(trial.condition).trial_view(play, active=trial.status == "active"))
+    return info
+
+
+def trial_reply(session: StudySession, runtime: StudyRuntime, trial: Trial, play: TrialPlay) -> dict[str, Any]:
+    """The reply to an event that leaves its trial running: what changed, and only that.
+
+    Between a trial's start and its end nothing of the view changes but the trial (the page, the
+    task, the teammate and the previous trial's outcome stay as the page has them), so the reply
+    is ``{"session_id", "status": "playing", "scope": "trial", "trial": ...}``: the page merges it
+    into the view it holds (``applyReply`` in static/js/api.js; ``merge_reply`` for API clients).
+    An event that ends the trial is answered with the whole view instead.
+    """
+    return {"session_id": session.id, "status": "playing", "scope": "trial",
+            "trial": _trial_info(session, runtime, trial, play)}
+
+
+def merge_reply(view: dict[str, Any], reply: dict[str, Any]) -> dict[str, Any]:
+    """The participant's view after ``reply``: a trial-scoped reply (``trial_reply``) updates the
+    view it answers; any other reply is a whole view."""
+    return {**view, **reply} if reply.get("scope") == "trial" else reply

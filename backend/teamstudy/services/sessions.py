@@ -9,6 +9,7 @@ applied twice.
 from __future__ import annotations
 
 import secrets
+from datetime import timedelta, timezone
 from typing import Any
 
 import numpy as np
@@ -26,7 +27,7 @@ from teamstudy.services.availability import refuse_if_paused
 from teamstudy.services.catalog import StudyCatalog, snapshot_of
 from teamstudy.services.errors import Conflict, InvalidRequest, NotFound, StudyUnavailable, TurnedAway
 from teamstudy.services.exclusions import record_exclusions
-from teamstudy.services.session_view import session_view
+from teamstudy.services.session_view import session_view, trial_reply
 from teamstudy.services.trial_play import play_of, set_measures, store_play
 from teamstudy.study.assignment import cell_key
 from teamstudy.study.page_plan import plan_session
@@ -39,6 +40,11 @@ __all__ = ["apply_event", "create_session", "get_session_view", "start_trial", "
 
 # One answer whether the worker's session is under way or finished: a stranger who knows a
 # worker id learns nothing about that worker's session (the entry log keeps which it was).
+#: A session's lease (``last_seen_at``) is renewed by a request at most this often: leases last
+#: minutes (``assignment.lease_minutes``), and renewing on every move would cost each move an
+#: UPDATE of the session row.
+LEASE_RENEWAL = timedelta(seconds=5)
+
 ALREADY_STARTED = (
     "Our records show that this worker ID has already started this study, and it can be taken "
     "only once. If you started it and want to go on, open the study again from the same task "
@@ -271,6 +277,18 @@ def _load(db: Session, session_id: str, *, lock: bool) -> StudySession:
     return session
 
 
+def _renew_lease(session: StudySession) -> bool:
+    """Renew the session's lease unless a request renewed it less than ``LEASE_RENEWAL`` ago;
+    True when it did."""
+    now, seen = utcnow(), session.last_seen_at
+    if seen is not None and seen.tzinfo is None:  # SQLite gives it back without its zone
+        seen = seen.replace(tzinfo=timezone.utc)
+    if seen is not None and timedelta(0) <= now - seen < LEASE_RENEWAL:
+        return False
+    session.last_seen_at = now
+    return True
+
+
 def _trial(db: Session, session: StudySession, index: int) -> Trial | None:
     return db.scalar(
         select(Trial).where(Trial.session_id == session.id, Trial.trial_index == index)
@@ -287,12 +305,14 @@ def get_session_view(
         session = _load(db, session_id, lock=False)
         runtime = catalog.runtime_for(db, session.config_hash)
         if seen and session.status == "active":
-            if hasattr(runtime.adapter, "advance"):  # the timeline may move: lock, and read again
+            timed = hasattr(runtime.adapter, "advance")
+            if timed:  # the timeline may move: lock, and read again
                 session = db.get(StudySession, session_id, with_for_update=True, populate_existing=True)
                 assert session is not None
                 _advance_timeline(db, session, runtime)
-            session.last_seen_at = utcnow()
-            db.commit()
+            renewed = _renew_lease(session)
+            if timed or renewed:
+                db.commit()
         return session_view(db, session, runtime)
     finally:
         db.rollback()
@@ -354,7 +374,7 @@ def _open(db: Session, catalog: StudyCatalog, session_id: str):  # type: ignore[
     """Lock a session for a change, renew its lease, and return it with its runtime and a factory
     of Conflict errors that carry the participant's current view."""
     session = _load(db, session_id, lock=True)
-    session.last_seen_at = utcnow()
+    _renew_lease(session)
     runtime = catalog.runtime_for(db, session.config_hash)
 
     def conflict(message: str) -> Conflict:
@@ -441,8 +461,13 @@ def apply_event(db: Session, catalog: StudyCatalog, session_id: str, event: Task
     store_play(db, trial, play)
     if done:
         _finish_trial(db, session, runtime, trial, play)
+        _commit_or_conflict(db, catalog, session_id, f"step {event.step_index} was already applied")
+        return {**get_session_view(db, catalog, session_id), **reply}
+    # The trial goes on: the reply is the trial alone (services/session_view.trial_reply), built
+    # in this transaction from what is in hand (a refused commit answers with a conflict instead).
+    answer = {**trial_reply(session, runtime, trial, play), **reply}
     _commit_or_conflict(db, catalog, session_id, f"step {event.step_index} was already applied")
-    return {**get_session_view(db, catalog, session_id), **reply}
+    return answer
 
 
 def submit_page(

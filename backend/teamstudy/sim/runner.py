@@ -20,6 +20,7 @@ from tqdm import tqdm
 from teamstudy.sim.form_answers import BEHAVIOURS, answer_form, fill_required, quiz_answer_key
 from teamstudy.core.clock import VirtualClock, use_clock
 from teamstudy.services.participants import is_timed, participant_for
+from teamstudy.services.session_view import merge_reply
 from teamstudy.study.loader import load_study
 
 __all__ = ["SimulationRefused", "SimulationSummary", "in_process_server", "play_session", "simulate"]
@@ -137,7 +138,8 @@ def play_session(
     refreshed = behaviour != "refresh"
 
     def send(event: dict[str, Any]) -> dict[str, Any]:
-        return _post(client, f"/api/sessions/{sid}/events", event)
+        # A reply that leaves the trial running carries the trial alone: merged into the view.
+        return merge_reply(view, _post(client, f"/api/sessions/{sid}/events", event))
 
     def reload() -> dict[str, Any]:
         return client.get(f"/api/sessions/{sid}").json()

@@ -43,6 +43,11 @@ async function request(method, url, body, { retries = 4 } = {}) {
 const event = (sid, type, stepIndex, fields = {}) =>
   request("POST", `/api/sessions/${sid}/events`, { type, step_index: stepIndex, ...fields });
 
+// The reply to an event that leaves its trial running carries the trial alone ("scope": "trial"):
+// it updates the view the page holds. Any other reply (a trial that ended, a 409's state) is a
+// whole view.
+export const applyReply = (view, reply) => (reply && reply.scope === "trial" ? { ...view, ...reply } : reply);
+
 export const api = {
   session: (sid) => request("GET", `/api/sessions/${sid}`),
   startTrial: (sid, index) => request("POST", `/api/sessions/${sid}/trials/${index}/start`),

@@ -10,7 +10,7 @@
 // placed while a request is under way waits its turn (each piece is an event, so that a reloaded
 // page redraws the pieces already placed). A piece whose answer was lost is sent again (api.js) and
 // refused as sent twice: the refusal's state counts it, so it is taken as placed and the queue goes on.
-import { api } from "../api.js";
+import { api, applyReply } from "../api.js";
 import { fail, hideOverlay, partOver, setPhase, showOverlay, showTeammate } from "../page.js";
 import { placeRobot } from "./robot.js";
 import { buildBags, buildPieces, buildStructures, swatch } from "./workspace.js";
@@ -292,7 +292,7 @@ async function send(type, fields, { queued = false } = {}) {
   els.feedback.textContent = "";
   const seq = ++sent;
   try {
-    const next = await api.event(sid, type, view.trial.step_index, fields);
+    const next = applyReply(view, await api.event(sid, type, view.trial.step_index, fields));
     inFlight = false;
     taker(seq)(next);
   } catch (err) {

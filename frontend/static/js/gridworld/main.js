@@ -1,5 +1,5 @@
 // The navigation task page: shows the server's state, sends the participant's chosen move.
-import { api } from "../api.js";
+import { api, applyReply } from "../api.js";
 import { fail, hideOverlay, isKeyboardUser, partOver, setPhase, showError, showOverlay, showTeammate } from "../page.js";
 import { Cursor, keyIntent } from "./keyboard.js";
 import { drawSwatch, GridRenderer } from "./render.js";
@@ -161,7 +161,7 @@ async function send(request, turnText = "Sending your move…") {
   els.turn.textContent = turnText;
   renderer.draw({ ...frame(view), moves: [], cursor: null });
   try {
-    const next = await request();
+    const next = applyReply(view, await request());
     pending(false);
     view = { ...view, trial: view.trial && { ...view.trial, goal: next.trial ? next.trial.goal : view.trial.goal } };
     await play(next.events || []); // still busy: nothing may be sent while the reply plays

@@ -7,7 +7,7 @@
 // As on the assembly page: a view is taken only if its request was sent after the request of the
 // view shown (a poll and an event that cross must not undo the event), and the participant's
 // requests go one at a time, in order (a part ticked while a request is under way waits its turn).
-import { api } from "../api.js";
+import { api, applyReply } from "../api.js";
 import { draggable } from "../assembly/workspace.js";
 import { fail, hideOverlay, partOver, setPhase, showError, showOverlay, showTeammate } from "../page.js";
 import { buildAllocation } from "./allocation.js";
@@ -233,7 +233,7 @@ function send(type, fields) {
   chain = chain.then(async () => {
     const seq = ++sent;
     try {
-      const next = await api.event(sid, type, view.trial.step_index, fields);
+      const next = applyReply(view, await api.event(sid, type, view.trial.step_index, fields));
       pending -= 1;
       taker(seq)(next);
     } catch (err) {

@@ -7,7 +7,7 @@
 // animated), the drop at pointer-up with the hold the page measured (held_ms). The reply is shown
 // once it is in and the animations are over; the robot's animation is cut short when the reply
 // comes, so the participant never waits for the robot.
-import { api } from "../api.js";
+import { api, applyReply } from "../api.js";
 import { fail, hideOverlay, notice, partOver, setPhase as markPhase, showOverlay, showTeammate } from "../page.js";
 import { textOn } from "./contrast.js";
 import { areaAt, areaOf, blockWidth, landing, makeLayout, slot, stackSlot } from "./layout.js";
@@ -343,7 +343,7 @@ async function finishStep(s, to, extra, { hurry = true, why = null } = {}) {
       if (hurry && s.robot) s.robot.hurry(0.15);
       if (s.own) s.own.hurry(0.08);
     }, () => undefined);
-    next = await reply;
+    next = applyReply(view, await reply);
     await s.robotDone;
     if (s.own) await s.own.done;
   } catch (err) {
