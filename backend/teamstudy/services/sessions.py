@@ -9,11 +9,13 @@ applied twice.
 from __future__ import annotations
 
 import secrets
+from collections.abc import Iterator
+from contextlib import contextmanager
 from datetime import timedelta, timezone
 from typing import Any
 
 import numpy as np
-from sqlalchemy import select
+from sqlalchemy import and_, select
 from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session
 
@@ -362,25 +364,39 @@ def _record_if_completed(db: Session, session: StudySession) -> None:
         record_exclusions(db, session)
 
 
-def _commit_or_conflict(db: Session, catalog: StudyCatalog, session_id: str, message: str) -> None:
+@contextmanager
+def _stored_once(db: Session, catalog: StudyCatalog, session_id: str, message: str) -> Iterator[None]:
+    """A change that adds rows the database keeps once (a step, a page's answers): should a row be
+    there already (the session lock makes this a backstop), nothing is stored and the participant
+    gets a conflict with the current view."""
     try:
-        db.commit()
+        yield
     except IntegrityError:
         db.rollback()
         raise Conflict(message, get_session_view(db, catalog, session_id)) from None
 
 
 def _open(db: Session, catalog: StudyCatalog, session_id: str):  # type: ignore[no-untyped-def]
-    """Lock a session for a change, renew its lease, and return it with its runtime and a factory
-    of Conflict errors that carry the participant's current view."""
-    session = _load(db, session_id, lock=True)
+    """Lock a session for a change, renew its lease, and return it with its current trial (None
+    past the last), its runtime and a factory of Conflict errors that carry the participant's
+    current view. One statement: the session row, locked, joined with its current trial's."""
+    row = db.execute(
+        select(StudySession, Trial)
+        .outerjoin(Trial, and_(Trial.session_id == StudySession.id,
+                               Trial.trial_index == StudySession.current_trial))
+        .where(StudySession.id == session_id)
+        .with_for_update(of=StudySession)
+    ).first()
+    if row is None:
+        raise NotFound(f"no session {session_id!r}")
+    session, trial = row
     _renew_lease(session)
     runtime = catalog.runtime_for(db, session.config_hash)
 
     def conflict(message: str) -> Conflict:
         return Conflict(message, session_view(db, session, runtime))
 
-    return session, runtime, conflict
+    return session, trial, runtime, conflict
 
 
 def start_trial(db: Session, catalog: StudyCatalog, session_id: str, trial_index: int) -> dict[str, Any]:
@@ -388,14 +404,13 @@ def start_trial(db: Session, catalog: StudyCatalog, session_id: str, trial_index
 
     Idempotent: starting the trial that is already running returns the current state.
     """
-    session, runtime, conflict = _open(db, catalog, session_id)
+    session, trial, runtime, conflict = _open(db, catalog, session_id)
     if session.status != "active":
         raise conflict("this session is over")
     if session.pages[session.page_index]["kind"] != "trials":
         raise conflict("finish the current page first")
     if trial_index != session.current_trial:
         raise conflict(f"trial {trial_index} cannot start now: the current trial is {session.current_trial}")
-    trial = _trial(db, session, trial_index)
     assert trial is not None
     if trial.status != "pending":
         db.rollback()
@@ -405,16 +420,19 @@ def start_trial(db: Session, catalog: StudyCatalog, session_id: str, trial_index
     trial.started_at = utcnow()
     play = play_of(db, session, trial)
     done, events = runtime.adapter_for(trial.condition).begin(play)
-    store_play(db, trial, play)
-    if done:
-        _finish_trial(db, session, runtime, trial, play)
-    _commit_or_conflict(db, catalog, session_id, "this trial was started by another request")
-    return {**get_session_view(db, catalog, session_id), "events": events}
+    with _stored_once(db, catalog, session_id, "this trial was started by another request"):
+        store_play(db, trial, play)
+        if done:
+            _finish_trial(db, session, runtime, trial, play)
+        # The view is read in this transaction: one transaction per request.
+        view = session_view(db, session, runtime)
+        db.commit()
+    return {**view, "events": events}
 
 
 def _active_trial(db: Session, catalog: StudyCatalog, session_id: str):  # type: ignore[no-untyped-def]
     """Lock the session and return it with its runtime, its running trial and a conflict factory."""
-    session, runtime, conflict = _open(db, catalog, session_id)
+    session, trial, runtime, conflict = _open(db, catalog, session_id)
     if session.status != "active":
         raise conflict("this session is over")
     if hasattr(runtime.adapter, "advance"):
@@ -424,7 +442,7 @@ def _active_trial(db: Session, catalog: StudyCatalog, session_id: str):  # type:
         db.commit()
         session = db.get(StudySession, session_id, with_for_update=True, populate_existing=True)
         assert session is not None
-    trial = _trial(db, session, session.current_trial)
+        trial = _trial(db, session, session.current_trial)
     if trial is None or session.pages[session.page_index]["kind"] != "trials":
         raise conflict("no trial is running: finish the current page first")
     if trial.status != "active":
@@ -458,24 +476,27 @@ def apply_event(db: Session, catalog: StudyCatalog, session_id: str, event: Task
         raise conflict(str(exc)) from None
     except EventInvalid as exc:
         raise InvalidRequest(str(exc), session_view(db, session, runtime)) from None
-    store_play(db, trial, play)
-    if done:
-        _finish_trial(db, session, runtime, trial, play)
-        _commit_or_conflict(db, catalog, session_id, f"step {event.step_index} was already applied")
-        return {**get_session_view(db, catalog, session_id), **reply}
-    # The trial goes on: the reply is the trial alone (services/session_view.trial_reply), built
-    # in this transaction from what is in hand (a refused commit answers with a conflict instead).
-    answer = {**trial_reply(session, runtime, trial, play), **reply}
-    _commit_or_conflict(db, catalog, session_id, f"step {event.step_index} was already applied")
-    return answer
+    with _stored_once(db, catalog, session_id, f"step {event.step_index} was already applied"):
+        store_play(db, trial, play)
+        if done:
+            _finish_trial(db, session, runtime, trial, play)
+            answer = session_view(db, session, runtime)
+        else:
+            # The trial goes on: the reply is the trial alone (session_view.trial_reply), from
+            # what is in hand.
+            answer = trial_reply(session, runtime, trial, play)
+        db.commit()
+    return {**answer, **reply}
 
 
 def submit_page(
     db: Session, catalog: StudyCatalog, session_id: str, page_index: int, answers: dict[str, str]
 ) -> dict[str, Any]:
     """A consent, instructions, questionnaire, post-test, post-study or demographics page, submitted."""
-    session, runtime, conflict = _open(db, catalog, session_id)
-    flow.record_answers(db, session, runtime.config_for_cell(session.cell), page_index, answers, conflict)
-    _record_if_completed(db, session)
-    _commit_or_conflict(db, catalog, session_id, f"page {page_index} was already submitted")
-    return get_session_view(db, catalog, session_id)
+    session, _, runtime, conflict = _open(db, catalog, session_id)
+    with _stored_once(db, catalog, session_id, f"page {page_index} was already submitted"):
+        flow.record_answers(db, session, runtime.config_for_cell(session.cell), page_index, answers, conflict)
+        _record_if_completed(db, session)
+        view = session_view(db, session, runtime)
+        db.commit()
+    return view

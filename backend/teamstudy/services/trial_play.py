@@ -9,10 +9,10 @@ from __future__ import annotations
 from typing import Annotated, Any, Union
 
 from pydantic import Discriminator, Tag
-from sqlalchemy import select
+from sqlalchemy import insert, select
 from sqlalchemy.orm import Session
 
-from teamstudy.core.clock import now_ms
+from teamstudy.core.clock import now_ms, utcnow
 from teamstudy.db.models import Prediction, Step, StudySession, Trial
 from teamstudy.tasks.play import PlayedStep, TrialPlay
 from teamstudy.tasks.registry import event_models
@@ -66,20 +66,28 @@ def play_of(db: Session, session: StudySession, trial: Trial) -> TrialPlay:
 
 
 def store_play(db: Session, trial: Trial, play: TrialPlay) -> None:
-    """Write back the trial's state and add the rows the adapter appended (then clears them)."""
+    """Write back the trial's state and insert the rows the adapter appended (then clears them).
+
+    The rows go in at once, as one INSERT per table (SQLAlchemy Core: no objects to track, no ids
+    to fetch back); a row the database already holds raises IntegrityError here. The trial's own
+    changes are flushed with the transaction, as one UPDATE.
+    """
     trial.task_state = play.state
     trial.next_step = play.next_step
     trial.belief = play.belief
     t_ms = now_ms() - (trial.started_ms or 0)
-    for s in play.steps:
-        db.add(Step(session_id=trial.session_id, trial_index=trial.trial_index, step_index=s.step_index,
-                    actor=s.actor, state_before=s.before, action=s.action, state_after=s.after,
-                    reward=s.reward, t_ms=t_ms if s.t_ms is None else s.t_ms, decision=s.decision,
-                    details=s.details))
-    for p in play.predictions:
-        db.add(Prediction(session_id=trial.session_id, trial_index=trial.trial_index,
-                          step_index=p.step_index, robot_move=p.robot_move, goal=p.goal,
-                          confidence=p.confidence, correct=p.correct, t_ms=t_ms))
+    if play.steps:
+        created = utcnow()
+        db.execute(insert(Step.__table__), [
+            {"session_id": trial.session_id, "trial_index": trial.trial_index, "step_index": s.step_index,
+             "actor": s.actor, "state_before": s.before, "action": s.action, "state_after": s.after,
+             "reward": s.reward, "t_ms": t_ms if s.t_ms is None else s.t_ms, "decision": s.decision,
+             "details": s.details, "created_at": created} for s in play.steps])
+    if play.predictions:
+        db.execute(insert(Prediction.__table__), [
+            {"session_id": trial.session_id, "trial_index": trial.trial_index, "step_index": p.step_index,
+             "robot_move": p.robot_move, "goal": p.goal, "confidence": p.confidence, "correct": p.correct,
+             "t_ms": t_ms} for p in play.predictions])
     play.steps.clear()
     play.predictions.clear()
 
