@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import logging
 import re
+from functools import lru_cache
 from urllib.parse import unquote, unquote_plus
 
 from teamstudy.core.worker_identity import PLATFORMS, normalized_id, platform_of_worker_param, worker_key
@@ -42,11 +43,14 @@ def _as_exported(name: str, value: str) -> str:
         return value
 
 
+@lru_cache(maxsize=4096)
 def scrub_target(target: str, key: bytes) -> str:
     """``target`` (path and query, as sent) with recruitment values and UUIDs as pseudonyms.
 
     Values are hashed as the app reads them (percent-decoded; UUIDs in lower case), so the
-    pseudonym does not depend on how a client chose to encode the id.
+    pseudonym does not depend on how a client chose to encode the id. Remembered for the most
+    recent targets: a participant's page sends the same one (``/api/sessions/<id>/events``) with
+    every move, and the log line should cost next to nothing.
     """
     path, sep, query = target.partition("?")
     segments = []

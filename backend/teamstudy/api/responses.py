@@ -10,9 +10,24 @@ from __future__ import annotations
 
 from typing import Any
 
+import pydantic_core
+from fastapi.responses import JSONResponse
 from pydantic import BaseModel, Field
 
-__all__ = ["ErrorBody", "api_errors", "html_page", "page_errors", "redirect", "zip_file"]
+__all__ = ["ErrorBody", "FastJSONResponse", "api_errors", "html_page", "page_errors", "redirect", "zip_file"]
+
+
+class FastJSONResponse(JSONResponse):
+    """A reply built as a plain dict, rendered to JSON by pydantic-core (Rust) in one pass.
+
+    A route that returns its dict instead has FastAPI validate it against the return annotation
+    first (for a plain ``def`` route, in a second trip through the thread pool); the participant
+    routes build their replies themselves and return this. Infinite and NaN numbers become null,
+    as in FastAPI's own serialization.
+    """
+
+    def render(self, content: Any) -> bytes:
+        return pydantic_core.to_json(content)
 
 
 class ErrorBody(BaseModel):
