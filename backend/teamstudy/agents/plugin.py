@@ -13,6 +13,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from teamstudy.agents.explanation import ExplanationTable
 from teamstudy.tasks.params import Location, TaskParams
 
 __all__ = ["AgentParams", "AgentPlugin", "TeammateFactory"]
@@ -42,3 +43,6 @@ class AgentPlugin:
     build: TeammateFactory
     #: Rules tying a condition to this agent (TASC needs ``weights``), given the condition as a mapping.
     condition_problems: Callable[[Mapping[str, Any]], list[tuple[Location, str]]] = lambda condition: []
+    #: A robot step's stored (decision, details) as tables for the researcher's replay
+    #: (agents/explanation.py); None: one table of the decision's keys and values.
+    explain: Callable[[Mapping[str, Any], Mapping[str, Any] | None], list[ExplanationTable]] | None = None

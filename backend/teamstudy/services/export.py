@@ -48,7 +48,7 @@ from teamstudy.tasks.registry import PLUGINS
 __all__ = [
     "DECODED_COLUMNS", "ENTRY_COLUMNS", "ExportSummary", "LEVEL_COLUMN", "PAYMENT_COLUMNS", "PARTICIPANT_COLUMNS",
     "SECTION_COLUMN", "STEP_COLUMNS", "SURVEY_COLUMNS", "TRIAL_COLUMNS", "TRIAL_MEASURES", "export_all",
-    "export_zip", "neutralize", "participant_columns", "pseudonym", "survey_columns",
+    "export_zip", "iso_utc", "neutralize", "participant_columns", "pseudonym", "survey_columns",
 ]
 
 PARTICIPANT_COLUMNS = [
@@ -204,6 +204,12 @@ def _iso(value: datetime | None) -> str:
     if value.tzinfo is None:
         value = value.replace(tzinfo=timezone.utc)
     return value.astimezone(timezone.utc).isoformat(timespec="milliseconds")
+
+
+def iso_utc(value: datetime | None) -> str:
+    """A stored time as the export writes it: UTC with its offset, to the millisecond; ``""``
+    for None (the researcher's participant page shows times the same way)."""
+    return _iso(value)
 
 
 class _Writer:

@@ -21,7 +21,8 @@ A plug-in holds:
 - ``snapshot_extras``: what the configuration snapshot keeps beside the study (under
   ``compiled``), computed from the task's parameters (e.g. a compiled plan), so that the export
   alone is enough to check the data against it;
-- ``extra_exports``: files of its own in the export, each filled from every trial's steps.
+- ``extra_exports``: files of its own in the export, each filled from every trial's steps;
+- ``replay_frame``: (optional) one step's board as SVG, for the researcher's replay.
 """
 
 from __future__ import annotations
@@ -36,6 +37,7 @@ import numpy as np
 from teamstudy.tasks.analysis_spec import TaskAnalysis
 from teamstudy.tasks.params import Location
 from teamstudy.tasks.play import PlayAdapter, PlaySetup, TaskEvent
+from teamstudy.tasks.replay import ReplayFrame
 
 __all__ = ["ExportFile", "PlayableTask", "SimulatedParticipant", "TaskPlugin"]
 
@@ -110,6 +112,9 @@ class TaskPlugin:
     extra_exports: tuple[ExportFile, ...] = ()
     #: What ``teamstudy analyze`` analyses and plots of its trials (tasks/analysis_spec.py).
     analysis: TaskAnalysis = field(default_factory=TaskAnalysis)
+    #: Draws one step's board as a small SVG document (tasks/replay.py), for the researcher's
+    #: replay; None: the replay shows the step as text only.
+    replay_frame: Callable[[ReplayFrame], str] | None = None
 
     @property
     def event_types(self) -> tuple[str, ...]:

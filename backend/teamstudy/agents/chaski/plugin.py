@@ -9,6 +9,7 @@ from typing import Any, Literal
 from pydantic import Field
 
 from teamstudy.agents.chaski.teammate import ChaskiTeammate
+from teamstudy.agents.chaski.explanation import explain_chaski
 from teamstudy.agents.plugin import AgentParams, AgentPlugin
 
 __all__ = ["PLUGIN", "ChaskiConfig"]
@@ -29,4 +30,5 @@ def build_chaski(task: Any, config: AgentParams, conditions: Mapping[str, Mappin
     return {name: ChaskiTeammate(config.search_budget) for name in conditions}
 
 
-PLUGIN = AgentPlugin(agent_type="chaski", config_model=ChaskiConfig, build=build_chaski)
+PLUGIN = AgentPlugin(agent_type="chaski", config_model=ChaskiConfig, build=build_chaski,
+                     explain=explain_chaski)

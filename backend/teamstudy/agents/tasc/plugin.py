@@ -9,6 +9,7 @@ from typing import Any, Protocol
 
 import numpy as np
 
+from teamstudy.agents.tasc.explanation import explain_tasc
 from teamstudy.agents.plugin import AgentParams, AgentPlugin
 from teamstudy.agents.tasc.agent import TascAgent, TascDomain, Weights
 from teamstudy.agents.tasc.config import TascConfig
@@ -51,4 +52,4 @@ def _condition_problems(condition: Mapping[str, Any]) -> list[tuple[Location, st
 
 
 PLUGIN = AgentPlugin(agent_type="tasc", config_model=TascConfig, build=build_tasc,
-                     condition_problems=_condition_problems)
+                     condition_problems=_condition_problems, explain=explain_tasc)

@@ -9,6 +9,7 @@ from typing import Any, Literal
 
 from pydantic import Field
 
+from teamstudy.agents.tercio.explanation import explain_tercio
 from teamstudy.agents.plugin import AgentParams, AgentPlugin
 from teamstudy.agents.tercio.co_leader import TercioCoLeader
 
@@ -38,4 +39,5 @@ def build_tercio(task: Any, config: AgentParams, conditions: Mapping[str, Mappin
     return {name: TercioCoLeader(config.authority, config.iterations, config.node_limit) for name in conditions}
 
 
-PLUGIN = AgentPlugin(agent_type="tercio", config_model=TercioConfig, build=build_tercio)
+PLUGIN = AgentPlugin(agent_type="tercio", config_model=TercioConfig, build=build_tercio,
+                     explain=explain_tercio)

@@ -14,6 +14,7 @@ from teamstudy.tasks.assembly.plan import compile_plan, equal_partners_plan, pla
 from teamstudy.tasks.assembly.task import AssemblyTask
 from teamstudy.tasks.analysis_spec import GanttSource, Measure, TaskAnalysis
 from teamstudy.tasks.plugin import TaskPlugin
+from teamstudy.tasks.assembly.replay_frame import assembly_frame
 
 __all__ = ["PLUGIN"]
 
@@ -50,4 +51,5 @@ PLUGIN = TaskPlugin(
         gantt=GanttSource("activities.csv", agent="agent", activity="activity", begin="begin_t_ms",
                           end="end_t_ms", to_seconds=0.001),
     ),
+    replay_frame=assembly_frame,
 )

@@ -14,6 +14,7 @@ from teamstudy.tasks.gridworld.task import GridworldTask
 from teamstudy.tasks.params import Location
 from teamstudy.tasks.analysis_spec import Measure, TaskAnalysis
 from teamstudy.tasks.plugin import TaskPlugin
+from teamstudy.tasks.gridworld.replay_frame import grid_frame
 
 __all__ = ["PLUGIN"]
 
@@ -61,4 +62,5 @@ PLUGIN = TaskPlugin(
                   Measure("confidence_changes", "Confidence changes")),
         paths=True,
     ),
+    replay_frame=grid_frame,
 )

@@ -13,6 +13,7 @@ from teamstudy.tasks.kitting.play import KittingPlay
 from teamstudy.tasks.kitting.task import KittingTask
 from teamstudy.tasks.analysis_spec import CountContrast, GanttSource, Measure, ShareReference, TaskAnalysis
 from teamstudy.tasks.plugin import TaskPlugin
+from teamstudy.tasks.kitting.replay_frame import kitting_frame
 
 __all__ = ["COLUMNS", "PLUGIN"]
 
@@ -47,4 +48,5 @@ PLUGIN = TaskPlugin(
         gantt=GanttSource("subtasks.csv", agent="agent", activity="subtask", begin="begin_s", end="end_s",
                           to_seconds=1.0),
     ),
+    replay_frame=kitting_frame,
 )

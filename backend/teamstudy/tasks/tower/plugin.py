@@ -9,6 +9,7 @@ from typing import Any
 from teamstudy.tasks.params import Location
 from teamstudy.tasks.analysis_spec import Measure, TaskAnalysis
 from teamstudy.tasks.plugin import TaskPlugin
+from teamstudy.tasks.tower.replay_frame import tower_frame
 from teamstudy.tasks.tower.events import DropEvent, PressEvent
 from teamstudy.tasks.tower.participant import TowerHuman
 from teamstudy.tasks.tower.play import TowerPlay
@@ -46,4 +47,5 @@ PLUGIN = TaskPlugin(
                   Measure("robot_moves", "Robot actions"), Measure("exhaustion_pct", "Exhaustion (%)")),
         meter="exhaustion_after", meter_label="Exhaustion (%)",
     ),
+    replay_frame=tower_frame,
 )

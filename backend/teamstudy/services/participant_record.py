@@ -1,0 +1,217 @@
+"""Everything the researcher's page of one participant shows, read from the stored rows.
+
+Who (platform, and the recruitment ids pseudonymized as the export does: services/export.py,
+``pseudonym``, keyed by the server's pseudonym key), when (UTC timestamps with their offset, as the
+export writes them), where they are (each page of their plan, done, current or ahead, and where
+they are now in words: "practice 1 of 1", "part 2, trial 3 of 3", "questionnaire after part 2",
+"completed"), their answers (with the scale point's label), their exclusion flags (the verdict
+stored when they completed, or recomputed as the export does), the payments sent for them, and
+every trial step by step (services/replay.py).
+
+The record is read-only: loading it changes nothing.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+from sqlalchemy import select
+from sqlalchemy.orm import Session
+
+from teamstudy.core.worker_identity import worker_key
+from teamstudy.db.models import Payment, StudySession
+from teamstudy.services.errors import NotFound
+from teamstudy.services.export import iso_utc, pseudonym
+from teamstudy.services.records import load_records
+from teamstudy.services.replay import TrialReplay, trial_replays
+from teamstudy.study.answer_labels import decode_answer
+from teamstudy.study.assignment import level_of
+from teamstudy.study.level_view import level_config
+from teamstudy.study.schema import StudyConfig
+
+__all__ = ["Answer", "PageDone", "ParticipantRecord", "page_words", "participant_record"]
+
+#: The entry parameters that are recruitment ids (pseudonymized), with the name the page gives them.
+RECRUITMENT_IDS = (("assignmentId", "MTurk assignment"), ("hitId", "MTurk HIT"),
+                   ("STUDY_ID", "Prolific study"), ("SESSION_ID", "Prolific session"))
+
+
+@dataclass(frozen=True)
+class PageDone:
+    """One page of the session's plan: its number (from 1), what it is in words, and ``state``:
+    ``done``, ``current`` or ``ahead``."""
+
+    number: int
+    words: str
+    state: str
+
+
+@dataclass(frozen=True)
+class Answer:
+    """One stored answer: the page (kind, and its words), the condition it is about, the item's
+    id and wording, the stored value, the label of that value (a scale point's, a gender's, a
+    preference's condition), the free text, and when it was stored."""
+
+    page: str
+    page_words: str
+    condition: str
+    item_id: str
+    item_text: str
+    value: int | None
+    label: str
+    text: str
+    at: str
+
+
+@dataclass(frozen=True)
+class ParticipantRecord:
+    """The participant page's content (see the module docstring)."""
+
+    session_id: str
+    study_id: str
+    study_title: str
+    participant: str
+    platform: str
+    recruitment_ids: list[tuple[str, str]]
+    simulated: bool
+    status: str
+    cell: str
+    condition_order: list[str]
+    created_at: str
+    last_seen_at: str
+    finished_at: str
+    completion_code: str
+    where: str
+    pages: list[PageDone]
+    answers: list[Answer]
+    included: bool | None
+    exclusion_reasons: list[str]
+    verdict_stored: bool
+    payments: list[dict[str, Any]]
+    trials: list[TrialReplay]
+
+    @property
+    def steps(self) -> int:
+        return sum(len(t.steps) for t in self.trials)
+
+
+def _part(order: list[str], condition: str | None) -> str:
+    """``part 2`` for the second condition played (``part 2 of 3`` reads badly in a heading)."""
+    return f"part {order.index(condition) + 1}" if condition in order else str(condition or "")
+
+
+def page_words(page: dict[str, Any], order: list[str], current_trial: int | None = None) -> str:
+    """A page of a session's plan in words.
+
+    Parameters
+    ----------
+    page : the stored page (``kind`` and its keys: ``condition``, ``trials``, ``position``, ...).
+    order : the conditions in the order the session plays them.
+    current_trial : the session's current trial when this is its current page (the trial's place
+        in the block is named), else None.
+
+    Returns
+    -------
+    str
+        E.g. ``practice 1 of 1``, ``part 2, trial 3 of 3``, ``questionnaire after part 1``.
+    """
+    kind = page.get("kind", "")
+    if kind == "trials":
+        trials = list(page.get("trials", []))
+        k = trials.index(current_trial) + 1 if current_trial in trials else None
+        if page.get("practice"):
+            return f"practice {k} of {len(trials)}" if k else f"practice ({len(trials)} trial{'s' * (len(trials) != 1)})"
+        where = _part(order, page.get("condition"))
+        return f"{where}, trial {k} of {len(trials)}" if k else f"{where}: {len(trials)} trial{'s' * (len(trials) != 1)}"
+    if kind == "questionnaire":
+        return f"questionnaire after part {page.get('position', '?')}"
+    if kind == "new_teammate":
+        return f"a new robot, before part {page.get('position', '?')}"
+    if kind == "practice_over":
+        return f"practice over, before {_part(order, page.get('condition'))}"
+    if kind == "post_test":
+        return f"post-test questions: {page.get('section', '')}"
+    return {"post_study": "preference question", "quiz": "comprehension quiz",
+            "complete": "completion page"}.get(kind, kind.replace("_", " "))
+
+
+def _answers(config: StudyConfig, s: StudySession, responses: list[Any]) -> list[Answer]:
+    read = level_config(config, level_of(s.cell)) if config.between_factor is not None else config
+    order = list(s.condition_order or [])
+    out = []
+    for r in responses:
+        form: Any = None
+        if r.page == "questionnaire":
+            form = read.questionnaire
+        elif r.page == "post_test":
+            try:
+                form = read.post_test_section(str(s.pages[r.page_index].get("section", "")))
+            except (KeyError, IndexError):
+                form = None
+        item = next((i for i in form.items if i.id == r.item_id), None) if form is not None else None
+        decoded = decode_answer(read, order, r.page, r.item_id, r.value, form if item is not None else None)
+        label = decoded.label or ""
+        if decoded.condition:
+            label = f"{label} ({decoded.condition})" if label else decoded.condition
+        page = s.pages[r.page_index] if 0 <= r.page_index < len(s.pages) else {"kind": r.page}
+        out.append(Answer(r.page, page_words(page, order), r.condition or "", r.item_id,
+                          item.text if item is not None else "", r.value, label, r.text or "",
+                          iso_utc(r.created_at)))
+    return out
+
+
+def participant_record(db: Session, session_id: str, *, key: bytes, study_id: str | None = None) -> ParticipantRecord:
+    """The record of session ``session_id``.
+
+    Parameters
+    ----------
+    db : the database session (read only; rolled back at the end).
+    session_id : the session's id.
+    key : the pseudonym key (Settings.pseudonym_key_bytes): the ids read as in the export.
+    study_id : when given, the session must belong to this study.
+
+    Returns
+    -------
+    ParticipantRecord
+
+    Raises
+    ------
+    NotFound
+        No such session (or not one of ``study_id``'s).
+    """
+    s = db.get(StudySession, session_id)
+    if s is None or (study_id is not None and s.study_id != study_id):
+        db.rollback()
+        raise NotFound("There is no such participant in this study.")
+    records = load_records(db, study_id=s.study_id, simulated=s.simulated, loadtest=True)
+    config = records.configs[s.config_hash]
+    order = [str(c) for c in s.condition_order or []]
+    mine = [r for r in records.responses if r.session_id == s.id]
+    trials = [t for t in records.trials if t.session_id == s.id]
+    stored = s.exclusion_reasons
+    reasons = [str(r) for r in stored] if stored is not None else records.reasons.get(s.id, [])
+    params = s.entry_params or {}
+    ids = [("worker", pseudonym(key, worker_key(s.platform, s.worker_id)))] if s.worker_id else []
+    ids += [(name, pseudonym(key, str(params[k]))) for k, name in RECRUITMENT_IDS if params.get(k)]
+    completed = s.status == "completed"
+    pages = [PageDone(k + 1, page_words(p, order, s.current_trial if k == s.page_index else None),
+                      "done" if completed or k < s.page_index else "current" if k == s.page_index else "ahead")
+             for k, p in enumerate(s.pages)]
+    where = "completed" if completed else (
+        f"{page_words(s.pages[s.page_index], order, s.current_trial)} (page {s.page_index + 1} of {len(s.pages)})"
+        + ("" if s.status == "active" else f", {s.status}"))
+    payments = [{"action": p.action, "amount": p.amount or "", "status": p.status, "platform": p.platform,
+                 "sandbox": p.sandbox, "reason": p.reason, "at": iso_utc(p.created_at)}
+                for p in db.scalars(select(Payment).where(Payment.session_id == s.id).order_by(Payment.created_at, Payment.id))]
+    record = ParticipantRecord(
+        session_id=s.id, study_id=s.study_id, study_title=config.title,
+        participant=ids[0][1] if ids else s.participant_id, platform=s.platform, recruitment_ids=ids,
+        simulated=s.simulated, status=s.status, cell=s.cell, condition_order=order,
+        created_at=iso_utc(s.created_at), last_seen_at=iso_utc(s.last_seen_at), finished_at=iso_utc(s.finished_at),
+        completion_code=s.completion_code if completed else "", where=where, pages=pages,
+        answers=_answers(config, s, mine), included=(not reasons) if completed else None,
+        exclusion_reasons=reasons if completed else [], verdict_stored=stored is not None,
+        payments=payments, trials=trial_replays(db, s, config, trials))
+    db.rollback()
+    return record
