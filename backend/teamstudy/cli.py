@@ -183,6 +183,31 @@ def cmd_export(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_replay(args: argparse.Namespace) -> int:
+    """One participant's replay as files: a self-contained HTML page and one SVG per step."""
+    from teamstudy.api.replay_file import write_replay
+    from teamstudy.db.engine import session_factory
+    from teamstudy.services.errors import NotFound
+    from teamstudy.services.participant_record import participant_record
+
+    settings = get_settings()
+    with session_factory(settings.database_url)() as db:
+        try:
+            record = participant_record(db, args.session, key=settings.pseudonym_key_bytes())
+        except NotFound:
+            print(f"teamstudy: there is no session {args.session!r} in the database (DATABASE_URL); "
+                  "the participant pages and participants.csv's session_id name them", file=sys.stderr)
+            return 2
+    try:
+        files = write_replay(record, Path(args.out))
+    except OSError as exc:
+        print(f"teamstudy: cannot write the replay to {args.out}: {exc.strerror or exc}", file=sys.stderr)
+        return 2
+    print(f"teamstudy: wrote the replay of {len(record.trials)} trials, {record.steps} steps, to {files.page} "
+          f"and {len(files.frames)} SVG frames to {files.page.parent / 'frames'}")
+    return 0
+
+
 def cmd_loadtest(args: argparse.Namespace) -> int:
     from teamstudy.sim.loadtest import NotLoopback, run_loadtest
 
@@ -388,6 +413,11 @@ def build_parser() -> argparse.ArgumentParser:
 
     add_mturk_commands(sub)
     add_prolific_commands(sub)
+
+    p = sub.add_parser("replay", help="one participant's replay: a self-contained HTML page and an SVG per step")
+    p.add_argument("session", metavar="SESSION", help="the session id (participants.csv's session_id)")
+    p.add_argument("--out", required=True, metavar="DIR", help="the folder to write index.html and frames/ into")
+    p.set_defaults(func=cmd_replay)
 
     p = sub.add_parser("loadtest", help="many paced simulated participants at once: latency, errors, lost steps")
     p.add_argument("study", help="a study YAML file (the server must serve it)")

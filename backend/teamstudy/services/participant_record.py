@@ -23,14 +23,14 @@ from teamstudy.core.worker_identity import worker_key
 from teamstudy.db.models import Payment, StudySession
 from teamstudy.services.errors import NotFound
 from teamstudy.services.export import iso_utc, pseudonym
-from teamstudy.services.records import load_records
+from teamstudy.services.records import SessionRecords, load_records
 from teamstudy.services.replay import TrialReplay, trial_replays
 from teamstudy.study.answer_labels import decode_answer
 from teamstudy.study.assignment import level_of
 from teamstudy.study.level_view import level_config
 from teamstudy.study.schema import StudyConfig
 
-__all__ = ["Answer", "PageDone", "ParticipantRecord", "page_words", "participant_record"]
+__all__ = ["Answer", "PageDone", "ParticipantRecord", "page_words", "participant_list", "participant_record"]
 
 #: The entry parameters that are recruitment ids (pseudonymized), with the name the page gives them.
 RECRUITMENT_IDS = (("assignmentId", "MTurk assignment"), ("hitId", "MTurk HIT"),
@@ -136,8 +136,8 @@ def page_words(page: dict[str, Any], order: list[str], current_trial: int | None
             "complete": "completion page"}.get(kind, kind.replace("_", " "))
 
 
-def _answers(config: StudyConfig, s: StudySession, responses: list[Any]) -> list[Answer]:
-    read = level_config(config, level_of(s.cell)) if config.between_factor is not None else config
+def _answers(read: StudyConfig, s: StudySession, responses: list[Any]) -> list[Answer]:
+    """The answers, decoded with ``read``: the configuration as the participant read it."""
     order = list(s.condition_order or [])
     out = []
     for r in responses:
@@ -159,6 +159,45 @@ def _answers(config: StudyConfig, s: StudySession, responses: list[Any]) -> list
                           item.text if item is not None else "", r.value, label, r.text or "",
                           iso_utc(r.created_at)))
     return out
+
+
+def _who(key: bytes, s: StudySession) -> str:
+    """The participant as the export names them: the pseudonym of their worker id (in its
+    platform's namespace), else the session's own participant id."""
+    return pseudonym(key, worker_key(s.platform, s.worker_id)) if s.worker_id else s.participant_id
+
+
+def _reasons(s: StudySession, records: SessionRecords) -> list[str]:
+    """A completed session's exclusion reasons: the verdict stored when it completed, or
+    recomputed as the export does for one stored before verdicts were; none while under way."""
+    if s.status != "completed":
+        return []
+    stored = s.exclusion_reasons
+    return [str(r) for r in stored] if stored is not None else list(records.reasons.get(s.id, []))
+
+
+def _where(s: StudySession, order: list[str]) -> str:
+    if s.status == "completed":
+        return "completed"
+    here = page_words(s.pages[s.page_index], order, s.current_trial)
+    return f"{here} (page {s.page_index + 1} of {len(s.pages)})" + ("" if s.status == "active" else f", {s.status}")
+
+
+def participant_list(db: Session, study_id: str, *, key: bytes, include_simulated: bool = False) -> list[dict[str, Any]]:
+    """The sessions of ``study_id``, newest first: ``session_id``, ``participant`` (pseudonymized),
+    ``cell``, ``status``, ``where`` (in words), ``simulated``, ``created_at``, ``included`` (None
+    while under way) and ``reasons`` (the exclusion reasons of a completed session)."""
+    records = load_records(db, study_id=study_id, simulated=None if include_simulated else False)
+    rows = []
+    for s in reversed(list(records.sessions.values())):
+        completed = s.status == "completed"
+        reasons = _reasons(s, records)
+        rows.append({"session_id": s.id, "participant": _who(key, s), "cell": s.cell, "status": s.status,
+                     "where": _where(s, [str(c) for c in s.condition_order or []]), "simulated": s.simulated,
+                     "created_at": iso_utc(s.created_at), "included": (not reasons) if completed else None,
+                     "reasons": reasons})
+    db.rollback()
+    return rows
 
 
 def participant_record(db: Session, session_id: str, *, key: bytes, study_id: str | None = None) -> ParticipantRecord:
@@ -185,33 +224,31 @@ def participant_record(db: Session, session_id: str, *, key: bytes, study_id: st
         db.rollback()
         raise NotFound("There is no such participant in this study.")
     records = load_records(db, study_id=s.study_id, simulated=s.simulated, loadtest=True)
-    config = records.configs[s.config_hash]
+    stored_config = records.configs[s.config_hash]
+    # The texts the participant read: their level's, in a study with a between_factor.
+    config = level_config(stored_config, level_of(s.cell)) if stored_config.between_factor is not None else stored_config
     order = [str(c) for c in s.condition_order or []]
     mine = [r for r in records.responses if r.session_id == s.id]
     trials = [t for t in records.trials if t.session_id == s.id]
-    stored = s.exclusion_reasons
-    reasons = [str(r) for r in stored] if stored is not None else records.reasons.get(s.id, [])
+    reasons = _reasons(s, records)
     params = s.entry_params or {}
-    ids = [("worker", pseudonym(key, worker_key(s.platform, s.worker_id)))] if s.worker_id else []
+    ids = [("worker", _who(key, s))] if s.worker_id else []
     ids += [(name, pseudonym(key, str(params[k]))) for k, name in RECRUITMENT_IDS if params.get(k)]
     completed = s.status == "completed"
     pages = [PageDone(k + 1, page_words(p, order, s.current_trial if k == s.page_index else None),
                       "done" if completed or k < s.page_index else "current" if k == s.page_index else "ahead")
              for k, p in enumerate(s.pages)]
-    where = "completed" if completed else (
-        f"{page_words(s.pages[s.page_index], order, s.current_trial)} (page {s.page_index + 1} of {len(s.pages)})"
-        + ("" if s.status == "active" else f", {s.status}"))
     payments = [{"action": p.action, "amount": p.amount or "", "status": p.status, "platform": p.platform,
                  "sandbox": p.sandbox, "reason": p.reason, "at": iso_utc(p.created_at)}
                 for p in db.scalars(select(Payment).where(Payment.session_id == s.id).order_by(Payment.created_at, Payment.id))]
     record = ParticipantRecord(
         session_id=s.id, study_id=s.study_id, study_title=config.title,
-        participant=ids[0][1] if ids else s.participant_id, platform=s.platform, recruitment_ids=ids,
+        participant=_who(key, s), platform=s.platform, recruitment_ids=ids,
         simulated=s.simulated, status=s.status, cell=s.cell, condition_order=order,
         created_at=iso_utc(s.created_at), last_seen_at=iso_utc(s.last_seen_at), finished_at=iso_utc(s.finished_at),
-        completion_code=s.completion_code if completed else "", where=where, pages=pages,
+        completion_code=s.completion_code if completed else "", where=_where(s, order), pages=pages,
         answers=_answers(config, s, mine), included=(not reasons) if completed else None,
-        exclusion_reasons=reasons if completed else [], verdict_stored=stored is not None,
+        exclusion_reasons=reasons, verdict_stored=s.exclusion_reasons is not None,
         payments=payments, trials=trial_replays(db, s, config, trials))
     db.rollback()
     return record

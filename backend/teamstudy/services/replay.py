@@ -51,7 +51,7 @@ class ReplayStep:
 @dataclass(frozen=True)
 class TrialReplay:
     """One trial: its index, condition (name and label), goal, whether it was practice, its
-    status and measures as stored, and its steps in order."""
+    status and scalar measures as stored, and its steps in order."""
 
     trial_index: int
     condition: str
@@ -81,7 +81,9 @@ def explanation_of(agent_type: str, decision: Mapping[str, Any] | None,
 def _measures(t: Trial) -> dict[str, Any]:
     shared = {"reward": t.reward, "path_length": t.path_length, "human_moves": t.human_moves,
               "robot_moves": t.robot_moves, "task_time_s": None if t.task_time_ms is None else t.task_time_ms / 1000}
-    return {k: v for k, v in {**shared, **(t.measures or {})}.items() if v is not None}
+    # The scalar measures only: a list (the idle intervals) is in the export, not in a summary.
+    return {k: v for k, v in {**shared, **(t.measures or {})}.items()
+            if v is not None and isinstance(v, (bool, int, float, str))}
 
 
 def trial_replays(db: Session, session: StudySession, config: StudyConfig, trials: list[Trial]) -> list[TrialReplay]:

@@ -13,6 +13,11 @@ The dashboard pauses and reopens a study (a POST, refused from another site's pa
 POST); its figures refresh in place from ``/researcher/progress``; a toggle shows or hides the
 simulated participants, and its downloads follow the toggle (real participants only by default,
 the API's download too).
+
+Each study lists its participants (``/researcher/studies/<id>/participants``), and each has a page
+(``.../participants/<session_id>``): who, when, where they are, their answers and exclusion
+flags, payments, and a step-by-step replay of every trial (services/participant_record.py); its
+stepping is ``static/js/researcher/replay.js``. An unknown or forged id is a 404 page.
 """
 
 from __future__ import annotations
@@ -39,6 +44,7 @@ from teamstudy.core.settings import Settings
 from teamstudy.services.availability import availability, set_paused
 from teamstudy.services.errors import NotFound
 from teamstudy.services.export import export_zip
+from teamstudy.services.participant_record import participant_list, participant_record
 from teamstudy.services.progress import study_progress
 
 router = APIRouter(tags=["researcher"])
@@ -276,3 +282,41 @@ def api_pause_or_reopen(_: ApiAuth, db: DbDep, catalog: CatalogDep,
 def api_download(_: ApiAuth, db: DbDep, settings: SettingsDep, study: StudyFilter = None,
                  simulated: Simulated = False) -> Response:
     return _zip(db, settings, study, simulated)
+
+
+StudyId = Annotated[str, PathParam(max_length=100)]
+
+
+@router.get("/researcher/studies/{study_id}/participants", response_class=HTMLResponse,
+            responses={**html_page("the study's participants, each linked to its page"),
+                       **redirect("not logged in: the login form"), **page_errors(404), **PAGE})
+def participants_page(request: Request, _: PageAuth, db: DbDep, catalog: CatalogDep, settings: SettingsDep,
+                      study_id: StudyId, simulated: Simulated = False) -> Response:
+    """Every session of a study (real ones, and simulated ones with ``?simulated=1``), newest
+    first, with where each is and its exclusion flags."""
+    study = catalog.studies[_known_study(catalog, study_id)]
+    rows = participant_list(db, study_id, key=settings.pseudonym_key_bytes(), include_simulated=simulated)
+    return templates.TemplateResponse(request, "researcher_participants.html", {
+        "study": study, "rows": rows, "simulated": simulated})
+
+
+@router.get("/researcher/studies/{study_id}/participants/{session_id}", response_class=HTMLResponse,
+            responses={**html_page("one participant: record, answers, exclusions and a replay of every trial"),
+                       **redirect("not logged in: the login form"), **page_errors(404), **PAGE})
+def participant_page(request: Request, _: PageAuth, db: DbDep, catalog: CatalogDep, settings: SettingsDep,
+                     study_id: StudyId, session_id: Annotated[str, PathParam(max_length=200)],
+                     trial: Annotated[int | None, Query(ge=0, le=10_000)] = None,
+                     step: Annotated[int, Query(ge=1, le=1_000_000)] = 1) -> Response:
+    """One participant's page; ``?trial=N`` replays trial N (default: the first with steps),
+    from ``?step=K`` (from 1), the step shown when the page opens (and without script)."""
+    _known_study(catalog, study_id)
+    record = participant_record(db, session_id, key=settings.pseudonym_key_bytes(), study_id=study_id)
+    with_steps = [t for t in record.trials if t.steps]
+    chosen = next((t for t in record.trials if t.trial_index == trial), None) if trial is not None else None
+    if chosen is None:
+        chosen = with_steps[0] if with_steps else (record.trials[0] if record.trials else None)
+    shown = min(step, len(chosen.steps)) if chosen is not None and chosen.steps else 1
+    return templates.TemplateResponse(request, "researcher_participant.html", {
+        "r": record, "trial": chosen, "shown": shown,
+        "base": f"/researcher/studies/{study_id}/participants/{session_id}"},
+        headers={"Cache-Control": "no-store"})
