@@ -41,7 +41,7 @@ def grid_frame(frame: ReplayFrame) -> str:
                      f'font-weight="700" text-anchor="middle" fill="#212529">{svg_text(goal["name"])}</text>')
     x, y = int(frame.state["x"]), int(frame.state["y"])
     cx, cy = _centre(x, y)
-    parts.append(f'<circle cx="{cx}" cy="{cy}" r="{CELL * 0.3}" fill="#212529" opacity="0.85"/>')
+    parts.append(f'<circle cx="{cx}" cy="{cy}" r="{CELL * 0.3:g}" fill="#212529" opacity="0.85"/>')
     after = frame.state_after
     if "x" in after and (int(after["x"]), int(after["y"])) != (x, y):
         tx, ty = _centre(int(after["x"]), int(after["y"]))
