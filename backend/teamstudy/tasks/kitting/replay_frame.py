@@ -11,8 +11,11 @@ __all__ = ["kitting_frame"]
 def kitting_frame(frame: ReplayFrame) -> str:
     """The participant's, the co-leader's and the assistant's subtask before the step, as SVG."""
     s, p = frame.state, frame.params
+    # A label that names the between_factor's placeholders ("{Co_leader}") is filled in per level
+    # on the participant's page; the replay names the role.
+    co_leader = str(p.get("co_leader_label", "Co-leader"))
     rows = [("Participant", str(s.get("subject") or "")),
-            (str(p.get("co_leader_label", "Co-leader")), str(s.get("co-leader") or "")),
+            (co_leader if "{" not in co_leader else "Co-leader", str(s.get("co-leader") or "")),
             (str(p.get("assistant_label", "Assistant")), str(s.get("assistant") or "")),
             ("Subtasks done", str(s.get("done", 0))),
             (f"Step ({frame.actor})", frame.action)]
