@@ -54,7 +54,7 @@ def tower_frame(frame: ReplayFrame) -> str:
         x0 = 3 * COLUMN + 20
         parts.append(f'<text x="{x0}" y="22" font-size="13" fill="#495057">Goal {svg_text(frame.goal)}</text>')
         for j, b in enumerate(order):
-            y = base - (j + 1) * (BLOCK_H * 0.7 + 3)
-            parts.append(_block(x0, y, int(b), blocks[b]["color"], blocks[b]["size"], None, scale=0.7))
+            goal_y = base - (j + 1) * (BLOCK_H * 0.7 + 3)
+            parts.append(_block(x0, goal_y, int(b), blocks[b]["color"], blocks[b]["size"], None, scale=0.7))
     title = f"tower before step: table {list(state.get('table', []))}; {frame.actor} {frame.action}"
     return svg_document(COLUMN * 4, height, "".join(parts), title)
