@@ -156,3 +156,17 @@ def test_the_dashboard_and_the_list_link_to_the_page(dash, played) -> None:
     assert "consent (page 1 of " in real and '<span class="muted">under way</span>' in real
     page = _page(dash, running)
     assert '<dd id="where"><strong>consent (page 1 of ' in page and "No steps stored yet." in page
+
+
+def test_a_session_stored_before_verdicts_gets_its_verdict_recomputed(dash, played, db_url) -> None:
+    """Straight-lining recomputed from the answers, as the export does, and said to be so."""
+    with session_factory(db_url)() as db:
+        s = db.get(StudySession, played)
+        s.exclusion_reasons, s.included = None, None
+        for r in db.scalars(select(Response).where(Response.session_id == played, Response.page == "questionnaire")):
+            r.value = 3
+        db.commit()
+    _log_in(dash)
+    page = _page(dash, played)
+    assert '<span class="bad">excluded</span>: straight lining' in page
+    assert "(recomputed: no verdict was stored)" in page

@@ -223,14 +223,15 @@ def participant_record(db: Session, session_id: str, *, key: bytes, study_id: st
     if s is None or (study_id is not None and s.study_id != study_id):
         db.rollback()
         raise NotFound("There is no such participant in this study.")
-    records = load_records(db, study_id=s.study_id, simulated=s.simulated, loadtest=True)
+    records = load_records(db, session_id=s.id, loadtest=True)
     stored_config = records.configs[s.config_hash]
     # The texts the participant read: their level's, in a study with a between_factor.
     config = level_config(stored_config, level_of(s.cell)) if stored_config.between_factor is not None else stored_config
     order = [str(c) for c in s.condition_order or []]
-    mine = [r for r in records.responses if r.session_id == s.id]
-    trials = [t for t in records.trials if t.session_id == s.id]
-    reasons = _reasons(s, records)
+    # A verdict recomputed (a session stored before verdicts were) looks at the study's other
+    # sessions too (a repeat worker id), as the export does: those are loaded only then.
+    recompute = s.status == "completed" and s.exclusion_reasons is None
+    reasons = _reasons(s, load_records(db, study_id=s.study_id, loadtest=True) if recompute else records)
     params = s.entry_params or {}
     ids = [("worker", _who(key, s))] if s.worker_id else []
     ids += [(name, pseudonym(key, str(params[k]))) for k, name in RECRUITMENT_IDS if params.get(k)]
@@ -247,8 +248,8 @@ def participant_record(db: Session, session_id: str, *, key: bytes, study_id: st
         simulated=s.simulated, status=s.status, cell=s.cell, condition_order=order,
         created_at=iso_utc(s.created_at), last_seen_at=iso_utc(s.last_seen_at), finished_at=iso_utc(s.finished_at),
         completion_code=s.completion_code if completed else "", where=_where(s, order), pages=pages,
-        answers=_answers(config, s, mine), included=(not reasons) if completed else None,
+        answers=_answers(config, s, records.responses), included=(not reasons) if completed else None,
         exclusion_reasons=reasons, verdict_stored=s.exclusion_reasons is not None,
-        payments=payments, trials=trial_replays(db, s, config, trials))
+        payments=payments, trials=trial_replays(db, s, config, records.trials))
     db.rollback()
     return record

@@ -41,10 +41,13 @@ class SessionRecords:
 
 
 def load_records(db: Session, *, study_id: str | None = None, simulated: bool | None = None,
-                 loadtest: bool = False) -> SessionRecords:
+                 loadtest: bool = False, session_id: str | None = None) -> SessionRecords:
     """Sessions of one study (or all), real, simulated (or both), in creation order; a load test's
-    sessions (core/loadtest_sessions.py) only with ``loadtest``."""
+    sessions (core/loadtest_sessions.py) only with ``loadtest``; only session ``session_id`` when
+    given (a participant's page)."""
     filters: list[Any] = []
+    if session_id is not None:
+        filters.append(StudySession.id == session_id)
     if not loadtest:
         filters.append(~StudySession.participant_id.startswith(LOADTEST_PREFIX, autoescape=True))
     if study_id is not None:
