@@ -106,3 +106,20 @@ def test_the_replay_on_a_phone(browser: Browser, replay_server: tuple[str, str, 
     page.screenshot(path=str(SHOTS / "replay-390x844.png"))
     page.screenshot(path=str(SHOTS / "replay-390x844-full.png"), full_page=True)
     assert errors == []
+
+
+def test_the_participant_page_passes_the_page_audit(browser: Browser, replay_server: tuple[str, str, str]) -> None:
+    """axe-core's WCAG 2.1 A/AA rules, no sideways scroll, no text too small, at every size."""
+    from tests.e2e.page_audit import PageAudit
+
+    base, _, sid = replay_server
+    page, errors = _log_in_at(browser, base, 1366, 768)
+    page.goto(f"{base}/researcher/studies/{NAV1}/participants/{sid}?trial=1&step=1#replay")
+    expect(page.locator("#stepper")).to_have_attribute("data-ready", "1")
+    SHOTS.mkdir(parents=True, exist_ok=True)
+    audit = PageAudit(SHOTS)
+    audit.check(page, NAV1, "participant")
+    page.goto(f"{base}/researcher/studies/{NAV1}/participants?simulated=1")
+    audit.check(page, NAV1, "participants")
+    assert [str(f) for f in audit.findings] == []
+    assert errors == []
