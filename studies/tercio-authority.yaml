@@ -27,6 +27,10 @@ between_factor:
     - name: human
       label: Human co-leader (experiment 2)
       wording: {co_leader: human co-leader, Co_leader: Human co-leader, robot: human co-leader, Robot: The human co-leader, human_worker: human co-leader, pr2: human co-leader, human_teammate: human assistant}
+  # Before Start a participant has no level yet: the study list, this landing page (title and
+  # instructions), the MTurk preview and the full/paused pages say "co-leader", naming neither
+  # level (either level's word would tell every arrival a condition before assignment).
+  neutral: {co_leader: co-leader, Co_leader: Co-leader}
 task:
   type: kitting-v1
   participant_knows_goal: true
@@ -150,4 +154,5 @@ notes:
   - "Manual or semi choices that leave no schedule meeting every kit's deadline are refused (422) with a plain reason; the participant chooses again (the time keeps counting as rescheduling time)."
   - "The dispatcher's network is in whole ms (bounds rounded inward by under 1 ms) so its windows are exact."
   - "The training round (16 subtasks alone) lasts about 3.5 minutes, over the 3-minute aim for a trial: every kit's fetch and build is measured once."
+  - "Before Start (the study list, the landing page, the MTurk preview, the full and paused pages, the researcher's dashboard) the title and instructions read 'co-leader' (between_factor.neutral), naming neither level; from consent on, each participant reads their level's wording."
   - "Event names begin_subtask / end_subtask (the contract's begin / end are taken by the assembly task in the one event namespace)."

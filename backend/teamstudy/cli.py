@@ -29,16 +29,14 @@ def _red(text: str) -> str:
 
 def _links(settings: Settings, host: str, port: int) -> list[str]:
     """Each study's link; with the condition override on (a pilot), one per condition as well."""
-    from teamstudy.study.level_view import level_config
+    from teamstudy.study.level_view import neutral_config
     from teamstudy.study.loader import load_studies
 
     base = f"http://{host}:{port}"
     out = []
     for study in load_studies(settings.studies_dir).values():
-        # A title with {placeholders} is shown as the first level of its between_factor reads it.
-        factor = study.between_factor
-        title = level_config(study, factor.levels[0].name).title if factor is not None else study.title
-        out.append(f"  {title}: {base}/s/{study.id}")
+        # A title with {placeholders} is shown with its between_factor's neutral wording.
+        out.append(f"  {neutral_config(study).title}: {base}/s/{study.id}")
         if settings.allow_condition_override:
             for c in study.conditions:
                 out.append(f"      condition {c.name}: {base}/s/{study.id}?condition={c.name}")

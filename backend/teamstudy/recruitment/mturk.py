@@ -14,6 +14,7 @@ from teamstudy.recruitment.errors import InsecureURL, InvalidHitRequest, MTurkEr
 from teamstudy.recruitment.payments import BonusPlan, Ledger, Outcome, open_action
 from teamstudy.recruitment.review import Decision
 from teamstudy.recruitment.roster import Submission
+from teamstudy.study.level_view import neutral_config
 from teamstudy.study.schema import Bonus, Review, StudyConfig
 
 __all__ = [
@@ -83,6 +84,9 @@ def hit_parameters(study: StudyConfig, request: HitRequest) -> dict[str, Any]:
         qualifications.append({
             "QualificationTypeId": APPROVAL_QUALIFICATION, "Comparator": "GreaterThanOrEqualTo",
             "IntegerValues": [hit.min_approval_percent], "ActionsGuarded": "DiscoverPreviewAndAccept"})
+    # A worker reads the listing before having a level: the study's neutral wording.
+    study = neutral_config(study)
+    hit = study.recruitment.hit
     description = hit.description or " ".join(study.description.split()) or study.title
     return {
         "Title": hit.title or study.title,

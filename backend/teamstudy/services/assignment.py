@@ -33,6 +33,7 @@ from teamstudy.db.models import StudySession
 from teamstudy.core.clock import utcnow
 from teamstudy.services.errors import StudyUnavailable
 from teamstudy.study.assignment import Cell, design_cells, least_filled
+from teamstudy.study.level_view import neutral_config
 from teamstudy.study.schema import StudyConfig
 
 __all__ = ["assign_cell", "cell_counts", "lock_study", "places_taken"]
@@ -103,6 +104,7 @@ def assign_cell(db: Session, study: StudyConfig, rng: np.random.Generator, *, si
         if not room:
             done, _ = places_taken(db, study, simulated=False)
             full = all(done.get(c.key, 0) >= target for c in options)
-            raise StudyUnavailable.full(study.title) if full else StudyUnavailable.held(study.title)
+            title = neutral_config(study).title  # shown before a level is assigned
+            raise StudyUnavailable.full(title) if full else StudyUnavailable.held(title)
         options = room
     return least_filled(counts, options, rng, key=lambda c: c.key)

@@ -16,6 +16,7 @@ from teamstudy.db.models import StudyState
 from teamstudy.services.assignment import places_taken
 from teamstudy.services.errors import StudyUnavailable
 from teamstudy.study.assignment import design_cells
+from teamstudy.study.level_view import neutral_config
 from teamstudy.study.schema import StudyConfig
 
 __all__ = ["STATES", "Availability", "availability", "is_paused", "refuse_if_paused", "set_paused"]
@@ -37,9 +38,10 @@ class Availability:
         return self.state == "open"
 
     def refusal(self, study: StudyConfig) -> StudyUnavailable:
-        """The error a new arrival gets (only when not ``open``)."""
+        """The error a new arrival gets (only when not ``open``): the title as shown before a
+        level is assigned (level_view.neutral_config)."""
         return {"paused": StudyUnavailable.paused, "full": StudyUnavailable.full,
-                "held": StudyUnavailable.held}[self.state](study.title)
+                "held": StudyUnavailable.held}[self.state](neutral_config(study).title)
 
 
 def is_paused(db: Session, study_id: str) -> bool:
@@ -77,4 +79,4 @@ def availability(db: Session, study: StudyConfig) -> Availability:
 def refuse_if_paused(db: Session, study: StudyConfig) -> None:
     """Raise StudyUnavailable for a new real participant of a paused study."""
     if is_paused(db, study.id):
-        raise StudyUnavailable.paused(study.title)
+        raise StudyUnavailable.paused(neutral_config(study).title)

@@ -25,6 +25,7 @@ from teamstudy.services.availability import availability
 from teamstudy.services.catalog import StudyCatalog
 from teamstudy.services.records import load_records
 from teamstudy.study.assignment import design_cells
+from teamstudy.study.level_view import neutral_config
 
 __all__ = ["study_progress"]
 
@@ -100,7 +101,8 @@ def study_progress(db: Session, catalog: StudyCatalog, *, include_simulated: boo
         ]
         state = availability(db, study)
         out.append({
-            "id": study.id, "title": study.title, "design": study.design, "state": state.state,
+            # The title as shown before assignment: the study's, not one of its levels'.
+            "id": study.id, "title": neutral_config(study).title, "design": study.design, "state": state.state,
             "paused": state.paused, "target": study.assignment.per_cell,
             "lease_minutes": study.assignment.lease_minutes, "sessions": len(sessions),
             "simulated": sum(1 for s in sessions if s.simulated), "cells": rows, "active": active_now,

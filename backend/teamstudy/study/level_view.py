@@ -6,6 +6,11 @@ items, open questions and post-study question given only to other levels. Everyt
 scores then reads this configuration (the page plan, the forms, the answers a page accepts,
 the exclusions), so that a participant cannot see, or be required to answer, what their level is
 not given. The snapshot (and its hash) is the whole study, as written.
+
+``neutral_config`` is the study as it is shown before a participant has a level (the landing
+page, the MTurk listing and preview, the study list, the "full" and "paused" pages, the
+researcher's pages, the links ``teamstudy serve`` prints): every text with the factor's
+``neutral`` wording, which names no level (schema.BetweenFactor says why).
 """
 
 from __future__ import annotations
@@ -15,10 +20,10 @@ from typing import Any
 from pydantic import BaseModel
 
 from teamstudy.study.schema import StudyConfig
-from teamstudy.study.wording import substitute
+from teamstudy.study.wording import fill_texts, substitute
 from teamstudy.tasks.params import Location
 
-__all__ = ["level_config"]
+__all__ = ["level_config", "neutral_config"]
 
 
 def _given(levels: list[str] | None, level: str) -> bool:
@@ -93,6 +98,45 @@ def level_config(config: StudyConfig, level: str | None) -> StudyConfig:
     mine = config.model_copy(update=update)
     for where, text in mine.participant_texts():
         worded = substitute(text, wording)
+        if worded != text:
+            mine = _replaced(mine, where, worded)
+    return mine
+
+
+def neutral_config(config: StudyConfig) -> StudyConfig:
+    """``config`` as it is shown before a participant has a level: the between_factor's
+    ``neutral`` wording filled into every text whose placeholders it all gives values (every
+    text shown before assignment, schema.StudyConfig.pre_assignment_texts, is one: validation
+    ensures it); a text naming a placeholder it has no value for is kept as written (such a text
+    is shown only to a participant with a level).
+
+    Parameters
+    ----------
+    config
+        A validated study.
+
+    Returns
+    -------
+    StudyConfig
+        ``config`` itself without a between_factor (its texts are shown as written) or without
+        neutral wording; else a copy along the texts that change. Not for a session: a session
+        with a level reads level_config's.
+
+    Notes
+    -----
+    O(size of the study's texts), a few microseconds a text with a placeholder; nothing is
+    validated again.
+    """
+    factor = config.between_factor
+    if factor is None or not factor.neutral:
+        return config
+    mine = config
+    seen: set[tuple[object, ...]] = set()
+    for where, text in [*config.participant_texts(), *config.pre_assignment_texts()]:
+        if where in seen:
+            continue
+        seen.add(where)
+        worded = fill_texts(text, factor.neutral)
         if worded != text:
             mine = _replaced(mine, where, worded)
     return mine

@@ -1002,14 +1002,19 @@ class Level(StrictModel):
     @field_validator("wording")
     @classmethod
     def _placeholder_names(cls, wording: dict[str, str]) -> dict[str, str]:
-        bad = [k for k in wording if re.fullmatch(PLACEHOLDER_NAME, k) is None or len(k) > MAX_NAME_LENGTH]
-        if bad:
-            raise ValueError(f"{', '.join(repr(k) for k in bad)} cannot be a placeholder's name: "
-                             "letters, digits and underscores, beginning with a letter or an underscore")
-        return wording
+        return _placeholder_names(wording)
 
 
-class BetweenFactor(StrictModel):
+def _placeholder_names(wording: dict[str, str]) -> dict[str, str]:
+    """``wording`` when each of its keys can be a placeholder's name; ValueError naming the others."""
+    bad = [k for k in wording if re.fullmatch(PLACEHOLDER_NAME, k) is None or len(k) > MAX_NAME_LENGTH]
+    if bad:
+        raise ValueError(f"{', '.join(repr(k) for k in bad)} cannot be a placeholder's name: "
+                         "letters, digits and underscores, beginning with a letter or an underscore")
+    return wording
+
+
+class BetweenFactor(OmitsDefaults):
     """A between-subjects factor crossed with the design's conditions (a mixed design when the
     conditions are within subjects): every participant gets one level, and a cell is a level with
     a condition order (or, between subjects, a level with a condition), so that 2 levels and the
@@ -1018,12 +1023,35 @@ class BetweenFactor(StrictModel):
     Tercio's team composition (robot or human co-leader) is such a factor: "a 2x3
     mixed-factorial design. Our first factor, team composition, was of a between-subjects
     design" (section 4.4).
+
+    ``neutral`` is the wording shown before a participant has a level: a level is assigned when
+    the participant presses Start, so the study list, the landing page (title, description,
+    instructions), the MTurk preview and HIT listing, the "full", "paused" and "please use a
+    computer" pages, the researcher's dashboard and the links ``teamstudy serve`` prints show
+    their texts (StudyConfig.pre_assignment_texts) with it. Filling them with one level's words
+    would tell every participant that level's condition before assignment (and the other
+    level's participants a condition they are not in), so each placeholder such a text names
+    must have a neutral value (``co_leader: co-leader`` where the levels say ``robot
+    co-leader`` and ``human co-leader``), or the study is refused at load. It is a mapping of
+    its own, not a third level, because it is never assigned, counted or exported. Left out of
+    the snapshot while empty, so that a study without it keeps its configuration hash.
     """
+
+    OMITTED_DEFAULTS: ClassVar[dict[str, Any]] = {"neutral": {}}
 
     #: The factor's name (e.g. ``co_leader``).
     name: Slug
     #: The factor's levels; every participant gets one.
     levels: list[Level] = Field(min_length=2)
+    #: The placeholder values shown before a participant has a level (the landing page, the MTurk
+    #: listing and preview, the study list, the researcher's pages): a wording that names no
+    #: level, e.g. ``{co_leader: co-leader}``. Required for every placeholder those texts use.
+    neutral: dict[str, str] = {}
+
+    @field_validator("neutral")
+    @classmethod
+    def _neutral_names(cls, neutral: dict[str, str]) -> dict[str, str]:
+        return _placeholder_names(neutral)
 
     @field_validator("levels")
     @classmethod
@@ -1111,7 +1139,7 @@ class StudyConfig(OmitsDefaults):
         return conditions
 
     @model_validator(mode="after")
-    def _parts_fit_together(self) -> StudyConfig:
+    def _parts_fit_together(self, info: ValidationInfo) -> StudyConfig:
         """Rules across sections, all checked at once, each reported at the key to change."""
         problems: list[tuple[Location, str]] = []
         if self.design == "within" and len(self.conditions) < 2:
@@ -1141,7 +1169,7 @@ class StudyConfig(OmitsDefaults):
         problems += self._teammate_problems(task.agents)
         problems += self._condition_task_problems()
         problems += self._post_test_problems()
-        problems += self._level_problems()
+        problems += self._level_problems(stored=_stored(info))
         if problems:
             raise located_problems(problems)
         return self
@@ -1151,6 +1179,7 @@ class StudyConfig(OmitsDefaults):
         texts a level's wording fills in. Robot names are not among them (a name is shown as it
         is written, and its rules are checked on it as written)."""
         texts: list[tuple[Location, str]] = [(("title",), self.title), (("debrief",), self.debrief)]
+        texts += [(("description",), self.description), (("recruitment", "payment"), self.recruitment.payment)]
         texts += [(("instructions", i), t) for i, t in enumerate(self.instructions)]
         texts += [(("conditions", k, "label"), c.label) for k, c in enumerate(self.conditions)]
         if self.consent is not None:
@@ -1171,6 +1200,46 @@ class StudyConfig(OmitsDefaults):
             texts += [(("post_study", "choices", i), t) for i, t in enumerate(self.post_study.choices or [])]
         return texts
 
+    def pre_assignment_texts(self) -> list[tuple[Location, str]]:
+        """Every text of the study file shown before a participant has a level, at its location:
+        the title (the study list, the landing page, the MTurk preview, the "full", "paused" and
+        "please use a computer" pages, the researcher's dashboard, the links ``teamstudy serve``
+        prints), the description and the instructions (the landing page), the payment (the MTurk
+        preview) and the HIT's own title, description and keywords (``recruitment.mturk``). They
+        are shown with ``between_factor.neutral`` (study/level_view.py, neutral_config); every
+        placeholder they name must have a value there."""
+        texts: list[tuple[Location, str]] = [(("title",), self.title), (("description",), self.description)]
+        texts += [(("instructions", i), t) for i, t in enumerate(self.instructions)]
+        texts.append((("recruitment", "payment"), self.recruitment.payment))
+        hit = self.recruitment.mturk
+        if hit is not None:
+            texts += [(("recruitment", "mturk", key), text) for key, text
+                      in (("title", hit.title), ("description", hit.description)) if text is not None]
+            texts += [(("recruitment", "mturk", "keywords", i), k) for i, k in enumerate(hit.keywords)]
+        return texts
+
+    def _neutral_problems(self, factor: BetweenFactor) -> list[tuple[Location, str]]:
+        """Every placeholder of a text shown before assignment has a neutral value, and every
+        neutral value is of a placeholder some level fills (another name is a typo)."""
+        filled = {name for lv in factor.levels for name in lv.wording}
+        problems: list[tuple[Location, str]] = [
+            (("between_factor", "neutral", name), f"no level fills {{{name}}}, so its neutral value is "
+             "never used (a typo?); the levels fill " + ", ".join(f"{{{n}}}" for n in sorted(filled)))
+            for name in factor.neutral if name not in filled]
+        checked = {where for where, _ in self.participant_texts()}  # their braces are checked there
+        for where, text in self.pre_assignment_texts():
+            try:
+                used = placeholders(text)
+            except WordingError as exc:
+                if where not in checked:
+                    problems.append((where, str(exc)))
+                continue
+            problems += [(where, f"the placeholder {{{name}}} is shown before a participant has a "
+                          "level (the landing page, the MTurk listing, the study list): give it a "
+                          f"neutral value, one that names no level, in between_factor.neutral "
+                          f"(e.g. neutral: {{{name}: ...}})") for name in used if name not in factor.neutral]
+        return problems
+
     def _level_uses(self) -> list[tuple[Location, list[str]]]:
         """Where the study gives a section, item or question to some levels only."""
         uses: list[tuple[Location, list[str] | None]] = []
@@ -1186,11 +1255,12 @@ class StudyConfig(OmitsDefaults):
             uses.append((("post_study",), self.post_study.levels))
         return [(where, levels) for where, levels in uses if levels is not None]
 
-    def _level_problems(self) -> list[tuple[Location, str]]:
+    def _level_problems(self, stored: bool = False) -> list[tuple[Location, str]]:
         """The between_factor's rules: ``levels:`` name known levels; every placeholder of a
-        participant's text has a value in every level; no questionnaire is left without an item
-        for a level it is given to. Without a between_factor, ``levels:`` is an error and texts
-        are shown as written (braces and all)."""
+        participant's text has a value in every level, and of a text shown before assignment a
+        neutral value (``stored``: a stored snapshot, not held to that rule); no questionnaire is
+        left without an item for a level it is given to. Without a between_factor, ``levels:`` is
+        an error and texts are shown as written (braces and all)."""
         factor = self.between_factor
         uses = self._level_uses()
         if factor is None:
@@ -1214,6 +1284,8 @@ class StudyConfig(OmitsDefaults):
                 if missing:
                     problems.append((where, f"the placeholder {{{name}}} has no value in level "
                                             f"{', '.join(missing)}"))
+        if not stored:  # a snapshot stored before ``neutral`` existed still loads
+            problems += self._neutral_problems(factor)
         q = self.questionnaire
         if q is not None:
             for name in (q.levels or names):

@@ -27,6 +27,7 @@ from teamstudy.services import flow, sessions
 from teamstudy.services.availability import availability
 from teamstudy.services.errors import Conflict, InvalidRequest, NotFound, StudyUnavailable
 from teamstudy.services.quiz import quiz_progress
+from teamstudy.study.level_view import neutral_config
 from teamstudy.study.page_plan import likert_form
 from teamstudy.study.schema import PROLIFIC_COMPLETE
 from teamstudy.study.teammates import preference_choices, teammates
@@ -85,7 +86,9 @@ def _cookie(study_id: str) -> str:
 @router.get("/", response_class=HTMLResponse,
             responses={**html_page("the studies on this server"), **page_errors()})
 def index(request: Request, catalog: CatalogDep) -> Response:
-    return templates.TemplateResponse(request, "index.html", {"studies": catalog.studies.values()})
+    # Before a participant has a level: each study as level_view.neutral_config shows it.
+    return templates.TemplateResponse(request, "index.html",
+                                      {"studies": [neutral_config(s) for s in catalog.studies.values()]})
 
 
 def _worker(params: dict[str, str]) -> tuple[str, str | None]:
@@ -114,10 +117,12 @@ def landing(request: Request, study_id: str, db: DbDep, catalog: CatalogDep,
         raise NotFound(f"There is no study called “{study_id}”. Please check the link you were given.")
     query = request.query_params
     wrong_device = device_of(request) not in study.devices
+    # Every page here is shown before the participant has a level: the neutral wording.
+    shown = neutral_config(study)
     if query.get("assignmentId") == PREVIEW:
         state = availability(db, study)
         db.rollback()
-        return templates.TemplateResponse(request, "preview.html", {"study": study, "wrong_device": wrong_device,
+        return templates.TemplateResponse(request, "preview.html", {"study": shown, "wrong_device": wrong_device,
                                                                     "unavailable": state.state if not state.takes_participants else ""})
     params = _entry_params(query, settings)
     token = _resume_token(request, study_id)
@@ -145,8 +150,8 @@ def landing(request: Request, study_id: str, db: DbDep, catalog: CatalogDep,
     if not state.takes_participants and not under_way and not piloting:
         return _unavailable(request, study, state.refusal(study))
     if wrong_device:  # before consent, and before any session exists
-        return _use_a_computer(request, study)
-    return templates.TemplateResponse(request, "landing.html", {"study": study, "params": params})
+        return _use_a_computer(request, shown)
+    return templates.TemplateResponse(request, "landing.html", {"study": shown, "params": params})
 
 
 def _unavailable(request: Request, study: Any, refusal: StudyUnavailable) -> Response:
@@ -201,7 +206,7 @@ def _start(request: Request, study_id: str, form: Any, db: Any, catalog: Any, se
                              "first, then press Start.")
     study = catalog.studies.get(study_id)
     if study is not None and device_of(request) not in study.devices:
-        return _use_a_computer(request, study, status_code=403)
+        return _use_a_computer(request, neutral_config(study), status_code=403)
     params = _entry_params(form, settings)
     platform, worker = _worker(params)
     # A refusal (TurnedAway) is rendered by the app's handler, like every service error.

@@ -17,6 +17,8 @@ between_factor:
     - name: human
       label: Human co-leader
       wording: {teammate: human co-leader, Teammate: The human co-leader, worker: human co-leader}
+  # Before Start (the landing page, the study list): words that name neither level.
+  neutral: {teammate: teammate, Teammate: Your teammate}
 task:
   type: gridworld-v1
   params:

@@ -20,6 +20,8 @@ between_factor:
     - name: human
       label: Human co-leader (experiment 2)
       wording: {pr2: human co-leader, robot: human co-leader, human_teammate: human assistant}
+  # Before Start (the landing page, the study list): a word that names neither level.
+  neutral: {robot: co-leader}
 task:
   type: gridworld-v1
   params:
