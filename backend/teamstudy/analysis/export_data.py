@@ -57,6 +57,19 @@ class StudyData:
         return [str(c["name"]) for c in self.config["conditions"]]
 
     @property
+    def title(self) -> str:
+        """The study's title as a report about all its levels shows it: with the between_factor's
+        neutral wording (schema.BetweenFactor), as written when the study has none."""
+        title = str(self.config.get("title", ""))
+        neutral = (self.config.get("between_factor") or {}).get("neutral") or {}
+        if not neutral:
+            return title
+        try:  # a study text's {name}, {{ and }} mean what they mean to str.format (study/wording.py)
+            return title.format_map(neutral)
+        except (KeyError, ValueError, IndexError, AttributeError):
+            return title
+
+    @property
     def condition_labels(self) -> dict[str, str]:
         """Each condition's label (its name when it has none)."""
         return {str(c["name"]): str(c.get("label") or c["name"]) for c in self.config["conditions"]}

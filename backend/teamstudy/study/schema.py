@@ -259,6 +259,12 @@ def _stored(info: ValidationInfo) -> bool:
     return bool(info.context and info.context.get("stored_snapshot"))
 
 
+def _read_back(info: ValidationInfo) -> bool:
+    """True while any snapshot is read back, on StudyConfig.from_snapshot's first (strict) reading
+    too: a rule that only guards what a new study shows (the neutral wording) is not applied."""
+    return bool(info.context and (info.context.get("snapshot") or info.context.get("stored_snapshot")))
+
+
 class TaskConfig(StrictModel):
     # One of the registered tasks (tasks/registry.py); ``params`` are checked by its own model.
     type: Literal[tuple(PLUGINS)]  # type: ignore[valid-type]
@@ -1043,9 +1049,13 @@ class BetweenFactor(OmitsDefaults):
     name: Slug
     #: The factor's levels; every participant gets one.
     levels: list[Level] = Field(min_length=2)
-    #: The placeholder values shown before a participant has a level (the landing page, the MTurk
-    #: listing and preview, the study list, the researcher's pages): a wording that names no
-    #: level, e.g. ``{co_leader: co-leader}``. Required for every placeholder those texts use.
+    #: The placeholder values shown before a participant has a level, which is given at Start:
+    #: the study list, the landing page (title, description, instructions), the MTurk preview and
+    #: listing (``recruitment.payment``, ``recruitment.mturk``), the full and paused pages, the
+    #: researcher's dashboard. A wording that names no level, e.g. ``{co_leader: co-leader}``:
+    #: one level's word would tell every arrival a condition before assignment. Every placeholder
+    #: those texts use needs one (else the study is refused at load); a key no level fills is a
+    #: typo. A mapping, not a third level: it is never assigned, counted or exported.
     neutral: dict[str, str] = {}
 
     @field_validator("neutral")
@@ -1073,11 +1083,13 @@ class StudyConfig(OmitsDefaults):
 
     #: The study's id: its URL (``/s/<id>``) and the ``study`` column of every file.
     id: Slug
-    #: The title participants see.
+    #: The title participants see (before Start with the between_factor's neutral wording).
     title: str
-    #: A description for the researcher.
+    #: Shown under the title on the landing page, the MTurk preview and the instructions page, and
+    #: the MTurk HIT's description unless ``recruitment.mturk.description`` is set.
     description: str = ""
-    #: The instructions page, one paragraph each.
+    #: The instructions page, one paragraph each; also listed on the landing page, before Start
+    #: (with the between_factor's neutral wording).
     instructions: list[str] = []
     #: A comprehension quiz on the page after the instructions (Quiz); it must be passed to go on.
     #: Left out of the snapshot when unset.
@@ -1169,7 +1181,7 @@ class StudyConfig(OmitsDefaults):
         problems += self._teammate_problems(task.agents)
         problems += self._condition_task_problems()
         problems += self._post_test_problems()
-        problems += self._level_problems(stored=_stored(info))
+        problems += self._level_problems(stored=_read_back(info))
         if problems:
             raise located_problems(problems)
         return self
@@ -1390,11 +1402,13 @@ class StudyConfig(OmitsDefaults):
         go on and no export could be written. So when the strict reading fails, the snapshot is
         read as the rules then did: ``task.params`` keys the task does not know are dropped (they
         had no effect), and types are coerced instead of refused. Raises ValidationError only for
-        a snapshot that is wrong even so.
+        a snapshot that is wrong even so. The neutral wording's rule (BetweenFactor) is not applied
+        to any snapshot: it guards what the study file shows before assignment, and a session
+        read back has its level.
         """
         data = {k: v for k, v in data.items() if k != COMPILED}  # derived from the task, not the YAML
         try:
-            return cls.model_validate(data)
+            return cls.model_validate(data, context={"snapshot": True})
         except ValidationError:
             task = dict(data.get("task") or {})
             model = params_model(str(task.get("type")))

@@ -74,7 +74,7 @@ def test_config_hash_is_stable_and_content_based() -> None:
 # the Prolific completion code, preference choices built from the robots' names, the tower's instructions and drag cap): new hashes.
 SHIPPED_HASHES = {"tasc-nav1": "8d9539627440ce6c", "tasc-nav2": "97ada1d873e4d356", "tasc-tower": "3b253dac68ab48a8",
                   "chaski-teaming": "bb0f316db5c2e358",  # issue 9: best_time_plan_s
-                  "tercio-authority": "84e7a1211c63aa7f"}  # issue 10
+                  "tercio-authority": "b10383c2868fed24"}  # issue 13: between_factor.neutral
 
 
 def test_shipped_snapshots_keep_their_hashes() -> None:
