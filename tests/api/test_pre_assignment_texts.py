@@ -9,7 +9,8 @@ paused, full for now, full): the study list, the landing page, the MTurk preview
 "paused" pages (and the refusal the API and the start form give), the "please use a computer"
 page, the researcher's dashboard (page, fragment and API), the MTurk HIT's listing and the links
 ``teamstudy serve`` prints. No ``{name}`` survives in any of them, and the Tercio study reads
-"co-leader" there, never one level's "robot co-leader" or "human co-leader".
+"co-leader" there, never one level's "robot co-leader" or "human co-leader" (only the
+researcher's per-cell rows, whose level is known, name the title that level's participants read).
 """
 
 from __future__ import annotations
@@ -45,8 +46,10 @@ NEUTRAL_TITLES = {
     "tasc-tower": SHIPPED["tasc-tower"].title, "chaski-teaming": SHIPPED["chaski-teaming"].title,
     "tercio-authority": "Build the part kits with your co-leader",
 }
-#: Words of one level that must not be shown before assignment.
+#: Words of one level that must not be shown to anyone before assignment (the researcher's
+#: per-cell rows name their level: they are not for participants).
 LEVEL_WORDS = ("robot co-leader", "human co-leader", "Robot co-leader", "Human co-leader")
+RESEARCHER_PAGES = ("dashboard", "dashboard fragment", "dashboard API")
 
 
 def test_only_the_tercio_study_has_placeholders_before_assignment() -> None:
@@ -148,15 +151,25 @@ def test_no_placeholder_is_shown_before_a_participant_has_a_level(site, db_url, 
     for state, pages in shown.items():
         for name, (_, text) in pages.items():
             assert _placeholders(text) == [], f"{study_id}, {state}, {name}: {_placeholders(text)}"
-            assert not [w for w in LEVEL_WORDS if w in html.unescape(text)], f"{study_id}, {state}, {name}"
+            if name not in RESEARCHER_PAGES:
+                assert not [w for w in LEVEL_WORDS if w in html.unescape(text)], f"{study_id}, {state}, {name}"
     reads = {state: [name for name, (_, text) in pages.items() if title in html.unescape(text)]
              for state, pages in shown.items()}
     assert reads["open"] == ["study list", "landing", "MTurk preview", "phone: landing",
                              "phone: start refused", "dashboard", "dashboard fragment", "dashboard API"]
     for state in ("paused", "held", "full"):  # the refusals name the study too
         assert reads[state] == [*reads["open"], "API: new session refused"], state
-    titles = {s["id"]: s["title"] for s in json.loads(shown["open"]["dashboard API"][1])}
-    assert titles == NEUTRAL_TITLES
+    progress = {s["id"]: s for s in json.loads(shown["open"]["dashboard API"][1])}
+    assert {sid: s["title"] for sid, s in progress.items()} == NEUTRAL_TITLES
+    # A cell's row, whose level is known, names the title its participants read.
+    level_titles = {(c["level"], c["level_title"]) for c in progress[study_id]["cells"]}
+    if study_id == "tercio-authority":
+        assert level_titles == {("robot", "Build the part kits with your robot co-leader"),
+                                ("human", "Build the part kits with your human co-leader")}
+        fragment = html.unescape(shown["open"]["dashboard fragment"][1])
+        assert fragment.count('<span class="level-title">Build the part kits with your human co-leader</span>') == 6
+    else:
+        assert level_titles == {(None, None)}
     full_page = html.unescape(shown["full"]["landing"][1])
     assert f"“{title}” has all the participants it needs" in full_page
     paused_page = html.unescape(shown["paused"]["landing"][1])

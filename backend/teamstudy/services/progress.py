@@ -25,7 +25,7 @@ from teamstudy.services.availability import availability
 from teamstudy.services.catalog import StudyCatalog
 from teamstudy.services.records import load_records
 from teamstudy.study.assignment import design_cells
-from teamstudy.study.level_view import neutral_config
+from teamstudy.study.level_view import level_config, neutral_config
 
 __all__ = ["study_progress"]
 
@@ -52,7 +52,8 @@ def study_progress(db: Session, catalog: StudyCatalog, *, include_simulated: boo
     list[dict]
         Per study: ``id``, ``title``, ``design``, ``state`` (open, paused, full or held),
         ``paused``, ``target`` (per cell), ``lease_minutes``, ``sessions`` and ``simulated`` (how many are simulated),
-        ``cells`` (per cell: ``included``, ``excluded``, ``excluded_reasons``, ``completed``,
+        ``cells`` (per cell: ``level`` and ``level_title``, the title its participants read,
+        both None without a between_factor; ``included``, ``excluded``, ``excluded_reasons``, ``completed``,
         ``active``, ``away``, ``running``, ``target``), ``active`` (the sessions holding a lease,
         with where they are: ``where``), ``exclusions`` (reason: count over completed sessions) and
         ``running`` (sessions under way, lease live or not).
@@ -73,6 +74,9 @@ def study_progress(db: Session, catalog: StudyCatalog, *, include_simulated: boo
 
         rows = []
         all_reasons: Counter[str] = Counter()
+        # A cell's level is known: the title with that level's wording (the study's is neutral).
+        level_titles = {lv.name: level_config(study, lv.name).title
+                        for lv in (study.between_factor.levels if study.between_factor else [])}
         for cell in design_cells(study):
             mine = [s for s in sessions if s.cell == cell.key]
             completed = [s for s in mine if s.status == "completed"]
@@ -83,6 +87,8 @@ def study_progress(db: Session, catalog: StudyCatalog, *, include_simulated: boo
             active = sum(1 for s in running if seen(s))
             rows.append({
                 "cell": cell.key,
+                "level": cell.level,
+                "level_title": level_titles.get(cell.level) if cell.level else None,
                 "target": study.assignment.per_cell,
                 "completed": len(completed),
                 "included": len(completed) - len(excluded),
