@@ -18,6 +18,10 @@ placeholder (``{Coleader}``): nothing is capitalized behind the researcher's bac
 Syntax: ``{name}`` with ``name`` a letter or underscore then letters, digits or underscores;
 ``{{`` and ``}}`` write a literal brace; any other brace is an error (``{co leader}`` is a typo,
 not a literal). A study without ``between_factor`` shows its texts exactly as written.
+
+Before a participant has a level (it is given at Start), the texts shown then (the landing page,
+the MTurk listing, the study list: ``StudyConfig.pre_assignment_texts``) read the factor's
+``neutral`` wording, which names no level (schema.BetweenFactor, level_view.neutral_config).
 """
 
 from __future__ import annotations
