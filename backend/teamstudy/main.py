@@ -23,6 +23,7 @@ from teamstudy.api.templating import FRONTEND, templates
 from teamstudy.core.settings import Settings, get_settings
 from teamstudy.services.catalog import StudyCatalog
 from teamstudy.services.errors import NotFound, ServiceError, StudyUnavailable, TurnedAway
+from teamstudy.study.level_view import neutral_config
 
 __all__ = ["create_app"]
 
@@ -67,11 +68,11 @@ def back_links(request: Request, *, session_known: bool = True) -> list[dict[str
     if len(parts) >= 2 and parts[0] == "play" and session_known:
         links.append({"href": f"/play/{parts[1]}", "label": "Go back to your study"})
     if len(parts) >= 2 and parts[0] == "s" and parts[1] in catalog.studies:
-        links.append({"href": f"/s/{parts[1]}", "label": f"Go to “{catalog.studies[parts[1]].title}”"})
+        links.append({"href": f"/s/{parts[1]}", "label": f"Go to “{neutral_config(catalog.studies[parts[1]]).title}”"})
     for study_id, study in catalog.studies.items():
         href = f"/s/{study_id}"
         if request.cookies.get(f"ts_resume_{study_id}") and all(link["href"] != href for link in links):
-            links.append({"href": href, "label": f"Go back to “{study.title}”"})
+            links.append({"href": href, "label": f"Go back to “{neutral_config(study).title}”"})
     return links or [{"href": "/", "label": "The studies on this server"}]
 
 

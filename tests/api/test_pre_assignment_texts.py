@@ -198,8 +198,6 @@ def test_the_mturk_listing_and_the_printed_links_read_the_neutral_title() -> Non
     assert sorted(lines) == sorted(f"  {NEUTRAL_TITLES[sid]}: http://127.0.0.1:8000/s/{sid}" for sid in SHIPPED)
 
 
-@pytest.mark.xfail(strict=True, reason="main.py (the lead's file this session): back_links names the "
-                   "study by catalog.studies[...].title; it should read level_view.neutral_config(...).title")
 def test_error_pages_under_a_study_link_name_the_study_neutrally(site) -> None:  # type: ignore[no-untyped-def]
     assert site.post("/api/researcher/studies/tercio-authority/pause", headers=BEARER).status_code == 200
     refused = site.post("/s/tercio-authority/start", data={"workerId": "AW1"}, follow_redirects=False)

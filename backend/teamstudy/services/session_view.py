@@ -97,8 +97,10 @@ def _wording(runtime: StudyRuntime, cell: str) -> dict[str, str]:
     texts too (e.g. the kitting task's co-leader label), so a task's page says what its level says
     without the service knowing the task."""
     factor, level = runtime.config.between_factor, level_of(cell)
-    if factor is None or level is None:
+    if factor is None:
         return {}
+    if level is None:  # no level (yet): the study's neutral wording (between_factor.neutral)
+        return dict(factor.neutral)
     return dict(factor.level(level).wording)
 
 
