@@ -28,11 +28,12 @@ CANDIDATE_SHARE = 0.25
 class Candidates:
     """The pairs of a deterministic MDP that are not dominated by action 0, in row-major order.
 
-    A pair ``(s, a)`` with the successor of ``(s, 0)`` and a lower reward has a lower Q than action
-    0 for every value function (Q differs only by the reward), so it is never a maximizer; the
-    Bellman maximum and its first maximizer over the others are those over the whole row, bit for
-    bit. Action 0 itself is always a candidate, so every state has one. (The tower's illegal moves
-    stay put at a reward far below idle's, which also stays put: 2 of 3 of its pairs go.)
+    A pair ``(s, a)`` with the successor of ``(s, 0)`` and a reward no higher has a Q no higher
+    than action 0's for every value function (Q differs only by the reward, and rounding is
+    monotone), and comes after it, so it is never a first maximizer; the Bellman maximum and its
+    first maximizer over the others are those over the whole row, bit for bit. Action 0 itself is
+    always a candidate, so every state has one. (The tower's illegal moves stay put at a reward far
+    below idle's, which also stays put: 5 of 6 of its pairs go.)
 
     Attributes
     ----------
@@ -53,22 +54,55 @@ class Candidates:
            ) -> Candidates | None:
         """The undominated pairs, or None when they are more than ``max_share`` of all (the
         dense row-wise argmax is then faster, and needs no second copy of the pairs)."""
-        keep = (next_state != next_state[:, :1]) | (reward >= reward[:, :1])
+        keep = (next_state != next_state[:, :1]) | (reward > reward[:, :1])
+        keep[:, 0] = True
         if np.count_nonzero(keep) > max_share * keep.size:
             return None
         state, action = np.nonzero(keep)
         starts = np.searchsorted(state, np.arange(next_state.shape[0]))
         return cls(state, action, next_state[state, action], reward[state, action], starts)
 
+    @cached_property
+    def _slots(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """The pairs by slot: slot j holds the j-th candidate of every state that has more than j,
+        states in decreasing order of their candidate count (``order``), so that slot j's states
+        are the first ``n_j`` of that order and each slot is a contiguous run: (order, offsets of
+        the slots, their successors, rewards and actions)."""
+        counts = np.diff(np.append(self.starts, self.state.size))
+        order = np.argsort(-counts, kind="stable")
+        by_count = counts[order]
+        sizes = [int(np.count_nonzero(by_count > j)) for j in range(int(by_count[0]) if by_count.size else 0)]
+        offsets = np.concatenate(([0], np.cumsum(sizes))).astype(np.int64)
+        pairs = np.concatenate([self.starts[order[:n]] + j for j, n in enumerate(sizes)]) if sizes else self.starts
+        return order, offsets, self.next_state[pairs], self.reward[pairs], self.action[pairs]
+
     def greedy(self, values: np.ndarray, gamma: float) -> tuple[np.ndarray, np.ndarray]:
-        """The first maximizing action of every state and the maximum of ``R + gamma V[s']``."""
-        q = np.take(values, self.next_state)
+        """The first maximizing action of every state and the maximum of ``R + gamma V[s']``.
+
+        Notes
+        -----
+        Slot by slot (see ``_slots``): one gather of V for all K pairs, then a running maximum
+        over contiguous prefixes, where a later action replaces the best only if strictly higher
+        (the first maximizer); O(K) with no segmented reduction and no search for the argmax.
+        """
+        order, offsets, next_state, reward, action = self._slots
+        q = np.take(values, next_state)
         q *= gamma
-        q += self.reward
-        best = np.maximum.reduceat(q, self.starts)
-        at = np.flatnonzero(q == best[self.state])
-        first = at[np.concatenate(([True], self.state[at[1:]] != self.state[at[:-1]]))]
-        return self.action[first], q[first]
+        q += reward
+        s_count = order.size
+        best = q[:s_count].copy()
+        chosen = action[:s_count].copy()
+        for lo, hi in zip(offsets[1:-1].tolist(), offsets[2:].tolist()):
+            q_j = q[lo:hi]
+            head = best[: hi - lo]
+            better = q_j > head
+            np.copyto(head, q_j, where=better)
+            np.copyto(chosen[: hi - lo], action[lo:hi], where=better)
+        out_best = np.empty_like(best)
+        out_best[order] = best
+        out_chosen = np.empty_like(chosen)
+        out_chosen[order] = chosen
+        return out_chosen, out_best
 
 
 @dataclass(frozen=True, eq=False)
@@ -81,15 +115,25 @@ class DeterministicMDP:
         Successor of every state-action pair.
     reward : float array (S, A)
         Reward earned by taking ``a`` in ``s``.
+    initial_policy : int array (S,), optional
+        A policy to start policy iteration from: the model's own guess at the optimum (the
+        tower's shortest build). Policy iteration reaches the same optimum from any start; a good
+        guess only saves iterations (one evaluation and one improvement when it is optimal).
+    known_candidates : Candidates, optional
+        The undominated pairs when the builder knows them without scanning every pair (the tower
+        builds them from the legal moves its goals share); they must be ``Candidates.of``'s.
 
     Raises
     ------
     MDPError
-        If the arrays disagree in shape or a successor is out of range.
+        If the arrays disagree in shape, a successor is out of range or the initial policy is not
+        one action in range per state.
     """
 
     next_state: np.ndarray
     reward: np.ndarray
+    initial_policy: np.ndarray | None = None
+    known_candidates: Candidates | None = None
 
     def __post_init__(self) -> None:
         next_state = np.ascontiguousarray(self.next_state, dtype=np.int64)
@@ -102,6 +146,13 @@ class DeterministicMDP:
             raise MDPError("next_state holds a state index outside [0, S)")
         if not np.isfinite(reward).all():
             raise MDPError("reward must be finite")
+        if self.initial_policy is not None:
+            policy = np.ascontiguousarray(self.initial_policy, dtype=np.int64)
+            if policy.shape != (next_state.shape[0],) or (
+                policy.size and (policy.min() < 0 or policy.max() >= next_state.shape[1])
+            ):
+                raise MDPError(f"initial_policy must hold one action in [0, A) per state, got {policy.shape}")
+            object.__setattr__(self, "initial_policy", policy)
         object.__setattr__(self, "next_state", next_state)
         object.__setattr__(self, "reward", reward)
 
@@ -112,7 +163,10 @@ class DeterministicMDP:
     @cached_property
     def candidates(self) -> Candidates | None:
         """The state-action pairs that can be a first maximizer of Q for some values (see
-        ``Candidates``), computed once; None when most pairs are (a gridworld's)."""
+        ``Candidates``), computed once (or as the builder gave them); None when most pairs are
+        (a gridworld's)."""
+        if self.known_candidates is not None:
+            return self.known_candidates
         return Candidates.of(self.next_state, self.reward)
 
     @property

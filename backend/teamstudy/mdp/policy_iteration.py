@@ -92,10 +92,12 @@ def policy_iteration(
     *,
     gamma: float = 0.9,
     max_iter: int = 1000,
+    initial_policy: np.ndarray | None = None,
 ) -> Solution:
     """Solve an MDP by policy iteration, as ``mdptoolbox.mdp.PolicyIteration(eval_type=0)``.
 
-    The first policy is greedy for V = 0 (it maximizes the immediate reward); each iteration
+    The first policy is ``initial_policy``, else the model's own (``DeterministicMDP.initial_policy``),
+    else the greedy one for V = 0 (it maximizes the immediate reward, as MDPToolbox); each iteration
     evaluates the policy exactly, then improves it greedily (first maximizer); the run stops when
     the improved policy equals the current one, or after ``max_iter`` iterations. One departure
     from MDPToolbox: an action is replaced only by one better by more than rounding
@@ -104,7 +106,8 @@ def policy_iteration(
     Raises
     ------
     MDPError
-        If ``gamma`` is outside (0, 1) (exact evaluation needs a contraction) or ``max_iter <= 0``.
+        If ``gamma`` is outside (0, 1) (exact evaluation needs a contraction), ``max_iter <= 0``
+        or ``initial_policy`` is not one action in range per state.
 
     Notes
     -----
@@ -115,7 +118,14 @@ def policy_iteration(
         raise MDPError(f"policy iteration needs gamma in (0, 1), got {gamma}")
     if max_iter <= 0:
         raise MDPError(f"max_iter must be > 0, got {max_iter}")
-    policy, _ = sweep(mdp, np.zeros(mdp.n_states), gamma)
+    if initial_policy is None and isinstance(mdp, DeterministicMDP):
+        initial_policy = mdp.initial_policy
+    if initial_policy is None:
+        policy, _ = sweep(mdp, np.zeros(mdp.n_states), gamma)
+    else:
+        policy = np.asarray(initial_policy, dtype=np.int64)
+        if policy.shape != (mdp.n_states,) or (policy.size and (policy.min() < 0 or policy.max() >= mdp.n_actions)):
+            raise MDPError(f"initial_policy must hold one action in [0, A) per state, got {policy.shape}")
     iteration = 0
     while True:
         iteration += 1

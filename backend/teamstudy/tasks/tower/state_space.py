@@ -158,5 +158,14 @@ class StateSpace:
         out[-1] = self.terminal
         return out
 
+    @cached_property
+    def legal_pairs(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Every legal state-action pair in row-major order (idle included), as (state, action,
+        successor) arrays, with where each state's pairs begin (S,): the moves every goal's MDP
+        keeps as its candidates (goal_mdp)."""
+        state, action = np.nonzero(self.transitions >= 0)
+        starts = np.searchsorted(state, np.arange(self.n_states))
+        return state, action, self.transitions[state, action], starts
+
     def tower_index(self, order: tuple[int, ...]) -> int:
         return self.index(TowerState(tuple(order), frozenset()))
