@@ -48,9 +48,8 @@ def _doubling_values(mdp: DeterministicMDP, policy: np.ndarray, gamma: float) ->
     of a deterministic policy ends in a cycle, so the sum converges as gamma^(2^k) -> 0; k is the
     first with gamma^(2^k) < DOUBLING_TAIL (9 doublings at gamma 0.9).
     """
-    rows = np.arange(mdp.n_states)
-    succ = mdp.next_state[rows, policy]
-    acc = mdp.reward[rows, policy].astype(np.float64)
+    succ, acc = mdp.follow(policy)
+    acc = acc.astype(np.float64)
     factor = gamma
     while True:
         acc += factor * acc[succ]
@@ -78,7 +77,8 @@ def improve_policy(mdp: TabularMDP, policy: np.ndarray, values: np.ndarray, gamm
     rows = np.arange(mdp.n_states)
     if isinstance(mdp, DeterministicMDP):  # as bellman.sweep: the undominated pairs when few
         improved, best = sweep(mdp, values, gamma)
-        current = gamma * values[mdp.next_state[rows, policy]] + mdp.reward[rows, policy]
+        successor, reward = mdp.follow(policy)
+        current = gamma * values[successor] + reward
     else:
         q = q_values(mdp, values, gamma)
         improved = q.argmax(axis=1)

@@ -8,6 +8,9 @@ leads to the absorbing terminal state, worth 0. An illegal action stays put at
 
 from __future__ import annotations
 
+import dataclasses
+import functools
+
 import numpy as np
 
 from teamstudy.mdp import DeterministicMDP
@@ -24,8 +27,12 @@ _PLACE_PREP, _PLACE_TABLE, _REMOVE_TABLE = (MOVES.index(m) for m in ("place_prep
 
 def correct_runs(space: StateSpace, tower: tuple[int, ...]) -> np.ndarray:
     """(S,) the unbroken run of correct levels from the bottom, for every state."""
-    hits = np.stack([space.locations[:, b] == TABLE + h for h, b in enumerate(tower)], axis=1)
-    return np.cumprod(hits, axis=1).sum(axis=1)
+    run = np.zeros(space.n_states, dtype=np.int64)
+    unbroken = np.ones(space.n_states, dtype=bool)
+    for h, b in enumerate(tower):
+        unbroken &= space.locations[:, b] == TABLE + h
+        run += unbroken
+    return run
 
 
 def state_rewards(space: StateSpace, spec: TowerSpec, goal: str) -> np.ndarray:
@@ -75,42 +82,44 @@ def build_policy(space: StateSpace, tower: tuple[int, ...], run: np.ndarray) -> 
 
 
 def _candidates(space: StateSpace, at_goal: int, rewards: np.ndarray, goal_reward: float) -> Candidates:
-    """What ``Candidates.of`` keeps, from the legal moves the goals share: every legal pair (an
-    illegal one stays put below idle's reward), except that the goal and the terminal keep idle
-    alone (all their actions lead to the terminal at one reward)."""
-    state, action, successor, starts = space.legal_pairs
+    """The goal's undominated pairs, from the legal moves the goals share: every legal pair (an
+    illegal one stays put below idle's reward), the goal's pointed at the terminal at the goal
+    reward (all tied with its idle, so they change nothing), and the terminal's idle."""
+    shared = space.legal_moves
+    next_state = shared.next_state.copy()
+    at = np.flatnonzero(shared.state == at_goal)
+    next_state[at] = space.terminal
+    by_state = np.append(rewards, 0.0)
+    by_state[at_goal] = goal_reward
+    return dataclasses.replace(shared, next_state=next_state, reward=by_state[shared.state])
+
+
+def _dense(space: StateSpace, at_goal: int, rewards: np.ndarray, goal_reward: float,
+           ) -> tuple[np.ndarray, np.ndarray]:
+    """The (S + 1, A) successor and reward arrays: the successors every goal shares
+    (``StateSpace.successors``) copied, with the goal's row pointed at the terminal."""
     terminal = space.terminal
-    lo, hi = int(starts[at_goal]), int(starts[at_goal + 1]) if at_goal + 1 < terminal else state.size
-    pair_reward = rewards[state]
-
-    def spliced(arr: np.ndarray, at_goal_value: float, at_terminal: float) -> np.ndarray:
-        return np.concatenate((arr[:lo], np.array([at_goal_value], dtype=arr.dtype), arr[hi:],
-                               np.array([at_terminal], dtype=arr.dtype)))
-
-    new_starts = np.append(starts, state.size + 1 - (hi - lo))
-    new_starts[at_goal + 1:terminal] -= hi - lo - 1
-    return Candidates(
-        state=spliced(state, at_goal, terminal), action=spliced(action, 0, 0),
-        next_state=spliced(successor, terminal, terminal), reward=spliced(pair_reward, goal_reward, 0.0),
-        starts=new_starts,
-    )
-
-
-def goal_mdp(space: StateSpace, spec: TowerSpec, goal: str) -> DeterministicMDP:
-    """Tower ``goal``'s MDP; the successors every goal shares (``StateSpace.successors``) are
-    copied, then the goal's own row is pointed at the terminal. It carries its undominated pairs,
-    built from the shared legal moves, and the shortest build as the policy to start from."""
-    terminal = space.terminal
-    tower = spec.tower(goal)
-    at_goal = space.tower_index(tower)
-    run = correct_runs(space, tower)
-    rewards = _rewards_of_runs(run, spec)
     next_state = space.successors.copy()
     next_state[at_goal, :] = terminal
     reward = np.empty(next_state.shape)
     reward[:terminal] = rewards[:, None]
     np.putmask(reward[:terminal], space.illegal, ILLEGAL_MOVE_REWARD)
     reward[terminal] = 0.0
-    reward[at_goal, :] = spec.goal_reward
-    return DeterministicMDP(next_state, reward, initial_policy=build_policy(space, tower, run),
-                            known_candidates=_candidates(space, at_goal, rewards, spec.goal_reward))
+    reward[at_goal, :] = goal_reward
+    return next_state, reward
+
+
+def goal_mdp(space: StateSpace, spec: TowerSpec, goal: str) -> DeterministicMDP:
+    """Tower ``goal``'s MDP: its undominated pairs, built from the legal moves the goals share,
+    the shortest build as the policy to start from, and its dense arrays made only when read
+    (policy iteration never reads them)."""
+    tower = spec.tower(goal)
+    at_goal = space.tower_index(tower)
+    run = correct_runs(space, tower)
+    rewards = _rewards_of_runs(run, spec)
+    return DeterministicMDP.lazy(
+        (space.n_states + 1, 1 + len(MOVES) * space.n_blocks),
+        functools.partial(_dense, space, at_goal, rewards, spec.goal_reward),
+        _candidates(space, at_goal, rewards, spec.goal_reward),
+        initial_policy=build_policy(space, tower, run),
+    )

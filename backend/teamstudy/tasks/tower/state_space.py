@@ -14,6 +14,7 @@ from functools import cached_property
 
 import numpy as np
 
+from teamstudy.mdp.model import Candidates
 from teamstudy.tasks.tower.rules import MOVES, TowerState
 
 __all__ = ["StateSpace", "count_states"]
@@ -159,13 +160,18 @@ class StateSpace:
         return out
 
     @cached_property
-    def legal_pairs(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """Every legal state-action pair in row-major order (idle included), as (state, action,
-        successor) arrays, with where each state's pairs begin (S,): the moves every goal's MDP
-        keeps as its candidates (goal_mdp)."""
-        state, action = np.nonzero(self.transitions >= 0)
-        starts = np.searchsorted(state, np.arange(self.n_states))
-        return state, action, self.transitions[state, action], starts
+    def legal_moves(self) -> Candidates:
+        """Every legal state-action pair (idle included), and the terminal's idle, laid out by
+        slot (``mdp.model.Candidates``) with zero rewards: the pairs every goal's MDP keeps as its
+        candidates (goal_mdp points its goal's at the terminal and fills in its rewards)."""
+        legal = self.transitions >= 0
+        state, action = np.nonzero(legal)
+        successor = self.transitions[state, action]
+        terminal = np.array([self.terminal])
+        return Candidates.from_pairs(
+            np.concatenate((state, terminal)), np.append(action, 0), np.concatenate((successor, terminal)),
+            np.zeros(state.size + 1),
+        )
 
     def tower_index(self, order: tuple[int, ...]) -> int:
         return self.index(TowerState(tuple(order), frozenset()))
