@@ -7,8 +7,8 @@ For 7 blocks there are 37,200 states (sum over k of P(7, k) 2^(7-k)); for 8 bloc
 
 from __future__ import annotations
 
-import itertools
 import math
+from collections.abc import Iterator
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -43,28 +43,28 @@ class StateSpace:
 
     @cached_property
     def locations(self) -> np.ndarray:
-        """(S, n) int8: every state's block locations, in index order."""
+        """(S, n) int8: every state's block locations, in index order (the digits of its code)."""
+        digits = self.codes[:, None] // self.base ** np.arange(self.n_blocks, dtype=np.int64) % self.base
+        return digits.astype(np.int8)
+
+    def _all_codes(self) -> np.ndarray:
+        """Every state's code, unsorted: for each ordered choice of k table blocks (built up one
+        level at a time), its table part plus every subset of the other blocks in prep."""
         n = self.n_blocks
+        weights = self.base ** np.arange(n, dtype=np.int64)
+        table = np.zeros(1, dtype=np.int64)  # the table part of each ordered choice so far
+        used = np.zeros((1, n), dtype=bool)
         chunks = []
         for k in range(n + 1):
-            perms = np.array(list(itertools.permutations(range(n), k)), dtype=np.int64)
-            perms = perms.reshape(len(perms), k)
-            loc = np.full((len(perms), n), -1, dtype=np.int8)
-            rows = np.arange(len(perms))[:, None]
-            if k:
-                loc[rows, perms] = TABLE + np.arange(k, dtype=np.int8)
-            rest = np.argsort(loc < 0, axis=1, kind="stable")[:, k:]  # blocks off the table, by id
-            rest = np.sort(rest, axis=1)
-            masks = np.arange(2 ** (n - k))
-            bits = ((masks[:, None] >> np.arange(n - k)) & 1).astype(np.int8)  # (M, n-k)
-            full = np.repeat(loc[:, None, :], len(masks), axis=1)  # (P, M, n)
-            p_idx = np.arange(len(perms))[:, None, None]
-            m_idx = np.arange(len(masks))[None, :, None]
-            full[p_idx, m_idx, rest[:, None, :]] = bits[None, :, :]
-            chunks.append(full.reshape(-1, n))
-        locs = np.concatenate(chunks)
-        order = np.argsort(self._codes(locs))
-        return locs[order]
+            off = np.nonzero(~used)[1].reshape(len(used), n - k)  # blocks off the table, by id
+            bits = (np.arange(2 ** (n - k))[:, None] >> np.arange(n - k)) & 1  # (M, n - k)
+            chunks.append((table[:, None] + weights[off] @ bits.T).ravel())
+            if k < n:
+                row, block = np.nonzero(~used)
+                table = table[row] + (TABLE + k) * weights[block]
+                used = used[row]
+                used[np.arange(len(row)), block] = True
+        return np.concatenate(chunks)
 
     def _codes(self, locs: np.ndarray) -> np.ndarray:
         weights = self.base ** np.arange(self.n_blocks, dtype=np.int64)
@@ -72,7 +72,8 @@ class StateSpace:
 
     @cached_property
     def codes(self) -> np.ndarray:
-        return self._codes(self.locations)
+        """(S,) every state's code, in increasing order (its index)."""
+        return np.sort(self._all_codes())
 
     @property
     def n_states(self) -> int:
@@ -113,19 +114,13 @@ class StateSpace:
         """(S,) how many blocks each state's table holds."""
         return (self.locations >= TABLE).sum(axis=1)
 
-    @cached_property
-    def transitions(self) -> np.ndarray:
-        """(S, 1 + 4n) successor index of each action, or -1 where the action is illegal.
-
-        Column 0 is idle; column 1 + 4b + m is move m (MOVES order) of block b.
-        """
+    def _moves(self) -> Iterator[tuple[int, np.ndarray, np.ndarray]]:
+        """(action, the states where it is legal, their successors) for every move, in action
+        order (idle, always legal and staying put, not included)."""
         locs, heights = self.locations, self.table_heights
-        n = self.n_blocks
-        out = np.full((self.n_states, 1 + len(MOVES) * n), -1, dtype=np.int64)
-        out[:, 0] = np.arange(self.n_states)
-        weights = self.base ** np.arange(n, dtype=np.int64)
+        weights = self.base ** np.arange(self.n_blocks, dtype=np.int64)
         codes = self.codes
-        for b in range(n):
+        for b in range(self.n_blocks):
             where = locs[:, b]
             for m, move in enumerate(MOVES):
                 if move == "place_prep":
@@ -139,7 +134,18 @@ class StateSpace:
                     legal, new = where == PREP, np.full(len(where), STORAGE)
                 rows = np.flatnonzero(legal)
                 shifted = codes[rows] + (new[rows].astype(np.int64) - where[rows]) * weights[b]
-                out[rows, 1 + len(MOVES) * b + m] = np.searchsorted(codes, shifted)
+                yield 1 + len(MOVES) * b + m, rows, np.searchsorted(codes, shifted)
+
+    @cached_property
+    def transitions(self) -> np.ndarray:
+        """(S, 1 + 4n) successor index of each action, or -1 where the action is illegal.
+
+        Column 0 is idle; column 1 + 4b + m is move m (MOVES order) of block b.
+        """
+        out = np.full((self.n_states, 1 + len(MOVES) * self.n_blocks), -1, dtype=np.int64)
+        out[:, 0] = np.arange(self.n_states)
+        for action, rows, successors in self._moves():
+            out[rows, action] = successors
         return out
 
     @cached_property
@@ -163,15 +169,30 @@ class StateSpace:
     def legal_moves(self) -> Candidates:
         """Every legal state-action pair (idle included), and the terminal's idle, laid out by
         slot (``mdp.model.Candidates``) with zero rewards: the pairs every goal's MDP keeps as its
-        candidates (goal_mdp points its goal's at the terminal and fills in its rewards)."""
-        legal = self.transitions >= 0
-        state, action = np.nonzero(legal)
-        successor = self.transitions[state, action]
-        terminal = np.array([self.terminal])
-        return Candidates.from_pairs(
-            np.concatenate((state, terminal)), np.append(action, 0), np.concatenate((successor, terminal)),
-            np.zeros(state.size + 1),
-        )
+        candidates (goal_mdp points its goal's at the terminal and fills in its rewards).
+
+        Built straight into the slot layout, move by move, without the dense ``transitions``: a
+        state has idle, place_prep per block in storage, place_table and removeblock_prep per block
+        in prep, and removeblock_table when the table holds any.
+        """
+        locs = self.locations
+        counts = np.ones(self.n_states + 1, dtype=np.int64)  # the terminal keeps idle alone
+        counts[:-1] += (locs == STORAGE).sum(axis=1) + 2 * (locs == PREP).sum(axis=1) + (self.table_heights > 0)
+        order = np.argsort(-counts, kind="stable")
+        rank = np.empty_like(order)
+        rank[order] = np.arange(order.size)
+        sizes = np.bincount(counts, minlength=int(counts.max()) + 1)[::-1].cumsum()[::-1][1:]
+        offsets = np.concatenate(([0], np.cumsum(sizes)))
+        state = np.empty(int(offsets[-1]), dtype=np.int64)
+        action = np.zeros_like(state)
+        successor = np.empty_like(state)
+        state[: order.size] = successor[: order.size] = order  # slot 0: idle stays put
+        slot = np.ones(self.n_states, dtype=np.int64)
+        for a, rows, successors in self._moves():
+            at = offsets[slot[rows]] + rank[rows]
+            state[at], action[at], successor[at] = rows, a, successors
+            slot[rows] += 1
+        return Candidates(order, offsets, state, action, successor, np.zeros(state.size))
 
     def tower_index(self, order: tuple[int, ...]) -> int:
         return self.index(TowerState(tuple(order), frozenset()))
