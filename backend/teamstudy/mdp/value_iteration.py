@@ -17,8 +17,14 @@ __all__ = ["iteration_bound", "value_iteration"]
 def _min_column_probability(mdp: TabularMDP) -> np.ndarray:
     """h[j] = min over (s, a) of P(j | s, a)."""
     if isinstance(mdp, DeterministicMDP):
-        # A column has a non-zero minimum only if every state-action pair leads to it.
+        # A column has a non-zero minimum only if every state-action pair leads to it, so only if
+        # every action 0 does (the first candidate of every state: the dense arrays of a lazy MDP
+        # are made only then).
         h = np.zeros(mdp.n_states)
+        if mdp.candidates is not None:
+            idle = mdp.candidates.next_state[: mdp.n_states]
+            if idle.size and (idle != idle[0]).any():
+                return h
         first = mdp.next_state.flat[0]
         if (mdp.next_state == first).all():
             h[first] = 1.0

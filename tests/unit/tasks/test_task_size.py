@@ -10,7 +10,7 @@ from teamstudy.mdp import policy_iteration, value_iteration
 from teamstudy.tasks.gridworld.task import GridworldTask
 from teamstudy.tasks.registry import estimate_size
 from teamstudy.tasks.task_size import DEFAULT_TASK_LIMITS, GIB, TaskLimits, TaskSize, solve_memory_bytes
-from teamstudy.tasks.tower.state_space import StateSpace, count_states
+from teamstudy.tasks.tower.state_space import StateSpace, count_legal_pairs, count_states
 from teamstudy.tasks.tower.task import TowerTask
 
 SIZES = ("small", "medium", "large")
@@ -38,6 +38,15 @@ def test_the_tower_state_count_matches_the_built_space() -> None:
     assert count_states(7) == 37_200 and count_states(8) == 297_856  # the figures state_space.py gives
     for n in range(1, 8):
         assert count_states(n) == StateSpace(n).n_states
+
+
+def test_the_tower_legal_pair_count_matches_the_built_space() -> None:
+    # By hand, 1 block: in storage idle and place_prep (2), in prep idle, place_table and
+    # removeblock_prep (3), on the table idle and removeblock_table (2), and the terminal's idle: 8.
+    assert count_legal_pairs(1) == 8
+    for n in range(1, 8):
+        assert count_legal_pairs(n) == StateSpace(n).legal_moves.state.size
+    assert estimate_size("tower-v1", tower_params(7)).kept_pairs == count_legal_pairs(7) == 185_489
 
 
 @pytest.mark.parametrize("blocks", [2, 4, 6])
@@ -86,10 +95,12 @@ def test_the_default_limits_let_eight_blocks_through_and_refuse_nine() -> None:
     assert DEFAULT_TASK_LIMITS.problem(estimate_size("tower-v1", tower_params(7))) is None
     assert DEFAULT_TASK_LIMITS.problem(eight) is None
     assert DEFAULT_TASK_LIMITS.problem(nine) == (
-        "a 9-block tower has 2,681,217 states and 37 actions (about 8.9 GiB to build and solve its 3 goal "
+        "a 9-block tower has 2,681,217 states and 37 actions (about 1.7 GiB to build and solve its 3 goal "
         "MDPs); the limit is 1,000,000 states and 2.0 GiB"
     )
-    assert nine.memory_bytes == 2_681_217 * 37 * (24 * 3 + 24)
+    # Lean: 13,404,033 legal pairs (count_legal_pairs) at 16 bytes per goal and 48 shared, 192 per state.
+    assert nine.kept_pairs == 13_404_033
+    assert nine.memory_bytes == 13_404_033 * (16 * 3 + 48) + 2_681_217 * 192
 
 
 def test_memory_alone_can_refuse_a_task() -> None:

@@ -91,7 +91,7 @@ class TowerPacingParams(TaskParams):
 class TowerParams(TowerPacingParams):
     """``task.params`` of a tower study (see TowerSpec and TowerPacing for what each one means)."""
 
-    # Far more blocks than any size limit lets through (9 blocks need 8.9 GiB): the bound only
+    # Far more blocks than any size limit lets through (9 blocks have 2.7 million states): the bound only
     # keeps the state count's arithmetic itself quick for an absurd file.
     blocks: list[BlockParams] = Field(min_length=1, max_length=MAX_BLOCKS)
     #: The possible goal towers; each test trial builds one.

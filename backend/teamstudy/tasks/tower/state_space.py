@@ -17,7 +17,7 @@ import numpy as np
 from teamstudy.mdp.model import Candidates
 from teamstudy.tasks.tower.rules import MOVES, TowerState
 
-__all__ = ["StateSpace", "count_states"]
+__all__ = ["StateSpace", "count_legal_pairs", "count_states"]
 
 STORAGE, PREP, TABLE = 0, 1, 2
 
@@ -29,6 +29,20 @@ def count_states(n_blocks: int) -> int:
     n - k in storage or prep (2 ways each): sum over k of P(n, k) 2^(n - k).
     """
     return sum(math.perm(n_blocks, k) * 2 ** (n_blocks - k) for k in range(n_blocks + 1))
+
+
+def count_legal_pairs(n_blocks: int) -> int:
+    """How many legal state-action pairs (idle included) an n-block StateSpace has, plus the
+    terminal's idle: ``StateSpace.legal_moves``'s size, without building it.
+
+    With k blocks on the table and p of the other m = n - k in prep, a state has 1 + (m - p) +
+    2p + [k > 0] legal actions; summed over the 2^m ways to split the m, sum_p C(m, p) (m + p)
+    = 1.5 m 2^m.
+    """
+    return 1 + sum(
+        math.perm(n_blocks, k) * (2 ** (n_blocks - k) * (1 + (k > 0)) + 3 * (n_blocks - k) * 2 ** (n_blocks - k) // 2)
+        for k in range(n_blocks + 1)
+    )
 
 
 @dataclass(frozen=True, eq=False)

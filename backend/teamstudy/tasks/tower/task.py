@@ -20,7 +20,7 @@ from teamstudy.tasks.tower.goal_mdp import goal_mdp, heuristics
 from teamstudy.tasks.tower.pacing import TowerPacing
 from teamstudy.tasks.tower.params import TowerParams
 from teamstudy.tasks.tower.rules import TowerSpec, TowerState
-from teamstudy.tasks.tower.state_space import StateSpace, count_states
+from teamstudy.tasks.tower.state_space import StateSpace, count_legal_pairs, count_states
 
 __all__ = ["TowerTask"]
 
@@ -53,7 +53,7 @@ class TowerTask:
         n = len(model.blocks)
         return TaskSize(
             what=f"a {n}-block tower", states=count_states(n) + 1, actions=len(rules.all_actions(n)),
-            goals=len(model.towers), where=("blocks",),
+            goals=len(model.towers), where=("blocks",), kept_pairs=count_legal_pairs(n),
         )
 
     @property

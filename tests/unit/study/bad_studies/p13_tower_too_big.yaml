@@ -1,6 +1,6 @@
 # A 10-block tower passed validate, then serve allocated 8 GiB and died.
 # One rule per file; the lines below say what validate must report (line path: message fragment).
-# expect: 10 task.params.blocks: a 10-block tower has 26,813,185 states and 41 actions (about 73.7 GiB to build and solve its 2 goal MDPs); the limit is 1,000,000 states and 2.0 GiB
+# expect: 10 task.params.blocks: a 10-block tower has 26,813,185 states and 41 actions (about 14.8 GiB to build and solve its 2 goal MDPs); the limit is 1,000,000 states and 2.0 GiB
 id: bad-tower
 title: A tower study with one mistake
 design: within
