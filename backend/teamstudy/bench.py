@@ -220,25 +220,57 @@ def _tower(blocks: int) -> TowerTask:
     return TowerTask.from_params(params)
 
 
+#: The tower figures of commit 1e79bd3 (issue 12's "today"), measured with the same rows on this
+#: 2-core machine while shared (load average about 8): (build, solve) CPU seconds, best of 2 or 3.
+#: That commit builds every goal's MDP at once, so its one-goal rows build all three.
+TOWER_BEFORE = {(7, 1): (0.13, 0.23), (7, 3): (0.14, 0.65), (8, 1): (1.52, 2.60), (8, 3): (1.14, 7.70)}
+
+
+def _tower_build_and_solve(blocks: int, goals: int) -> tuple[tuple[float, float, float, float], TowerTask, dict]:
+    """Build a fresh ``blocks``-block tower (state space and its first ``goals`` goal MDPs) and solve
+    them: (build CPU, solve CPU, build wall, solve wall) in seconds, the task and the solutions."""
+    from teamstudy.tasks.tower.goal_mdp import goal_mdp
+
+    c0, w0 = time.process_time(), time.perf_counter()
+    task = _tower(blocks)
+    mdps = {g: goal_mdp(task.space, task.spec, g) for g in task.goal_names[:goals]}
+    c1, w1 = time.process_time(), time.perf_counter()
+    solutions = {g: policy_iteration(m, gamma=0.9) for g, m in mdps.items()}
+    c2, w2 = time.process_time(), time.perf_counter()
+    return (c1 - c0, c2 - c1, w1 - w0, w2 - w1), task, solutions
+
+
 def bench_tower(mdptoolbox_mdp, mdptoolbox_util, *, quick: bool) -> list[str]:
-    lines = ["Tower: every goal's MDP (3 towers), policy iteration, gamma 0.9 (teamstudy end to end:"
-             " state space, transitions, rewards, solve)"]
+    lines = ["Tower: goal MDPs built and solved by policy iteration, gamma 0.9, from nothing (state space,"
+             " legal moves, rewards, solve), best of 3; CPU seconds (time.process_time), wall beside",
+             f"  {'':<22} {'build CPU':>10} {'solve CPU':>10} {'total CPU':>10} {'wall':>7}"
+             f"   {'1e79bd3 build + solve CPU':>26}"]
     solved = {}
     for blocks in (7,) if quick else (7, 8):
-        t0 = time.perf_counter()
-        task = _tower(blocks)
-        mdps = task.goal_mdps
-        t_build = time.perf_counter() - t0
-        t0 = time.perf_counter()
-        solutions = {g: policy_iteration(m, gamma=0.9) for g, m in mdps.items()}
-        t_solve = time.perf_counter() - t0
-        solved[blocks] = (task, solutions)
+        for goals in (1, 3):
+            runs = [_tower_build_and_solve(blocks, goals) for _ in range(3)]
+            (build, solve, w_build, w_solve), task, solutions = min(runs, key=lambda r: r[0][0] + r[0][1])
+            before = TOWER_BEFORE[(blocks, goals)]
+            lines.append(
+                f"  {blocks} blocks, {goals} goal{'s' if goals > 1 else ' '}      {build:>10.3f} {solve:>10.3f}"
+                f" {build + solve:>10.3f} {w_build + w_solve:>7.3f}   {before[0]:>7.2f} + {before[1]:.2f} = {sum(before):.2f}"
+            )
+            if goals == 3:
+                solved[blocks] = (task, solutions)
+    for blocks, (task, solutions) in solved.items():
         lines.append(
-            f"  {blocks} blocks: {task.space.n_states:,} states + terminal, {len(task.actions)} actions:"
-            f" build {t_build * 1e3:.0f} ms, solve all three {t_solve * 1e3:.0f} ms"
-            f" ({', '.join(str(s.iterations) for s in solutions.values())} iterations)"
-            "   (target at 7 blocks: under 1 s)"
+            f"  {blocks} blocks: {task.space.n_states:,} states + terminal, {len(task.actions)} actions,"
+            f" {task.space.legal_moves.state.size:,} legal pairs; policy iteration"
+            f" {', '.join(str(s.iterations) for s in solutions.values())} iteration(s) from the shortest build"
         )
+    lines.append("  targets: 8 blocks, 3 goals under 1 s; 7 blocks well under 0.5 s")
+    if not quick:
+        task, solutions = solved[8]
+        worst = max(
+            float(np.abs(value_iteration(m, gamma=0.9, epsilon=1e-12).values - solutions[g].values).max())
+            for g, m in task.goal_mdps.items()
+        )
+        lines.append(f"  largest |V_PI - V_VI| at 8 blocks (our value iteration, epsilon 1e-12): {worst:.2e}")
     # pymdptoolbox end to end where it can run: its input check and _boundIter are quadratic.
     lines.append(_header("ms"))
     for blocks, goals in ((5, 3),) if quick else ((5, 3), (6, 1)):

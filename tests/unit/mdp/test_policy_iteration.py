@@ -8,6 +8,7 @@ import pytest
 
 from teamstudy.mdp import DeterministicMDP, policy_iteration, value_iteration
 from teamstudy.mdp.bellman import sweep
+from teamstudy.mdp.errors import MDPError
 from teamstudy.mdp.model import Candidates
 from teamstudy.mdp.policy_iteration import evaluate_policy
 from tests.unit.mdp.cases import navigation_mdps, random_deterministic, random_stochastic
@@ -93,3 +94,77 @@ def test_undominated_pairs_give_the_dense_argmax_bit_for_bit(seed: int) -> None:
     assert np.array_equal(best, q.max(axis=1))
     dense = DeterministicMDP(next_state, reward).to_stochastic()
     assert np.array_equal(policy_iteration(mdp, gamma=0.9).policy, policy_iteration(dense, gamma=0.9).policy)
+
+
+def test_a_given_first_policy_reaches_the_same_optimum() -> None:
+    # The two-state example: starting from the optimum (go, then stay) one evaluation and one
+    # improvement prove it; starting from "stay" in both, the same values after two iterations.
+    mdp = DeterministicMDP(np.array([[0, 1], [1, 1]]), np.array([[1.0, 0.0], [2.0, 2.0]]))
+    from_optimum = policy_iteration(mdp, initial_policy=np.array([1, 0]))
+    assert (from_optimum.iterations, from_optimum.policy.tolist()) == (1, [1, 0])
+    assert from_optimum.values == pytest.approx([18.0, 20.0], abs=1e-12)
+    carried = DeterministicMDP(mdp.next_state, mdp.reward, initial_policy=np.array([0, 0]))
+    assert policy_iteration(carried).iterations == 2
+    assert np.array_equal(policy_iteration(carried).values, policy_iteration(mdp).values)
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_any_first_policy_gives_the_default_values(seed: int) -> None:
+    mdp = random_deterministic(seed)
+    start = np.random.default_rng(seed).integers(0, mdp.n_actions, mdp.n_states)
+    ours = policy_iteration(mdp, initial_policy=start)
+    default = policy_iteration(mdp)
+    assert np.abs(ours.values - default.values).max() < 1e-9
+    assert_policy_tie_aware(mdp, ours.policy, default.policy, default.values)
+
+
+@pytest.mark.parametrize("policy", [np.array([0]), np.array([0, 2]), np.array([-1, 0])])
+def test_a_first_policy_out_of_range_is_refused(policy) -> None:
+    mdp = DeterministicMDP(np.array([[0, 1], [1, 1]]), np.array([[1.0, 0.0], [2.0, 2.0]]))
+    with pytest.raises(MDPError, match="initial_policy"):
+        policy_iteration(mdp, initial_policy=policy)
+    with pytest.raises(MDPError, match="initial_policy"):
+        DeterministicMDP(mdp.next_state, mdp.reward, initial_policy=policy)
+
+
+def test_a_lazy_mdp_is_solved_from_its_candidates_alone() -> None:
+    """Policy iteration over a lazy MDP never makes its dense arrays; reading them makes and checks
+    them once, and the solution is the dense MDP's."""
+    mdp = random_deterministic(3, states=50, actions=10)
+    mdp.next_state[:, 2:] = mdp.next_state[:, :1]  # most pairs dominated, so the pairs are kept
+    mdp.reward[:, 2:] = mdp.reward[:, :1] - 1.0
+    dense = DeterministicMDP(mdp.next_state, mdp.reward)
+    candidates = Candidates.of(dense.next_state, dense.reward)
+    assert candidates is not None and candidates.state.size < 0.4 * dense.next_state.size
+    made = []
+
+    def build():
+        made.append(1)
+        return dense.next_state, dense.reward
+
+    lazy = DeterministicMDP.lazy(dense.next_state.shape, build, candidates)
+    ours = policy_iteration(lazy)
+    assert made == []
+    reference_solution = policy_iteration(dense)
+    assert np.array_equal(ours.values, reference_solution.values)
+    assert np.array_equal(ours.policy, reference_solution.policy)
+    assert lazy.n_states == 50 and lazy.next_state is lazy.next_state and made == [1]
+    bad = DeterministicMDP.lazy((50, 10), lambda: (dense.next_state + 50, dense.reward), candidates)
+    with pytest.raises(MDPError, match="outside"):
+        _ = bad.reward
+
+
+def test_following_a_policy_through_the_candidates() -> None:
+    # State 0: idle (stay, 0), a1 to 1 (+1), a2 dominated (stay, -5); state 1: idle only kept
+    # (a1 and a2 stay at a lower reward).
+    next_state = np.array([[0, 1, 0], [1, 1, 1]])
+    reward = np.array([[0.0, 1.0, -5.0], [2.0, 1.0, 2.0]])
+    candidates = Candidates.of(next_state, reward, max_share=1.0)
+    assert candidates is not None
+    assert candidates.order.tolist() == [0, 1] and candidates.offsets.tolist() == [0, 2, 3]
+    assert candidates.action.tolist() == [0, 0, 1]  # slot 0: both idles; slot 1: state 0's a1
+    successor, gained = candidates.follow(np.array([1, 0]))
+    assert successor.tolist() == [1, 1] and gained.tolist() == [1.0, 2.0]
+    assert candidates.follow(np.array([2, 0])) is None  # a dominated pair
+    mdp = DeterministicMDP(next_state, reward)
+    assert [x.tolist() for x in mdp.follow(np.array([2, 2]))] == [[0, 1], [-5.0, 2.0]]
