@@ -11,6 +11,9 @@ import numpy as np
 import pytest
 
 from teamstudy.mdp import iteration_bound, policy_iteration, value_iteration
+from teamstudy.mdp.model import Candidates
+from teamstudy.tasks.tower.goal_mdp import build_policy, correct_runs
+from teamstudy.tasks.tower.rules import TowerState
 from teamstudy.tasks.tower.task import TowerTask
 from tests.unit.mdp.test_value_iteration import assert_policy_tie_aware
 
@@ -81,3 +84,82 @@ def test_policy_and_value_iteration_agree_on_the_seven_block_towers() -> None:
         rewards = [-8, -8] + [r for h in range(1, 7) for r in (h - 8, h - 8)]
         expected = sum(0.9**t * r for t, r in enumerate(rewards)) + 0.9**14 * 100
         assert exact.values[start] == pytest.approx(expected, abs=1e-9)
+
+
+@pytest.mark.parametrize("k", [1, 3, 5, 6])
+def test_the_legal_moves_are_the_dense_transitions_by_slot(k: int) -> None:
+    """StateSpace.legal_moves, built move by move, is the slot layout of every legal pair of the
+    dense transitions (and the terminal's idle)."""
+    space = reduced(k).space
+    t = space.transitions
+    state, action = np.nonzero(t >= 0)
+    terminal = np.array([space.terminal])
+    expected = Candidates.from_pairs(np.concatenate((state, terminal)), np.append(action, 0),
+                                     np.concatenate((t[state, action], terminal)), np.zeros(state.size + 1))
+    got = space.legal_moves
+    for field in ("order", "offsets", "state", "action", "next_state", "reward"):
+        assert np.array_equal(getattr(got, field), getattr(expected, field)), field
+
+
+@pytest.mark.parametrize("k", [4, 6])
+def test_the_goal_candidates_give_the_dense_bellman_maximum_bit_for_bit(k: int) -> None:
+    for seed, mdp in enumerate(reduced(k).goal_mdps.values()):
+        values = np.random.default_rng(seed).normal(size=mdp.n_states) * 50
+        q = mdp.reward + 0.9 * values[mdp.next_state]
+        assert mdp.known_candidates is not None
+        policy, best = mdp.known_candidates.greedy(values, 0.9)
+        assert np.array_equal(policy, q.argmax(axis=1)) and np.array_equal(best, q.max(axis=1))
+        dense_pairs = Candidates.of(mdp.next_state, mdp.reward, max_share=1.0)
+        assert dense_pairs is not None
+        assert all(np.array_equal(x, y) for x, y in zip(dense_pairs.greedy(values, 0.9), (policy, best)))
+
+
+def test_the_shortest_build_by_hand() -> None:
+    task = reduced(3)  # T1 stacks 2, 1, 0; T2 2, 1, 0 as well; T3 2, 0, 1
+    policy = build_policy(task.space, (2, 1, 0), correct_runs(task.space, (2, 1, 0)))
+    actions = task.actions
+
+    def chosen(table, prep):
+        return actions[policy[task.state_index(TowerState(table, frozenset(prep)))]]
+
+    assert chosen((), ()) == "place_prep:2"
+    assert chosen((), (2,)) == "place_table:2"
+    assert chosen((2, 0), (1,)) == "removeblock_table:0"  # 0 is wrong at height 1: it comes off first
+    assert chosen((1, 2), ()) == "removeblock_table:2"
+    assert chosen((2,), (0,)) == "place_prep:1"  # the next level's block, not the one in prep
+    assert chosen((2, 1, 0), ()) == "idle"  # the goal: every action leads to the terminal
+    assert policy[task.space.terminal] == 0
+
+
+@pytest.mark.parametrize("k", [5, 6])
+def test_policy_iteration_equals_pymdptoolbox_converged_value_iteration(k: int) -> None:
+    """From the shortest build, one evaluation and one improvement: the values are pymdptoolbox's
+    value iteration run to epsilon 1e-12, within 1e-9."""
+    for mdp in reduced(k).goal_mdps.values():
+        ours = policy_iteration(mdp, gamma=0.9)
+        assert (ours.iterations, ours.stopped_by) == (1, "policy_stable")
+        bound = iteration_bound(mdp, gamma=0.9, epsilon=1e-12)
+        with without_quadratic_setup(bound):
+            ref = mdptoolbox.mdp.ValueIteration(list(mdp.to_stochastic().transitions), mdp.reward, 0.9, 1e-12, 10_000)
+        ref.run()
+        assert np.abs(ours.values - np.array(ref.V)).max() < 1e-9
+        assert_policy_tie_aware(mdp, ours.policy, ref.policy, ref.V)
+
+
+def test_policy_and_value_iteration_agree_on_eight_blocks() -> None:
+    """The 297,857-state towers (the paper's three, an eighth large block on top), solved without
+    their dense arrays: our value iteration to epsilon 1e-12 agrees within 1e-9, and the start is
+    worth the 16-move build."""
+    task = TowerTask.from_params({
+        "blocks": [{"color": "c", "size": s} for s in (*SIZES, "large")],
+        "towers": [{"name": f"T{i + 1}", "order": [*o, 7]} for i, o in enumerate(ORDERS)],
+    })
+    start = task.state_index(task.initial_state())
+    rewards = [-8, -8] + [r for h in range(1, 8) for r in (h - 8, h - 8)]
+    expected = sum(0.9**t * r for t, r in enumerate(rewards)) + 0.9**16 * 100
+    for mdp in task.goal_mdps.values():
+        exact = policy_iteration(mdp, gamma=0.9)
+        assert exact.iterations == 1 and mdp._dense is None
+        assert exact.values[start] == pytest.approx(expected, abs=1e-9)
+        converged = value_iteration(mdp, gamma=0.9, epsilon=1e-12)
+        assert np.abs(exact.values - converged.values).max() < 1e-9
