@@ -17,7 +17,9 @@ import scipy.sparse as sp
 
 from teamstudy.mdp.errors import MDPError
 
-__all__ = ["CANDIDATE_SHARE", "Candidates", "DeterministicMDP", "StochasticMDP", "TabularMDP"]
+__all__ = [
+    "CANDIDATE_SHARE", "Candidates", "DeterministicMDP", "StochasticMDP", "TabularMDP", "checked_policy",
+]
 
 
 #: Undominated pairs are kept apart only when they are at most this share of all pairs (the
@@ -137,6 +139,20 @@ class Candidates:
 DenseArrays = Callable[[], tuple[np.ndarray, np.ndarray]]
 
 
+def checked_policy(policy: np.ndarray, n_states: int, n_actions: int) -> np.ndarray:
+    """``policy`` as an int64 array, checked to hold one action in [0, A) per state.
+
+    Raises
+    ------
+    MDPError
+        If it does not.
+    """
+    policy = np.ascontiguousarray(policy, dtype=np.int64)
+    if policy.shape != (n_states,) or (policy.size and (policy.min() < 0 or policy.max() >= n_actions)):
+        raise MDPError(f"initial_policy must hold one action in [0, A) per state, got {policy.shape}")
+    return policy
+
+
 class DeterministicMDP:
     """An MDP whose action ``a`` in state ``s`` always leads to ``next_state[s, a]``.
 
@@ -201,14 +217,7 @@ class DeterministicMDP:
         return next_state, reward
 
     def _checked_policy(self, policy: np.ndarray | None) -> np.ndarray | None:
-        if policy is None:
-            return None
-        policy = np.ascontiguousarray(policy, dtype=np.int64)
-        if policy.shape != (self.n_states,) or (
-            policy.size and (policy.min() < 0 or policy.max() >= self.n_actions)
-        ):
-            raise MDPError(f"initial_policy must hold one action in [0, A) per state, got {policy.shape}")
-        return policy
+        return None if policy is None else checked_policy(policy, self.n_states, self.n_actions)
 
     def _arrays(self) -> tuple[np.ndarray, np.ndarray]:
         if self._dense is None:

@@ -8,7 +8,7 @@ from scipy.sparse.linalg import spsolve
 
 from teamstudy.mdp.bellman import q_values, sweep
 from teamstudy.mdp.errors import MDPError
-from teamstudy.mdp.model import DeterministicMDP, StochasticMDP, TabularMDP
+from teamstudy.mdp.model import DeterministicMDP, StochasticMDP, TabularMDP, checked_policy
 from teamstudy.mdp.solution import Solution
 
 __all__ = ["DOUBLING_TAIL", "IMPROVEMENT_TOLERANCE", "evaluate_policy", "improve_policy", "policy_iteration"]
@@ -123,9 +123,7 @@ def policy_iteration(
     if initial_policy is None:
         policy, _ = sweep(mdp, np.zeros(mdp.n_states), gamma)
     else:
-        policy = np.asarray(initial_policy, dtype=np.int64)
-        if policy.shape != (mdp.n_states,) or (policy.size and (policy.min() < 0 or policy.max() >= mdp.n_actions)):
-            raise MDPError(f"initial_policy must hold one action in [0, A) per state, got {policy.shape}")
+        policy = checked_policy(initial_policy, mdp.n_states, mdp.n_actions)
     iteration = 0
     while True:
         iteration += 1

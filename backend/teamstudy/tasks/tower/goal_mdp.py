@@ -22,7 +22,9 @@ __all__ = ["ILLEGAL_MOVE_REWARD", "build_policy", "correct_runs", "goal_mdp", "h
 
 ILLEGAL_MOVE_REWARD = -1.0e6
 
-_PLACE_PREP, _PLACE_TABLE, _REMOVE_TABLE = (MOVES.index(m) for m in ("place_prep", "place_table", "removeblock_table"))
+_PLACE_PREP, _PLACE_TABLE, _REMOVE_TABLE = (
+    MOVES.index(m) for m in ("place_prep", "place_table", "removeblock_table")
+)
 
 
 def correct_runs(space: StateSpace, tower: tuple[int, ...]) -> np.ndarray:

@@ -39,10 +39,11 @@ def count_legal_pairs(n_blocks: int) -> int:
     2p + [k > 0] legal actions; summed over the 2^m ways to split the m, sum_p C(m, p) (m + p)
     = 1.5 m 2^m.
     """
-    return 1 + sum(
-        math.perm(n_blocks, k) * (2 ** (n_blocks - k) * (1 + (k > 0)) + 3 * (n_blocks - k) * 2 ** (n_blocks - k) // 2)
-        for k in range(n_blocks + 1)
-    )
+    total = 1
+    for k in range(n_blocks + 1):
+        m = n_blocks - k
+        total += math.perm(n_blocks, k) * (2**m * (1 + (k > 0)) + 3 * m * 2**m // 2)
+    return total
 
 
 @dataclass(frozen=True, eq=False)
@@ -191,7 +192,8 @@ class StateSpace:
         """
         locs = self.locations
         counts = np.ones(self.n_states + 1, dtype=np.int64)  # the terminal keeps idle alone
-        counts[:-1] += (locs == STORAGE).sum(axis=1) + 2 * (locs == PREP).sum(axis=1) + (self.table_heights > 0)
+        in_storage, in_prep = (locs == STORAGE).sum(axis=1), (locs == PREP).sum(axis=1)
+        counts[:-1] += in_storage + 2 * in_prep + (self.table_heights > 0)
         order = np.argsort(-counts, kind="stable")
         rank = np.empty_like(order)
         rank[order] = np.arange(order.size)
