@@ -39,16 +39,17 @@ def _policy_matrix(mdp: TabularMDP, policy: np.ndarray) -> sp.csr_matrix:
 DOUBLING_TAIL = 1e-18
 
 
-def _doubling_values(mdp: DeterministicMDP, policy: np.ndarray, gamma: float) -> np.ndarray:
+def _doubling_values(step: tuple[np.ndarray, np.ndarray], gamma: float) -> np.ndarray:
     """V of a policy on a deterministic MDP by pointer doubling on its successor array.
 
     With ``succ`` the policy's successor of every state and ``acc = R_pi``, after k doublings
     ``acc[s]`` is the discounted reward of the first 2^k steps from s and ``succ[s]`` the state
     reached after them: ``acc <- acc + gamma^(2^k) acc[succ]``, ``succ <- succ[succ]``. Every path
     of a deterministic policy ends in a cycle, so the sum converges as gamma^(2^k) -> 0; k is the
-    first with gamma^(2^k) < DOUBLING_TAIL (9 doublings at gamma 0.9).
+    first with gamma^(2^k) < DOUBLING_TAIL (9 doublings at gamma 0.9). ``step`` is the policy's
+    (successor, reward) of every state (``DeterministicMDP.follow``).
     """
-    succ, acc = mdp.follow(policy)
+    succ, acc = step
     acc = acc.astype(np.float64)
     factor = gamma
     while True:
@@ -64,20 +65,22 @@ def evaluate_policy(mdp: TabularMDP, policy: np.ndarray, gamma: float) -> np.nda
     ``_doubling_values``: O(S log(1 / (1 - gamma))) gathers); on a stochastic one by solving
     (I - gamma P_pi) V = R_pi (sparse LU)."""
     if isinstance(mdp, DeterministicMDP):
-        return _doubling_values(mdp, policy, gamma)
+        return _doubling_values(mdp.follow(policy), gamma)
     s_count = mdp.n_states
     r_pi = mdp.reward[np.arange(s_count), policy]
     system = sp.identity(s_count, format="csc") - gamma * _policy_matrix(mdp, policy).tocsc()
     return np.asarray(spsolve(system, r_pi), dtype=np.float64).reshape(s_count)
 
 
-def improve_policy(mdp: TabularMDP, policy: np.ndarray, values: np.ndarray, gamma: float) -> np.ndarray:
+def improve_policy(mdp: TabularMDP, policy: np.ndarray, values: np.ndarray, gamma: float,
+                   step: tuple[np.ndarray, np.ndarray] | None = None) -> np.ndarray:
     """The greedy policy for ``values`` (first maximizer), keeping the current action wherever it
-    is within IMPROVEMENT_TOLERANCE of the best."""
+    is within IMPROVEMENT_TOLERANCE of the best. ``step``: the policy's (successor, reward) on a
+    deterministic MDP, when known (``DeterministicMDP.follow``)."""
     rows = np.arange(mdp.n_states)
     if isinstance(mdp, DeterministicMDP):  # as bellman.sweep: the undominated pairs when few
         improved, best = sweep(mdp, values, gamma)
-        successor, reward = mdp.follow(policy)
+        successor, reward = mdp.follow(policy) if step is None else step
         current = gamma * values[successor] + reward
     else:
         q = q_values(mdp, values, gamma)
@@ -127,8 +130,13 @@ def policy_iteration(
     iteration = 0
     while True:
         iteration += 1
-        values = evaluate_policy(mdp, policy, gamma)
-        improved = improve_policy(mdp, policy, values, gamma)
+        if isinstance(mdp, DeterministicMDP):  # follow the policy once for both steps
+            step = mdp.follow(policy)
+            values = _doubling_values(step, gamma)
+            improved = improve_policy(mdp, policy, values, gamma, step)
+        else:
+            values = evaluate_policy(mdp, policy, gamma)
+            improved = improve_policy(mdp, policy, values, gamma)
         if np.array_equal(improved, policy):
             return Solution(values, policy, iteration, "policy_stable")
         if iteration == max_iter:

@@ -73,8 +73,7 @@ def build_policy(space: StateSpace, tower: tuple[int, ...], run: np.ndarray) -> 
     n = space.n_blocks
     policy = np.zeros(space.n_states + 1, dtype=np.int64)
     wrong = heights > run
-    top = np.argmax(locs == (TABLE + heights - 1)[:, None].astype(locs.dtype), axis=1)
-    policy[:-1] = np.where(wrong, 1 + len(MOVES) * top + _REMOVE_TABLE, 0)
+    policy[:-1] = np.where(wrong, 1 + len(MOVES) * space.top_blocks + _REMOVE_TABLE, 0)
     building = ~wrong & (run < n)
     nxt = np.asarray(tower, dtype=np.int64)[np.minimum(run, n - 1)]
     in_prep = locs[np.arange(space.n_states), nxt] == PREP

@@ -125,6 +125,12 @@ class StateSpace:
         return TowerState(table, frozenset(int(b) for b in np.flatnonzero(loc == PREP)))
 
     @cached_property
+    def top_blocks(self) -> np.ndarray:
+        """(S,) the block on top of each state's table (0 where the table is empty)."""
+        top = (TABLE + self.table_heights - 1).astype(self.locations.dtype)
+        return np.argmax(self.locations == top[:, None], axis=1)
+
+    @cached_property
     def table_heights(self) -> np.ndarray:
         """(S,) how many blocks each state's table holds."""
         return (self.locations >= TABLE).sum(axis=1)
