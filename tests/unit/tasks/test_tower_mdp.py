@@ -163,3 +163,19 @@ def test_policy_and_value_iteration_agree_on_eight_blocks() -> None:
         assert exact.values[start] == pytest.approx(expected, abs=1e-9)
         converged = value_iteration(mdp, gamma=0.9, epsilon=1e-12)
         assert np.abs(exact.values - converged.values).max() < 1e-9
+
+
+def test_an_absurd_offset_keeps_the_dense_formulation() -> None:
+    """With R(s) below ILLEGAL_MOVE_REWARD an illegal move (staying put at -1e6) beats idle: the
+    goal MDP is then the dense one, solved as before, not the legal moves alone."""
+    params = {"blocks": [{"color": "c", "size": "small"}] * 2, "towers": [{"name": "T", "order": [0, 1]}],
+              "reward_offset": 2e6}
+    mdp = TowerTask.from_params(params).goal_mdps["T"]
+    assert mdp.known_candidates is None
+    solution = policy_iteration(mdp, gamma=0.9)
+    converged = value_iteration(mdp, gamma=0.9, epsilon=1e-12)
+    assert np.abs(solution.values - converged.values).max() < 1e-9 * 1e7
+    # The empty table: the 4-move build (rewards -2e6, -2e6, 1 - 2e6, 1 - 2e6, then 100) still
+    # beats an illegal move forever (-1e6 / 0.1 = -1e7).
+    build = -2e6 * (1 + 0.9 + 0.81 + 0.729) + 0.81 + 0.729 + 0.9**4 * 100
+    assert solution.values[0] == pytest.approx(build, abs=1e-6)

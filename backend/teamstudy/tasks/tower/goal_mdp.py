@@ -113,14 +113,18 @@ def _dense(space: StateSpace, at_goal: int, rewards: np.ndarray, goal_reward: fl
 def goal_mdp(space: StateSpace, spec: TowerSpec, goal: str) -> DeterministicMDP:
     """Tower ``goal``'s MDP: its undominated pairs, built from the legal moves the goals share,
     the shortest build as the policy to start from, and its dense arrays made only when read
-    (policy iteration never reads them)."""
+    (policy iteration never reads them). With a reward at or below ILLEGAL_MOVE_REWARD (a reward
+    offset over a million) an illegal move is no longer dominated: the dense MDP is built then."""
     tower = spec.tower(goal)
     at_goal = space.tower_index(tower)
     run = correct_runs(space, tower)
     rewards = _rewards_of_runs(run, spec)
+    policy = build_policy(space, tower, run)
+    if rewards.min() <= ILLEGAL_MOVE_REWARD:  # an absurd offset: idle no longer beats an illegal move
+        return DeterministicMDP(*_dense(space, at_goal, rewards, spec.goal_reward), initial_policy=policy)
     return DeterministicMDP.lazy(
         (space.n_states + 1, 1 + len(MOVES) * space.n_blocks),
         functools.partial(_dense, space, at_goal, rewards, spec.goal_reward),
         _candidates(space, at_goal, rewards, spec.goal_reward),
-        initial_policy=build_policy(space, tower, run),
+        initial_policy=policy,
     )
