@@ -221,9 +221,9 @@ def _tower(blocks: int) -> TowerTask:
 
 
 #: The tower figures of commit 1e79bd3 (issue 12's "today"), measured with the same rows on this
-#: 2-core machine while shared (load average about 8): (build, solve) CPU seconds, best of 2 or 3.
-#: That commit builds every goal's MDP at once, so its one-goal rows build all three.
-TOWER_BEFORE = {(7, 1): (0.13, 0.23), (7, 3): (0.14, 0.65), (8, 1): (1.52, 2.60), (8, 3): (1.14, 7.70)}
+#: 2-core machine, shared but quiet then (load average 1.4 to 1.9): (build, solve) CPU seconds,
+#: best of 2 or 3. That commit builds every goal's MDP at once, so its one-goal rows build all three.
+TOWER_BEFORE = {(7, 1): (0.13, 0.21), (7, 3): (0.13, 0.61), (8, 1): (0.99, 2.41), (8, 3): (1.41, 6.79)}
 
 
 def _tower_build_and_solve(blocks: int, goals: int) -> tuple[tuple[float, float, float, float], TowerTask, dict]:
