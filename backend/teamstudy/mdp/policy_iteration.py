@@ -8,7 +8,7 @@ from scipy.sparse.linalg import spsolve
 
 from teamstudy.mdp.bellman import q_values, sweep
 from teamstudy.mdp.errors import MDPError
-from teamstudy.mdp.model import DeterministicMDP, StochasticMDP, TabularMDP
+from teamstudy.mdp.model import DeterministicMDP, StochasticMDP, TabularMDP, checked_policy
 from teamstudy.mdp.solution import Solution
 
 __all__ = ["DOUBLING_TAIL", "IMPROVEMENT_TOLERANCE", "evaluate_policy", "improve_policy", "policy_iteration"]
@@ -39,18 +39,18 @@ def _policy_matrix(mdp: TabularMDP, policy: np.ndarray) -> sp.csr_matrix:
 DOUBLING_TAIL = 1e-18
 
 
-def _doubling_values(mdp: DeterministicMDP, policy: np.ndarray, gamma: float) -> np.ndarray:
+def _doubling_values(step: tuple[np.ndarray, np.ndarray], gamma: float) -> np.ndarray:
     """V of a policy on a deterministic MDP by pointer doubling on its successor array.
 
     With ``succ`` the policy's successor of every state and ``acc = R_pi``, after k doublings
     ``acc[s]`` is the discounted reward of the first 2^k steps from s and ``succ[s]`` the state
     reached after them: ``acc <- acc + gamma^(2^k) acc[succ]``, ``succ <- succ[succ]``. Every path
     of a deterministic policy ends in a cycle, so the sum converges as gamma^(2^k) -> 0; k is the
-    first with gamma^(2^k) < DOUBLING_TAIL (9 doublings at gamma 0.9).
+    first with gamma^(2^k) < DOUBLING_TAIL (9 doublings at gamma 0.9). ``step`` is the policy's
+    (successor, reward) of every state (``DeterministicMDP.follow``).
     """
-    rows = np.arange(mdp.n_states)
-    succ = mdp.next_state[rows, policy]
-    acc = mdp.reward[rows, policy].astype(np.float64)
+    succ, acc = step
+    acc = acc.astype(np.float64)
     factor = gamma
     while True:
         acc += factor * acc[succ]
@@ -65,20 +65,23 @@ def evaluate_policy(mdp: TabularMDP, policy: np.ndarray, gamma: float) -> np.nda
     ``_doubling_values``: O(S log(1 / (1 - gamma))) gathers); on a stochastic one by solving
     (I - gamma P_pi) V = R_pi (sparse LU)."""
     if isinstance(mdp, DeterministicMDP):
-        return _doubling_values(mdp, policy, gamma)
+        return _doubling_values(mdp.follow(policy), gamma)
     s_count = mdp.n_states
     r_pi = mdp.reward[np.arange(s_count), policy]
     system = sp.identity(s_count, format="csc") - gamma * _policy_matrix(mdp, policy).tocsc()
     return np.asarray(spsolve(system, r_pi), dtype=np.float64).reshape(s_count)
 
 
-def improve_policy(mdp: TabularMDP, policy: np.ndarray, values: np.ndarray, gamma: float) -> np.ndarray:
+def improve_policy(mdp: TabularMDP, policy: np.ndarray, values: np.ndarray, gamma: float,
+                   step: tuple[np.ndarray, np.ndarray] | None = None) -> np.ndarray:
     """The greedy policy for ``values`` (first maximizer), keeping the current action wherever it
-    is within IMPROVEMENT_TOLERANCE of the best."""
+    is within IMPROVEMENT_TOLERANCE of the best. ``step``: the policy's (successor, reward) on a
+    deterministic MDP, when known (``DeterministicMDP.follow``)."""
     rows = np.arange(mdp.n_states)
     if isinstance(mdp, DeterministicMDP):  # as bellman.sweep: the undominated pairs when few
         improved, best = sweep(mdp, values, gamma)
-        current = gamma * values[mdp.next_state[rows, policy]] + mdp.reward[rows, policy]
+        successor, reward = mdp.follow(policy) if step is None else step
+        current = gamma * values[successor] + reward
     else:
         q = q_values(mdp, values, gamma)
         improved = q.argmax(axis=1)
@@ -92,10 +95,12 @@ def policy_iteration(
     *,
     gamma: float = 0.9,
     max_iter: int = 1000,
+    initial_policy: np.ndarray | None = None,
 ) -> Solution:
     """Solve an MDP by policy iteration, as ``mdptoolbox.mdp.PolicyIteration(eval_type=0)``.
 
-    The first policy is greedy for V = 0 (it maximizes the immediate reward); each iteration
+    The first policy is ``initial_policy``, else the model's own (``DeterministicMDP.initial_policy``),
+    else the greedy one for V = 0 (it maximizes the immediate reward, as MDPToolbox); each iteration
     evaluates the policy exactly, then improves it greedily (first maximizer); the run stops when
     the improved policy equals the current one, or after ``max_iter`` iterations. One departure
     from MDPToolbox: an action is replaced only by one better by more than rounding
@@ -104,7 +109,8 @@ def policy_iteration(
     Raises
     ------
     MDPError
-        If ``gamma`` is outside (0, 1) (exact evaluation needs a contraction) or ``max_iter <= 0``.
+        If ``gamma`` is outside (0, 1) (exact evaluation needs a contraction), ``max_iter <= 0``
+        or ``initial_policy`` is not one action in range per state.
 
     Notes
     -----
@@ -115,12 +121,22 @@ def policy_iteration(
         raise MDPError(f"policy iteration needs gamma in (0, 1), got {gamma}")
     if max_iter <= 0:
         raise MDPError(f"max_iter must be > 0, got {max_iter}")
-    policy, _ = sweep(mdp, np.zeros(mdp.n_states), gamma)
+    if initial_policy is None and isinstance(mdp, DeterministicMDP):
+        initial_policy = mdp.initial_policy
+    if initial_policy is None:
+        policy, _ = sweep(mdp, np.zeros(mdp.n_states), gamma)
+    else:
+        policy = checked_policy(initial_policy, mdp.n_states, mdp.n_actions)
     iteration = 0
     while True:
         iteration += 1
-        values = evaluate_policy(mdp, policy, gamma)
-        improved = improve_policy(mdp, policy, values, gamma)
+        if isinstance(mdp, DeterministicMDP):  # follow the policy once for both steps
+            step = mdp.follow(policy)
+            values = _doubling_values(step, gamma)
+            improved = improve_policy(mdp, policy, values, gamma, step)
+        else:
+            values = evaluate_policy(mdp, policy, gamma)
+            improved = improve_policy(mdp, policy, values, gamma)
         if np.array_equal(improved, policy):
             return Solution(values, policy, iteration, "policy_stable")
         if iteration == max_iter:
