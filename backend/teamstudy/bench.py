@@ -383,6 +383,31 @@ def bench_tercio(*, quick: bool) -> list[str]:
     return tercio_lines(quick=quick)
 
 
+#: Server CPU per request (median ms) on commit 1e79bd3, before the lean request path (issue 12),
+#: measured on this machine with ``sim.request_cost`` (SQLite, 5 nav 1 participants after a warm
+#: one): the route kinds' figures the rows below stand beside.
+REQUEST_COST_1E79BD3_MS = {"create": 12.54, "page": 7.46, "start": 9.24, "move": 9.84}
+
+
+def bench_request_path(*, quick: bool) -> list[str]:
+    """The server's CPU per request by route kind (sim/request_cost.py), nav 1 on SQLite, beside
+    the same figures on commit 1e79bd3."""
+    from teamstudy.sim.request_cost import request_costs
+
+    costs = request_costs(REPO_ROOT / "studies" / "tasc-nav1.yaml", participants=2 if quick else 5)
+    lines = ["Request path: server CPU per request (median), nav 1 participants one after another, "
+             "SQLite, server in this process",
+             f"  {'':<46} {'teamstudy':>10} {'1e79bd3':>12} {'ratio':>10}\n  {'':<46} {'ms':>10} {'ms':>12}"]
+    for c in costs:
+        then = REQUEST_COST_1E79BD3_MS.get(c.kind)
+        label = f"{c.kind} ({c.count} requests, mean {c.mean_ms:.2f} ms)"
+        if then:
+            lines.append(f"  {label:<46} {c.median_ms:>10.3f} {then:>12.3f} {then / c.median_ms:>9.1f}x")
+        else:
+            lines.append(f"  {label:<46} {c.median_ms:>10.3f} {'':>12}")
+    return lines
+
+
 def run_bench(*, quick: bool = False, decisions: int = 1000) -> None:
     import warnings
 
@@ -399,6 +424,7 @@ def run_bench(*, quick: bool = False, decisions: int = 1000) -> None:
     sections.append(bench_tower_decisions(decisions))
     sections.append(bench_chaski(quick=quick))
     sections.append(bench_tercio(quick=quick))
+    sections.append(bench_request_path(quick=quick))
     print("ratio = the reference's time / teamstudy's time (higher is better for teamstudy); the "
           "references: pymdptoolbox, the component-STN dispatcher, CP-SAT\n")
     print("\n\n".join("\n".join(s) for s in sections), flush=True)

@@ -15,7 +15,7 @@ from datetime import timedelta, timezone
 from typing import Any
 
 import numpy as np
-from sqlalchemy import and_, select
+from sqlalchemy import and_, bindparam, select
 from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session
 
@@ -376,17 +376,21 @@ def _stored_once(db: Session, catalog: StudyCatalog, session_id: str, message: s
         raise Conflict(message, get_session_view(db, catalog, session_id)) from None
 
 
+#: A session row, locked, with its current trial's (built once: a statement is compiled once per
+#: engine and then only bound, on every change a participant makes).
+_SESSION_WITH_TRIAL = (
+    select(StudySession, Trial)
+    .outerjoin(Trial, and_(Trial.session_id == StudySession.id, Trial.trial_index == StudySession.current_trial))
+    .where(StudySession.id == bindparam("session_id"))
+    .with_for_update(of=StudySession)
+)
+
+
 def _open(db: Session, catalog: StudyCatalog, session_id: str):  # type: ignore[no-untyped-def]
     """Lock a session for a change, renew its lease, and return it with its current trial (None
     past the last), its runtime and a factory of Conflict errors that carry the participant's
     current view. One statement: the session row, locked, joined with its current trial's."""
-    row = db.execute(
-        select(StudySession, Trial)
-        .outerjoin(Trial, and_(Trial.session_id == StudySession.id,
-                               Trial.trial_index == StudySession.current_trial))
-        .where(StudySession.id == session_id)
-        .with_for_update(of=StudySession)
-    ).first()
+    row = db.execute(_SESSION_WITH_TRIAL, {"session_id": session_id}).first()
     if row is None:
         raise NotFound(f"no session {session_id!r}")
     session, trial = row

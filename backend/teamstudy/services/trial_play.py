@@ -65,6 +65,10 @@ def play_of(db: Session, session: StudySession, trial: Trial) -> TrialPlay:
     )
 
 
+_INSERT_STEPS = insert(Step.__table__)
+_INSERT_PREDICTIONS = insert(Prediction.__table__)
+
+
 def store_play(db: Session, trial: Trial, play: TrialPlay) -> None:
     """Write back the trial's state and insert the rows the adapter appended (then clears them).
 
@@ -78,13 +82,13 @@ def store_play(db: Session, trial: Trial, play: TrialPlay) -> None:
     t_ms = now_ms() - (trial.started_ms or 0)
     if play.steps:
         created = utcnow()
-        db.execute(insert(Step.__table__), [
+        db.execute(_INSERT_STEPS, [
             {"session_id": trial.session_id, "trial_index": trial.trial_index, "step_index": s.step_index,
              "actor": s.actor, "state_before": s.before, "action": s.action, "state_after": s.after,
              "reward": s.reward, "t_ms": t_ms if s.t_ms is None else s.t_ms, "decision": s.decision,
              "details": s.details, "created_at": created} for s in play.steps])
     if play.predictions:
-        db.execute(insert(Prediction.__table__), [
+        db.execute(_INSERT_PREDICTIONS, [
             {"session_id": trial.session_id, "trial_index": trial.trial_index, "step_index": p.step_index,
              "robot_move": p.robot_move, "goal": p.goal, "confidence": p.confidence, "correct": p.correct,
              "t_ms": t_ms} for p in play.predictions])

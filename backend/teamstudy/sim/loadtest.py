@@ -5,11 +5,16 @@ How it runs. ``participants`` slots start over ``ramp`` seconds; each slot plays
 participants (``sim.runner.play_session``, the same participant models as ``simulate``) one after
 another until ``duration`` seconds have passed, then abandons the one it is playing. Before every
 participant event and every form page it thinks ``think`` seconds (x U(0.5, 1.5), so that the
-slots do not march in step). The HTTP requests all go through one ``httpx.AsyncClient`` on an
-asyncio loop, which times them; the participant models, written as plain functions that call
-``send(event)``, each run in a thread of their own that hands its requests to the loop and waits
-for the answer. So the concurrency of the requests is asyncio's, and a slow server is seen as
-latency, not as fewer participants.
+slots do not march in step). Each slot is a thread with a kept-alive HTTP connection of its own
+(the standard library's ``http.client``), which times its requests: the participant models are
+plain functions that call ``send(event)`` and wait for the answer, and a thread blocked on its
+socket holds no lock, so a slow server is seen as latency, not as fewer participants.
+
+Why not asyncio and httpx, as first built: measured here, one ``httpx.AsyncClient`` on a loop,
+with the models' threads handing it their requests, cost the load generator about 8 ms of CPU per
+request (httpx's and httpcore's Python layers, and the hand-off), more than the server spent: at
+500 participants it would have needed more cores than the machine has. A blocking
+``http.client`` request costs a small fraction of that (the report prints the generator's CPU).
 
 Route kinds: ``create`` (a new session), ``page`` (a form page sent), ``start`` (a trial
 started), ``view`` (the page reloaded or polled), and each participant event by its ``type``
@@ -34,7 +39,8 @@ over the run, divided by the participant events acknowledged.
 
 from __future__ import annotations
 
-import asyncio
+import http.client
+import json
 import os
 import sys
 import threading
@@ -42,7 +48,6 @@ import time
 import uuid
 from collections import Counter, defaultdict
 from collections.abc import Callable
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -98,6 +103,8 @@ class LoadReport:
     completed: int = 0
     missing: int | None = None
     server_cpu_s: float | None = None
+    #: This process's CPU time over the run (the participant models and their HTTP clients).
+    generator_cpu_s: float = 0.0
     #: The events the server acknowledged per session (those that store a row).
     acknowledged: dict[str, int] = field(default_factory=dict)
     error_samples: list[str] = field(default_factory=list)
@@ -130,6 +137,8 @@ class LoadReport:
             + ("not checked (database not readable here)" if self.missing is None else str(self.missing)),
             "server CPU per participant step: "
             + ("n/a (server not found on this machine)" if cpu is None else f"{cpu:.2f} ms"),
+            f"load generator CPU: {self.generator_cpu_s:.1f} s"
+            + (f" ({1000 * self.generator_cpu_s / self.requests:.2f} ms per request)" if self.requests else ""),
         ]
         return out
 
@@ -187,29 +196,61 @@ class _Recorder:
                 self.acked[session] += 1
 
 
-class _BridgeClient:
-    """A synchronous client for a participant model's thread whose requests run on the loop."""
+class _ParticipantClient:
+    """One participant's HTTP client: a kept-alive connection of its own (the standard library's
+    ``http.client``), each request timed and noted; blocking, in the participant's thread.
 
-    def __init__(self, loop: asyncio.AbstractEventLoop, client: httpx.AsyncClient, recorder: _Recorder,
-                 deadline: float, think: float, rng: np.random.Generator, participant_id: str) -> None:
-        self.loop = loop
+    Its answers are ``httpx.Response`` objects, which the participant models read as ``simulate``'s
+    client gives them. A connection left idle longer than ``IDLE_RECONNECT_S`` is opened anew
+    before the next request (uvicorn closes idle connections after 5 s), so no request is ever sent
+    on a socket the server has closed, and none needs resending.
+    """
+
+    IDLE_RECONNECT_S = 4.0
+
+    def __init__(self, base_url: str, key: str, recorder: _Recorder, deadline: float, think: float,
+                 rng: np.random.Generator, participant_id: str) -> None:
+        self.base_url = base_url
         self.participant_id = participant_id
-        self.client = client
         self.recorder = recorder
         self.deadline = deadline
         self.think = think
         self.rng = rng
-        self.base_url = client.base_url
+        self._headers = {"X-Simulation-Key": key, "Content-Type": "application/json"}
+        self._conn: http.client.HTTPConnection | None = None
+        self._used = 0.0
 
-    async def _timed(self, method: str, url: str, body: dict[str, Any] | None) -> httpx.Response:
+    def _connection(self) -> http.client.HTTPConnection:
+        if self._conn is not None and time.monotonic() - self._used > self.IDLE_RECONNECT_S:
+            self.close()
+        if self._conn is None:
+            parts = urlsplit(self.base_url)
+            kind = http.client.HTTPSConnection if parts.scheme == "https" else http.client.HTTPConnection
+            self._conn = kind(parts.hostname or "127.0.0.1", parts.port, timeout=120)
+        return self._conn
+
+    def close(self) -> None:
+        if self._conn is not None:
+            self._conn.close()
+            self._conn = None
+
+    def _timed(self, method: str, url: str, body: dict[str, Any] | None) -> httpx.Response:
         kind = _kind(method, url, body)
+        payload = None if body is None else json.dumps(body).encode()
+        conn = self._connection()
         began = time.perf_counter()
         try:
-            response = await self.client.request(method, url, json=body)
-        except httpx.HTTPError as exc:
+            conn.request(method, url, body=payload, headers=self._headers)
+            answer = conn.getresponse()
+            content = answer.read()
+        except (OSError, http.client.HTTPException) as exc:
+            self.close()
             self.recorder.note(kind, 1000 * (time.perf_counter() - began), False, None, repr(exc))
             raise
         ms = 1000 * (time.perf_counter() - began)
+        self._used = time.monotonic()
+        response = httpx.Response(answer.status, headers=answer.getheaders(), content=content,
+                                  request=httpx.Request(method, self.base_url + url))
         ok = response.is_success or response.status_code == 409
         session = _session_of(url)
         if kind == "create" and response.is_success:
@@ -217,7 +258,7 @@ class _BridgeClient:
             with self.recorder.lock:
                 self.recorder.sessions.add(session)
         self.recorder.note(kind, ms, ok, session, f"{response.status_code} {response.text[:120]}")
-        if session is not None and response.is_success and '"status":"completed"' in response.text:
+        if session is not None and response.is_success and b'"status":"completed"' in content:
             with self.recorder.lock:
                 self.recorder.completed.add(session)
         return response
@@ -230,7 +271,7 @@ class _BridgeClient:
             raise _Stop
         if pause:
             time.sleep(pause)
-        return asyncio.run_coroutine_threadsafe(self._timed(method, url, body), self.loop).result()
+        return self._timed(method, url, body)
 
     def post(self, url: str, json: dict[str, Any] | None = None) -> httpx.Response:
         if json is not None and _kind("POST", url, json) == "create":  # the load test's tag
@@ -312,60 +353,58 @@ def _stats(kind: str, samples: list[float], errors: int) -> RouteStats:
     return RouteStats(kind, len(samples), errors, float(p50), float(p95), float(p99), float(a.max()))
 
 
-async def _run(study_id: str, url: str, participants: int, think: float, ramp: float, duration: float,
-               key: str, seed: int, progress: Callable[[str], None] | None) -> tuple[_Recorder, float]:
-    loop = asyncio.get_running_loop()
+def _run(study_id: str, url: str, participants: int, think: float, ramp: float, duration: float,
+         key: str, seed: int, progress: Callable[[str], None] | None) -> tuple[_Recorder, float]:
+    from teamstudy.sim.runner import play_session
+
     recorder = _Recorder()
     run_id = uuid.uuid4().hex[:8]
     began = time.monotonic()
     deadline = began + duration
-    limits = httpx.Limits(max_connections=participants + 10, max_keepalive_connections=participants + 10)
-    from teamstudy.sim.runner import play_session
 
-    async with httpx.AsyncClient(base_url=url, timeout=120, limits=limits,
-                                 headers={"X-Simulation-Key": key}) as client:
-        pool = ThreadPoolExecutor(max_workers=participants, thread_name_prefix="loadtest")
-
-        def slot(index: int) -> None:
-            rng = np.random.default_rng([seed, index])
-            n = 0
-            while time.monotonic() < deadline:
-                bridge = _BridgeClient(loop, client, recorder, deadline, think, rng,
-                                       f"{LOADTEST_PREFIX}{run_id}-{index}-{n}")
-                try:
-                    play_session(bridge, study_id, rng, 0.1,  # type: ignore[arg-type]
-                                 pass_time=lambda ms: _pause(bridge, ms))
-                except _Stop:
-                    return
-                except Exception as exc:  # a failed request is counted; the slot starts anew
-                    with recorder.lock:
-                        if len(recorder.error_samples) < 10:
-                            recorder.error_samples.append(f"participant: {exc!r}"[:200])
-                    if time.monotonic() >= deadline:
-                        return
-                n += 1
-
-        async def start(index: int) -> None:
-            await asyncio.sleep(ramp * index / max(1, participants))
-            await loop.run_in_executor(pool, slot, index)
-
-        tasks = [asyncio.create_task(start(i)) for i in range(participants)]
-        while not all(t.done() for t in tasks):
-            await asyncio.sleep(1.0)
-            if progress is not None:
+    def slot(index: int) -> None:
+        time.sleep(ramp * index / max(1, participants))
+        rng = np.random.default_rng([seed, index])
+        n = 0
+        while time.monotonic() < deadline:
+            client = _ParticipantClient(url, key, recorder, deadline, think, rng,
+                                        f"{LOADTEST_PREFIX}{run_id}-{index}-{n}")
+            try:
+                play_session(client, study_id, rng, 0.1,  # type: ignore[arg-type]
+                             pass_time=lambda ms: _pause(client, ms))
+            except _Stop:
+                return
+            except Exception as exc:  # a failed request is counted; the slot starts anew
                 with recorder.lock:
-                    done = sum(len(v) for v in recorder.samples.values())
-                    errors = sum(recorder.errors.values())
-                    events = sum(recorder.acked.values())
-                progress(f"{time.monotonic() - began:5.0f} s: {done} requests, {events} events, "
-                         f"{errors} errors, {len(recorder.sessions)} sessions")
-        for t in tasks:
-            t.result()
-        pool.shutdown(wait=True)
+                    if len(recorder.error_samples) < 10:
+                        recorder.error_samples.append(f"participant: {exc!r}"[:200])
+                if time.monotonic() >= deadline:
+                    return
+            finally:
+                client.close()
+            n += 1
+
+    threads = [threading.Thread(target=slot, args=(i,), name=f"loadtest-{i}", daemon=True)
+               for i in range(participants)]
+    for t in threads:
+        t.start()
+    alive = threads
+    while alive:
+        alive[0].join(timeout=1.0)  # a progress line a second, or sooner when the run ends
+        alive = [t for t in alive if t.is_alive()]
+        if progress is not None:
+            with recorder.lock:
+                done = sum(len(v) for v in recorder.samples.values())
+                errors = sum(recorder.errors.values())
+                events = sum(recorder.acked.values())
+            progress(f"{time.monotonic() - began:5.0f} s: {done} requests, {events} events, "
+                     f"{errors} errors, {len(recorder.sessions)} sessions")
+    for t in threads:
+        t.join()
     return recorder, time.monotonic() - began
 
 
-def _pause(bridge: _BridgeClient, ms: int) -> None:
+def _pause(bridge: _ParticipantClient, ms: int) -> None:
     """A timed task's participant lets time pass (until the run's end at most)."""
     left = bridge.deadline - time.monotonic()
     if ms / 1000 >= left:
@@ -428,28 +467,14 @@ def run_loadtest(
         sys.stderr.write("\r" + line)
         sys.stderr.flush()
 
-    # The loop runs in a thread of its own, so that a caller that has an event loop running in
-    # this thread (a notebook, Playwright's sync API in a test run) can call this too.
-    result: list[tuple[_Recorder, float]] = []
-    failure: list[BaseException] = []
-
-    def run_loop() -> None:
-        try:
-            result.append(asyncio.run(_run(study.id, url.rstrip("/"), participants, think, ramp, duration,
-                                           simulation_key or settings.simulation_key_value(), seed,
-                                           show if progress else None)))
-        except BaseException as exc:  # handed to the caller below
-            failure.append(exc)
-
-    runner = threading.Thread(target=run_loop, name="loadtest-loop")
-    runner.start()
-    runner.join()
-    if failure:
-        raise failure[0]
-    recorder, wall = result[0]
+    generator_cpu = time.process_time()
+    recorder, wall = _run(study.id, url.rstrip("/"), participants, think, ramp, duration,
+                          simulation_key or settings.simulation_key_value(), seed,
+                          show if progress else None)
+    generator_cpu = time.process_time() - generator_cpu
     if progress:
         sys.stderr.write("\n")
-    report = LoadReport(study.id, url, participants, think, duration, wall=wall)
+    report = LoadReport(study.id, url, participants, think, duration, wall=wall, generator_cpu_s=generator_cpu)
     order = ["create", "page", "start", "view"]
     kinds = sorted(recorder.samples, key=lambda k: (k in order, order.index(k) if k in order else 0, k))
     report.routes = [_stats(k, recorder.samples[k], recorder.errors[k]) for k in kinds]
