@@ -54,7 +54,11 @@ def start_trial(session_id: str, trial_index: Annotated[int, Path(ge=0, le=10_00
 def post_event(session_id: str, body: EventBody, db: DbDep, catalog: CatalogDep,
                simulation_client: SimulationClientDep) -> FastJSONResponse:
     """A participant event of the running trial; its ``type`` says which (each task registers its
-    own events: see the body's variants)."""
+    own events: see the body's variants).
+
+    The reply: while the trial goes on, only what changed, ``{"session_id", "status": "playing",
+    "scope": "trial", "trial": ..., "events": ...}``, to merge into the view the page holds; when
+    the event ends the trial, the whole view (no ``scope``), as ``GET /api/sessions/{id}`` gives it."""
     given = [f for f in type(body).simulation_only if getattr(body, f) is not None]
     if given and not simulation_client:
         raise Forbidden(f"{', '.join(given)}: the server times participants; only a client sending "
