@@ -181,19 +181,19 @@ def play_part_by_api(api: ParticipantApi, sid: str) -> dict:
         elif _tower(view):
             step = trial["step_index"]
             if trial.get("pending") is not None:  # a drag the page left under way
-                view = api.call("POST", f"/api/sessions/{sid}/events",
-                                {"type": "drop", "step_index": step, "block": trial["pending"]["block"], "to": None})
+                view = merge_reply(view, api.call("POST", f"/api/sessions/{sid}/events",
+                                {"type": "drop", "step_index": step, "block": trial["pending"]["block"], "to": None}))
                 continue
             block, area = planned_move(trial["state"], trial["target"])
             api.call("POST", f"/api/sessions/{sid}/events", {"type": "press", "step_index": step, "block": block})
-            view = api.call("POST", f"/api/sessions/{sid}/events", {"type": "drop", "step_index": step, "block": block, "to": area})
+            view = merge_reply(view, api.call("POST", f"/api/sessions/{sid}/events", {"type": "drop", "step_index": step, "block": block, "to": area}))
         elif trial.get("awaiting_prediction") is not None:
             goal = view["task"]["goals"][0]["name"]
-            view = api.call("POST", f"/api/sessions/{sid}/events",
-                            {"type": "predict", "step_index": trial["awaiting_prediction"], "goal": goal, "confidence": 3})
+            view = merge_reply(view, api.call("POST", f"/api/sessions/{sid}/events",
+                            {"type": "predict", "step_index": trial["awaiting_prediction"], "goal": goal, "confidence": 3}))
         else:
             action = shortest_path_step(view)["action"] if trial.get("goal") else "idle"
-            view = api.call("POST", f"/api/sessions/{sid}/events", {"type": "move", "step_index": trial["step_index"], "action": action})
+            view = merge_reply(view, api.call("POST", f"/api/sessions/{sid}/events", {"type": "move", "step_index": trial["step_index"], "action": action}))
     raise AssertionError(f"session {sid}: the trials page {index} did not end")
 
 

@@ -27,7 +27,7 @@ class FastJSONResponse(JSONResponse):
     """
 
     def render(self, content: Any) -> bytes:
-        return pydantic_core.to_json(content)
+        return pydantic_core.to_json(content, inf_nan_mode="null")
 
 
 class ErrorBody(BaseModel):

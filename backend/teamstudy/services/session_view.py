@@ -180,12 +180,13 @@ def trial_reply(session: StudySession, runtime: StudyRuntime, trial: Trial, play
 
     Between a trial's start and its end nothing of the view changes but the trial (the page, the
     task, the teammate and the previous trial's outcome stay as the page has them), so the reply
-    is ``{"session_id", "status": "playing", "scope": "trial", "trial": ...}``: the page merges it
+    is ``{"session_id", "status": "playing", "scope": "trial", "trial": ..., "events": []}`` (the
+    event's own reply fields, e.g. its ``events``, are added to it): the page merges it
     into the view it holds (``applyReply`` in static/js/api.js; ``merge_reply`` for API clients).
     An event that ends the trial is answered with the whole view instead.
     """
     return {"session_id": session.id, "status": "playing", "scope": "trial",
-            "trial": _trial_info(session, runtime, trial, play)}
+            "trial": _trial_info(session, runtime, trial, play), "events": []}
 
 
 def merge_reply(view: dict[str, Any], reply: dict[str, Any]) -> dict[str, Any]:

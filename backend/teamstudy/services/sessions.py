@@ -15,7 +15,7 @@ from datetime import timedelta, timezone
 from typing import Any
 
 import numpy as np
-from sqlalchemy import and_, bindparam, select
+from sqlalchemy import bindparam, select
 from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session
 
@@ -40,13 +40,13 @@ from teamstudy.tasks.play import EventConflict, EventInvalid, TaskEvent, TrialPl
 __all__ = ["apply_event", "create_session", "get_session_view", "start_trial", "submit_page"]
 
 
-# One answer whether the worker's session is under way or finished: a stranger who knows a
-# worker id learns nothing about that worker's session (the entry log keeps which it was).
 #: A session's lease (``last_seen_at``) is renewed by a request at most this often: leases last
 #: minutes (``assignment.lease_minutes``), and renewing on every move would cost each move an
 #: UPDATE of the session row.
 LEASE_RENEWAL = timedelta(seconds=5)
 
+# One answer whether the worker's session is under way or finished: a stranger who knows a
+# worker id learns nothing about that worker's session (the entry log keeps which it was).
 ALREADY_STARTED = (
     "Our records show that this worker ID has already started this study, and it can be taken "
     "only once. If you started it and want to go on, open the study again from the same task "
@@ -279,22 +279,24 @@ def _load(db: Session, session_id: str, *, lock: bool) -> StudySession:
     return session
 
 
-def _renew_lease(session: StudySession) -> bool:
-    """Renew the session's lease unless a request renewed it less than ``LEASE_RENEWAL`` ago;
-    True when it did."""
+def _renew_lease(session: StudySession, lease_minutes: float) -> bool:
+    """Renew the session's lease unless a request renewed it less than ``LEASE_RENEWAL`` ago (or
+    a tenth of the lease, for a lease shorter than that allows); True when it did."""
     now, seen = utcnow(), session.last_seen_at
     if seen is not None and seen.tzinfo is None:  # SQLite gives it back without its zone
         seen = seen.replace(tzinfo=timezone.utc)
-    if seen is not None and timedelta(0) <= now - seen < LEASE_RENEWAL:
+    every = min(LEASE_RENEWAL, timedelta(minutes=lease_minutes) / 10)
+    if seen is not None and timedelta(0) <= now - seen < every:
         return False
     session.last_seen_at = now
     return True
 
 
 def _trial(db: Session, session: StudySession, index: int) -> Trial | None:
-    return db.scalar(
-        select(Trial).where(Trial.session_id == session.id, Trial.trial_index == index)
-    )
+    """Trial ``index`` of the session, as the database holds it now (an object the request
+    already loaded is refreshed: another request may have changed it since)."""
+    return db.scalar(_TRIAL_OF_SESSION.execution_options(populate_existing=True),
+                     {"session_id": session.id, "trial_index": index})
 
 
 def get_session_view(
@@ -312,7 +314,7 @@ def get_session_view(
                 session = db.get(StudySession, session_id, with_for_update=True, populate_existing=True)
                 assert session is not None
                 _advance_timeline(db, session, runtime)
-            renewed = _renew_lease(session)
+            renewed = _renew_lease(session, runtime.config.assignment.lease_minutes)
             if timed or renewed:
                 db.commit()
         return session_view(db, session, runtime)
@@ -376,26 +378,26 @@ def _stored_once(db: Session, catalog: StudyCatalog, session_id: str, message: s
         raise Conflict(message, get_session_view(db, catalog, session_id)) from None
 
 
-#: A session row, locked, with its current trial's (built once: a statement is compiled once per
-#: engine and then only bound, on every change a participant makes).
-_SESSION_WITH_TRIAL = (
-    select(StudySession, Trial)
-    .outerjoin(Trial, and_(Trial.session_id == StudySession.id, Trial.trial_index == StudySession.current_trial))
-    .where(StudySession.id == bindparam("session_id"))
-    .with_for_update(of=StudySession)
-)
+#: The statements of every change a participant makes, built once (then only bound): the session
+#: row, locked, and a trial of a session. They stay two statements: on PostgreSQL a statement
+#: that waited for the lock sees the locked row as the other request left it, but a row it only
+#: joined as it was before, so the trial is read after the lock is held.
+_LOCKED_SESSION = (select(StudySession).where(StudySession.id == bindparam("session_id"))
+                   .with_for_update())
+_TRIAL_OF_SESSION = select(Trial).where(Trial.session_id == bindparam("session_id"),
+                                        Trial.trial_index == bindparam("trial_index"))
 
 
 def _open(db: Session, catalog: StudyCatalog, session_id: str):  # type: ignore[no-untyped-def]
     """Lock a session for a change, renew its lease, and return it with its current trial (None
     past the last), its runtime and a factory of Conflict errors that carry the participant's
-    current view. One statement: the session row, locked, joined with its current trial's."""
-    row = db.execute(_SESSION_WITH_TRIAL, {"session_id": session_id}).first()
-    if row is None:
+    current view."""
+    session = db.scalar(_LOCKED_SESSION, {"session_id": session_id})
+    if session is None:
         raise NotFound(f"no session {session_id!r}")
-    session, trial = row
-    _renew_lease(session)
+    trial = _trial(db, session, session.current_trial)
     runtime = catalog.runtime_for(db, session.config_hash)
+    _renew_lease(session, runtime.config.assignment.lease_minutes)
 
     def conflict(message: str) -> Conflict:
         return Conflict(message, session_view(db, session, runtime))
@@ -442,8 +444,9 @@ def _active_trial(db: Session, catalog: StudyCatalog, session_id: str):  # type:
     if hasattr(runtime.adapter, "advance"):
         # What fell due is kept whatever becomes of the event (a refused event must not undo it,
         # nor its 409 show a state that was not stored); then the row is locked again.
-        _advance_timeline(db, session, runtime)
-        db.commit()
+        with _stored_once(db, catalog, session_id, "another request moved the timeline at the same time"):
+            _advance_timeline(db, session, runtime)
+            db.commit()
         session = db.get(StudySession, session_id, with_for_update=True, populate_existing=True)
         assert session is not None
         trial = _trial(db, session, session.current_trial)

@@ -147,6 +147,10 @@ class _Stop(Exception):
     """The run's time is up: the slot abandons its participant."""
 
 
+class _CountedFailure(Exception):
+    """A request that failed (no answer), already counted as an error of its route kind."""
+
+
 def _kind(method: str, path: str, body: dict[str, Any] | None) -> str:
     if method == "GET":
         return "view"
@@ -184,16 +188,22 @@ class _Recorder:
         self.completed: set[str] = set()
         self.lock = threading.Lock()
 
-    def note(self, kind: str, ms: float, ok: bool, session: str | None, what: str = "") -> None:
-        """One request; an acknowledged event that stores a row counts towards its session's."""
+    def note(self, kind: str, ms: float, ok: bool, session: str | None, what: str = "",
+             acknowledged: bool = False) -> None:
+        """One request (``ok``: answered 2xx, or 409 for a step the server already has); an
+        ``acknowledged`` event (2xx) that stores a row counts towards its session's."""
         with self.lock:
             self.samples[kind].append(ms)
             if not ok:
-                self.errors[kind] += 1
-                if len(self.error_samples) < 10:
-                    self.error_samples.append(f"{kind}: {what}"[:200])
-            elif session is not None and _STORES_A_ROW.get(kind, False):
+                self.error(kind, what)
+            elif acknowledged and session is not None and _STORES_A_ROW.get(kind, False):
                 self.acked[session] += 1
+
+    def error(self, kind: str, what: str) -> None:
+        """An error under ``kind`` (call with the lock held)."""
+        self.errors[kind] += 1
+        if len(self.error_samples) < 10:
+            self.error_samples.append(f"{kind}: {what}"[:200])
 
 
 class _ParticipantClient:
@@ -218,6 +228,7 @@ class _ParticipantClient:
         self.rng = rng
         self._headers = {"X-Simulation-Key": key, "Content-Type": "application/json"}
         self._conn: http.client.HTTPConnection | None = None
+        self._prefix = ""
         self._used = 0.0
 
     def _connection(self) -> http.client.HTTPConnection:
@@ -227,6 +238,7 @@ class _ParticipantClient:
             parts = urlsplit(self.base_url)
             kind = http.client.HTTPSConnection if parts.scheme == "https" else http.client.HTTPConnection
             self._conn = kind(parts.hostname or "127.0.0.1", parts.port, timeout=120)
+            self._prefix = parts.path.rstrip("/")  # a server behind a path prefix
         return self._conn
 
     def close(self) -> None:
@@ -240,13 +252,13 @@ class _ParticipantClient:
         conn = self._connection()
         began = time.perf_counter()
         try:
-            conn.request(method, url, body=payload, headers=self._headers)
+            conn.request(method, self._prefix + url, body=payload, headers=self._headers)
             answer = conn.getresponse()
             content = answer.read()
         except (OSError, http.client.HTTPException) as exc:
             self.close()
             self.recorder.note(kind, 1000 * (time.perf_counter() - began), False, None, repr(exc))
-            raise
+            raise _CountedFailure(repr(exc)) from exc
         ms = 1000 * (time.perf_counter() - began)
         self._used = time.monotonic()
         response = httpx.Response(answer.status, headers=answer.getheaders(), content=content,
@@ -257,7 +269,8 @@ class _ParticipantClient:
             session = response.json().get("session_id")
             with self.recorder.lock:
                 self.recorder.sessions.add(session)
-        self.recorder.note(kind, ms, ok, session, f"{response.status_code} {response.text[:120]}")
+        self.recorder.note(kind, ms, ok, session, f"{response.status_code} {response.text[:120]}",
+                           acknowledged=response.is_success)
         if session is not None and response.is_success and b'"status":"completed"' in content:
             with self.recorder.lock:
                 self.recorder.completed.add(session)
@@ -374,10 +387,10 @@ def _run(study_id: str, url: str, participants: int, think: float, ramp: float, 
                              pass_time=lambda ms: _pause(client, ms))
             except _Stop:
                 return
-            except Exception as exc:  # a failed request is counted; the slot starts anew
-                with recorder.lock:
-                    if len(recorder.error_samples) < 10:
-                        recorder.error_samples.append(f"participant: {exc!r}"[:200])
+            except Exception as exc:  # counted once (a request's own failure already is); the slot starts anew
+                if not isinstance(exc, (_CountedFailure, httpx.HTTPStatusError)):
+                    with recorder.lock:
+                        recorder.error("participant", repr(exc))
                 if time.monotonic() >= deadline:
                     return
             finally:
