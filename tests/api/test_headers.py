@@ -135,6 +135,12 @@ def test_an_mturk_origin_that_is_not_an_origin_is_refused(origin: str) -> None:
         SecurityHeadersMiddleware(lambda *a: None, frame_origins=[origin], form_origins=[])  # type: ignore[arg-type]
 
 
+#: Templates the app never serves: ``teamstudy replay`` writes this page to a file that is opened
+#: from disk, where no Content-Security-Policy applies, and it must be self-contained, so its style
+#: is inline. It holds no script at all (tests/test_replay_cli.py checks the page it writes).
+OFFLINE_TEMPLATES = {"replay_file.html"}
+
+
 @pytest.mark.parametrize("path", sorted(TEMPLATES.glob("*.html")), ids=lambda p: p.name)
 def test_templates_need_no_inline_script_or_style(path) -> None:
     """What a policy without 'unsafe-inline' would block: the e2e test shows none of it happens."""
@@ -142,12 +148,15 @@ def test_templates_need_no_inline_script_or_style(path) -> None:
     for tag, body in re.findall(r"(<script\b[^>]*>)(.*?)</script>", html, flags=re.IGNORECASE | re.DOTALL):
         assert re.search(r'\bsrc="/static/', tag) and not body.strip(), f"inline script: {tag}{body[:40]}"
     assert len(re.findall(r"<script\b", html, flags=re.IGNORECASE)) == len(re.findall(r"</script>", html))
-    assert not re.search(r"<style\b", html, flags=re.IGNORECASE), "style element"
-    assert not re.search(r"\sstyle\s*=", html, flags=re.IGNORECASE), "style attribute"
+    if path.name in OFFLINE_TEMPLATES:
+        assert not re.search(r"<script\b", html, flags=re.IGNORECASE), "a script in an offline page"
+    else:
+        assert not re.search(r"<style\b", html, flags=re.IGNORECASE), "style element"
+        assert not re.search(r"\sstyle\s*=", html, flags=re.IGNORECASE), "style attribute"
     assert not re.search(r"\son[a-z]+\s*=", html, flags=re.IGNORECASE), "event handler attribute"
     assert "javascript:" not in html.lower()
     for url in re.findall(r'(?:src|href)="([^"]*)"', html):
-        assert url.startswith(("/", "data:", "{{")) or url == "", f"another origin: {url}"
+        assert url.startswith(("/", "data:", "{{", "#")) or url == "", f"another origin: {url}"
 
 
 @pytest.mark.parametrize("path", sorted(SCRIPTS.rglob("*.js")), ids=lambda p: str(p.relative_to(SCRIPTS)))
