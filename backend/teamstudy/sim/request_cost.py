@@ -22,6 +22,7 @@ import numpy as np
 
 from teamstudy.sim.loadtest import _kind
 from teamstudy.sim.runner import in_process_server, play_session
+from teamstudy.study.loader import load_study
 
 __all__ = ["RequestCost", "request_costs"]
 
@@ -92,10 +93,11 @@ def request_costs(study_file: Path, *, participants: int = 5, database_url: str 
         try:
             with in_process_server([study_file], url_db) as url, \
                     httpx.Client(base_url=url, timeout=60, headers={"X-Simulation-Key": key}) as client:
-                play_session(client, _study_id(study_file), np.random.default_rng(10**6), 0.1)
+                study_id = load_study(study_file).id
+                play_session(client, study_id, np.random.default_rng(10**6), 0.1)
                 measured = _MeasuredClient(client, costs)
                 for i in range(participants):
-                    play_session(measured, _study_id(study_file), np.random.default_rng(i), 0.1)  # type: ignore[arg-type]
+                    play_session(measured, study_id, np.random.default_rng(i), 0.1)  # type: ignore[arg-type]
         finally:
             if before is None:
                 os.environ.pop("SIMULATION_KEY", None)
@@ -104,8 +106,3 @@ def request_costs(study_file: Path, *, participants: int = 5, database_url: str 
             get_settings.cache_clear()
     return [RequestCost(k, len(v), float(np.median(v)), float(np.mean(v))) for k, v in costs.items()]
 
-
-def _study_id(study_file: Path) -> str:
-    from teamstudy.study.loader import load_study
-
-    return load_study(study_file).id
